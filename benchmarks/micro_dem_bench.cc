@@ -4,7 +4,10 @@
 //             [--cache FILE]   (raw binary packing: loaded if present, else saved)
 //             [--null-effect]  (scene with an extra no-op effect: composition cost)
 //             [--suction S [--model table|approx|exact]]  (the scene wet)
-//             [--scalar]       (the scalar pair loop even where the AVX2 kernel runs)
+//             [--scalar]       (the scalar loops even where a kernel runs)
+//             [--simd L[,L...]] (scalar or avx2 kernels; a list such as
+//                              scalar,avx2 alternates them run by run for A/B
+//                              timing in one process and prints medians per path)
 //
 // Scene (comparable with other DEM codes): radii uniform in [15, 45] um,
 // density 2500 kg/m^3, kn = 100 N/m, ks = 2/7 kn, friction 0.5, local damping
@@ -114,6 +117,7 @@ int main(int argc, char **argv)
   bool null_effect  = false;
   double suction    = -1.0; // < 0: dry
   std::string model = "table";
+  std::vector<bool> levels; // kernels on/off per run (alternating); empty: default
   for (int k = 1; k < argc; ++k)
   {
     const std::string a = argv[k];
@@ -137,7 +141,27 @@ int main(int argc, char **argv)
     else if (a == "--null-effect")
       null_effect = true;
     else if (a == "--scalar")
-      micro::simd::set_enabled(false);
+      levels.assign(1, false);
+    else if (a == "--simd")
+    {
+      levels.clear();
+      std::string list = next();
+      for (std::size_t b = 0; b <= list.size();)
+      {
+        const std::size_t c = std::min(list.find(',', b), list.size());
+        const std::string l = list.substr(b, c - b);
+        if (l != "scalar" && l != "avx2")
+        {
+          std::fprintf(stderr,
+                       "dem_bench: --simd takes scalar or avx2 (a comma list alternates "
+                       "them run by run), got '%s'\n",
+                       l.c_str());
+          return 2;
+        }
+        levels.push_back(l == "avx2");
+        b = c + 1;
+      }
+    }
     else if (a == "--cache")
       cache = next();
     else if (a == "--seed")
@@ -150,11 +174,14 @@ int main(int argc, char **argv)
     {
       std::fprintf(stderr,
                    "usage: dem_bench [--particles N] [--steps S] [--skin F] [--repeat K] "
-                   "[--seed S] [--cache FILE] [--null-effect] [--scalar] [--suction S "
+                   "[--seed S] [--cache FILE] [--null-effect] [--scalar] "
+                   "[--simd scalar|avx2[,...]] [--suction S "
                    "[--model table|approx|exact]]\n");
       return a == "--help" ? 0 : 2;
     }
   }
+  if (!levels.empty())
+    micro::simd::set_enabled(levels[0]);
   try
   {
     micro::PackingParameters pp;
@@ -244,14 +271,19 @@ int main(int argc, char **argv)
                     : (micro::simd::supported() ? "scalar (--scalar)"
                                                 : "scalar (no AVX2 on this CPU)"));
     std::vector<double> rates, cpu_rates;
+    std::vector<bool> run_level; // kernels on in each run
     std::size_t mem = 0;
     auto time_scene = [&](auto tag)
     {
       using CellT = typename decltype(tag)::type;
       rates.clear();
       cpu_rates.clear();
+      run_level.clear();
       for (std::size_t r = 0; r < repeat; ++r)
       {
+        if (!levels.empty())
+          micro::simd::set_enabled(levels[r % levels.size()]);
+        run_level.push_back(micro::simd::enabled());
         CellT cell    = make_cell<CellT>(packing, contact, damping, cp, bridges);
         micro::Mat3 L = micro::Mat3::Zero();
         L(0, 1)       = 1e-5 / cp.time_step;
@@ -277,19 +309,21 @@ int main(int argc, char **argv)
                       a.distant_bridges,
                       double(a.bridges) / n);
         }
-        std::printf("run %zu: %.3f s (cpu %.3f s), %.4g particle-steps/s (cpu: %.4g), "
-                    "rebuilds %llu, pairs/sphere "
-                    "%.2f, coordination %.3f, gamma %.4f, p %.4g Pa\n",
-                    r,
-                    t,
-                    tc,
-                    rates.back(),
-                    cpu_rates.back(),
-                    static_cast<unsigned long long>(cell.rebuilds() - rb0),
-                    double(cell.pairs().size()) / n,
-                    cell.measure().coordination,
-                    cell.cell().deformation_gradient()(0, 1),
-                    cell.measure().inv.p);
+        std::printf(
+            "run %zu (%s): %.3f s (cpu %.3f s), %.4g particle-steps/s (cpu: %.4g), "
+            "rebuilds %llu, pairs/sphere "
+            "%.2f, coordination %.3f, gamma %.4f, p %.4g Pa\n",
+            r,
+            micro::simd::enabled() ? "avx2" : "scalar",
+            t,
+            tc,
+            rates.back(),
+            cpu_rates.back(),
+            static_cast<unsigned long long>(cell.rebuilds() - rb0),
+            double(cell.pairs().size()) / n,
+            cell.measure().coordination,
+            cell.cell().deformation_gradient()(0, 1),
+            cell.measure().inv.p);
       }
     };
     if (suction >= 0.0)
@@ -314,6 +348,25 @@ int main(int argc, char **argv)
                   sizeof(typename micro::DryCell::PairEntry));
       time_scene(Tag<micro::DryCell>{});
     }
+    if (levels.size() > 1)
+      for (const bool l : {false, true})
+      {
+        std::vector<double> w, c;
+        for (std::size_t r = 0; r < rates.size(); ++r)
+          if (run_level[r] == l)
+          {
+            w.push_back(rates[r]);
+            c.push_back(cpu_rates[r]);
+          }
+        std::sort(w.begin(), w.end());
+        std::sort(c.begin(), c.end());
+        if (!w.empty())
+          std::printf("median over %zu runs at %s: %.4g particle-steps/s (cpu: %.4g)\n",
+                      w.size(),
+                      l ? "avx2" : "scalar",
+                      w[w.size() / 2],
+                      c[c.size() / 2]);
+      }
     std::sort(rates.begin(), rates.end());
     std::sort(cpu_rates.begin(), cpu_rates.end());
     std::printf("median over %zu runs, cpu time: %.4g particle-steps/s\n",

@@ -32,6 +32,44 @@ inline void CellParameters::validate() const
 
 namespace detail
 {
+// Scenes whose pair model is LinearContact and one more effect X: the
+// vectorised contact kernel evaluates X lane by lane (simd::pair_forces).
+template <typename P>
+struct ContactPlusOne : std::false_type
+{
+};
+template <typename X>
+struct ContactPlusOne<PairModel<LinearContact, X>> : std::true_type
+{
+  using Extra = X;
+};
+
+// X of a ContactPlusOne scene for simd::pair_forces: X::apply on the lane's
+// geometry into a zero force, as PairModel::evaluate does; the state reset out
+// of range, as the scalar loop does.
+template <typename X>
+struct ExtraEffect
+{
+  static constexpr bool active = true;
+  const typename X::Params *params;
+  template <typename Entry>
+  void operator()(Entry &e, bool in_range, const PairGeometry &g, double *f) const
+  {
+    auto &s = std::get<1>(e.state);
+    if (!in_range)
+    {
+      s    = typename X::State{};
+      f[0] = f[1] = f[2] = 0.0;
+      return;
+    }
+    Vec3 fx = Vec3::Zero();
+    X::apply(*params, g, s, fx);
+    f[0] = fx[0];
+    f[1] = fx[1];
+    f[2] = fx[2];
+  }
+};
+
 inline std::uint32_t image_index(int nx, int ny, int nz)
 {
   return static_cast<std::uint32_t>((nx + 1) + 3 * (ny + 1) + 9 * (nz + 1));
@@ -377,7 +415,8 @@ void Cell<S>::step_impl()
   const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
                L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
   std::size_t first_pair = 0; // pairs before it done by the vectorised kernel
-  if constexpr (!Measure && std::is_same_v<Pair, PairModel<LinearContact>>)
+  if constexpr (!Measure && (std::is_same_v<Pair, PairModel<LinearContact>> ||
+                             detail::ContactPlusOne<Pair>::value))
     if (simd::enabled())
     {
       double shift4[27][4], L_rows[9];
@@ -386,10 +425,19 @@ void Cell<S>::step_impl()
           shift4[k][c] = c < 3 ? shift[k][c] : 0.0;
       for (int k = 0; k < 9; ++k)
         L_rows[k] = L(k / 3, k % 3);
-      first_pair = simd::pair_forces(
-          pairs_.data(),
-          pairs_.size(),
-          simd::PairInput{sp, wr, shift4, L_rows, range, dt, std::get<0>(pair_params_)});
+      const simd::PairInput in{
+          sp, wr, shift4, L_rows, range, dt, std::get<0>(pair_params_)};
+      if constexpr (detail::ContactPlusOne<Pair>::value)
+      {
+        using X = typename detail::ContactPlusOne<Pair>::Extra;
+        first_pair =
+            simd::pair_forces(pairs_.data(),
+                              pairs_.size(),
+                              in,
+                              detail::ExtraEffect<X>{&std::get<1>(pair_params_)});
+      }
+      else
+        first_pair = simd::pair_forces(pairs_.data(), pairs_.size(), in);
     }
   for (std::size_t k = first_pair; k < pairs_.size(); ++k)
   {

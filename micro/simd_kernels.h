@@ -24,6 +24,7 @@
 
 #include "micro/contact.h"
 #include "micro/damping.h"
+#include "micro/effects.h"
 #include "micro/sphere.h"
 
 #include <algorithm>
@@ -106,6 +107,16 @@ struct IntegrateResult
   std::size_t done = 0;
   double disp2_max = 0.0;
   std::size_t bad  = 0;
+};
+
+/// No effect besides LinearContact (the dry scene): pair_forces' default.
+struct NoExtra
+{
+  static constexpr bool active = false;
+  template <typename Entry>
+  void operator()(Entry &, bool, const PairGeometry &, double *) const
+  {
+  }
 };
 
 #if MICRO_SIMD_AVX2
@@ -196,19 +207,29 @@ select(__m256d mask, __m256d yes, __m256d no)
 
 /// Evaluate LinearContact on pairs [0, m) of `pairs` with m the largest
 /// multiple of 4 below `n` (at least one pair is left to the scalar loop, so
-/// the 4-double read of a pair's spring never leaves the array). Blocks of 4
-/// pairs of which none touches only reset the springs. Updates the
+/// the 4-double read of a pair's spring never leaves the array). Updates the
 /// springs and adds forces and torques into `in.wrench`, exactly as the scalar
 /// loop would. Returns m. Call only if supported().
-template <typename Entry>
+///
+/// Extra (active = true): the scene is PairModel<LinearContact, X> with one
+/// more effect X (the wet scene: X = PendularBridge), evaluated lane by lane
+/// in scalar code: extra(entry, in_range, g, f) gets the pair's geometry g
+/// (the same numbers as the scalar loop's) and returns X's force in f[0..2]
+/// (zero, with X's state reset, out of range), which is added to the contact
+/// force as Cell::step_impl does (contact + X). Without Extra, blocks of 4
+/// pairs of which none touches only reset the springs; with it, blocks of
+/// which none is in range.
+template <typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
-pair_forces(Entry *pairs, std::size_t n, const PairInput &in)
+pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra = {})
 {
   using namespace detail;
   static_assert(sizeof(Sphere) == 12 * sizeof(double) && sizeof(Wrench) == 48,
                 "the kernel reads Sphere as 3 rows of 4 doubles");
-  static_assert(std::is_same_v<decltype(Entry::state), std::tuple<LinearContact::State>>,
-                "the kernel evaluates LinearContact alone");
+  static_assert(std::is_same_v<std::tuple_element_t<0, decltype(Entry::state)>,
+                               LinearContact::State> &&
+                    std::tuple_size_v<decltype(Entry::state)> == (Extra::active ? 2 : 1),
+                "the kernel evaluates LinearContact alone, or with one extra effect");
   const Sphere *const sp = in.spheres;
   Wrench *const wr       = in.wrench;
   const auto &P          = in.params;
@@ -271,10 +292,18 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in)
     // in range and touching: !(d2 >= reach^2) && !(gap >= 0)
     const __m256d on = _mm256_and_pd(_mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ),
                                      _mm256_cmp_pd(gap, zero, _CMP_NGE_UQ));
-    if (_mm256_movemask_pd(on) == 0)
+    const __m256d in_range = _mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ);
+    if (_mm256_movemask_pd(Extra::active ? in_range : on) == 0)
     {
       for (int q = 0; q < 4; ++q)
+      {
         std::get<0>(e[q].state).spring.setZero();
+        if constexpr (Extra::active)
+        {
+          double f[3];
+          extra(e[q], false, PairGeometry{}, f);
+        }
+      }
       continue;
     }
     const __m256d wbx = sub(mul(w2y, nz), mul(w2z, ny));
@@ -363,9 +392,44 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in)
       }
     }
     // force on b, zero where not touching, and the torques
-    const __m256d Fx = _mm256_and_pd(on, add(mul(fn, nx), fx));
-    const __m256d Fy = _mm256_and_pd(on, add(mul(fn, ny), fy));
-    const __m256d Fz = _mm256_and_pd(on, add(mul(fn, nz), fz));
+    __m256d Fx = _mm256_and_pd(on, add(mul(fn, nx), fx));
+    __m256d Fy = _mm256_and_pd(on, add(mul(fn, ny), fy));
+    __m256d Fz = _mm256_and_pd(on, add(mul(fn, nz), fz));
+    if constexpr (Extra::active)
+    {
+      // the pair geometry lane by lane, as Cell::step_impl builds it
+      alignas(32) double G[21][4];
+      const __m256d cols[21] = {lx, ly,  lz,  d,   nx,  ny,  nz,  r1, r2, gap, a1,
+                                a2, w1x, w1y, w1z, w2x, w2y, w2z, vx, vy, vz};
+      for (int c = 0; c < 21; ++c)
+        _mm256_store_pd(G[c], cols[c]);
+      alignas(32) double fe[3][4];
+      const int inr = _mm256_movemask_pd(in_range);
+      for (int q = 0; q < 4; ++q)
+      {
+        PairGeometry g;
+        g.branch   = Vec3(G[0][q], G[1][q], G[2][q]);
+        g.distance = G[3][q];
+        g.normal   = Vec3(G[4][q], G[5][q], G[6][q]);
+        g.r1       = G[7][q];
+        g.r2       = G[8][q];
+        g.gap      = G[9][q];
+        g.a1       = G[10][q];
+        g.a2       = G[11][q];
+        g.w1       = Vec3(G[12][q], G[13][q], G[14][q]);
+        g.w2       = Vec3(G[15][q], G[16][q], G[17][q]);
+        g.v_rel    = Vec3(G[18][q], G[19][q], G[20][q]);
+        g.dt       = in.dt;
+        double f[3];
+        extra(e[q], ((inr >> q) & 1) != 0, g, f);
+        fe[0][q] = f[0];
+        fe[1][q] = f[1];
+        fe[2][q] = f[2];
+      }
+      Fx = add(Fx, _mm256_load_pd(fe[0]));
+      Fy = add(Fy, _mm256_load_pd(fe[1]));
+      Fz = add(Fz, _mm256_load_pd(fe[2]));
+    }
     const __m256d tx = sub(mul(ny, Fz), mul(nz, Fy));
     const __m256d ty = sub(mul(nz, Fx), mul(nx, Fz));
     const __m256d tz = sub(mul(nx, Fy), mul(ny, Fx));
@@ -460,8 +524,8 @@ integrate(std::size_t n, const IntegrateInput &in)
   return res;
 }
 #else
-template <typename Entry>
-std::size_t pair_forces(Entry *, std::size_t, const PairInput &)
+template <typename Entry, typename Extra = NoExtra>
+std::size_t pair_forces(Entry *, std::size_t, const PairInput &, const Extra & = {})
 {
   return 0;
 }
