@@ -967,7 +967,9 @@ void run_rve(const dealii::ParameterHandler &prm)
   struct
   {
     micro::WallMeasure measure; ///< the wall box after its compaction
-    double friction = 0;        ///< friction coefficient during compaction
+    double friction      = 0;   ///< friction coefficient during compaction
+    double core_porosity = 0;   ///< porosity away from the walls (micro::core_porosity)
+    double core_inset    = 0;   ///< distance of that core from every wall [m]
   } wall_info;
   std::ostream &json = out.open("summary.json");
   auto run_cell      = [&](auto &base)
@@ -991,6 +993,8 @@ void run_rve(const dealii::ParameterHandler &prm)
            << ",\n  \"wall_box\": {\"porosity\": " << json_number(wm.porosity)
            << ", \"pressure\": " << json_number(wm.stress.trace() / 3.0)
            << ", \"compaction_friction\": " << json_number(wall_info.friction)
+           << ", \"core_porosity\": " << json_number(wall_info.core_porosity)
+           << ", \"core_inset\": " << json_number(wall_info.core_inset)
            << ", \"lengths\": [" << json_number(wm.lengths[0]) << ", "
            << json_number(wm.lengths[1]) << ", " << json_number(wm.lengths[2]) << "]}";
     }
@@ -1108,11 +1112,20 @@ void run_rve(const dealii::ParameterHandler &prm)
     pw.done();
     wall_info.measure  = micro::wall_measure(dry, walls_of(dry).lengths());
     wall_info.friction = fc;
-    std::fprintf(stderr,
-                 "rve: wall box at %.4g Pa: porosity %.4f (compaction friction %.3g)\n",
-                 wall_info.measure.stress.trace() / 3.0,
-                 wall_info.measure.porosity,
-                 fc);
+    // the core one largest diameter away from every wall, sampled at r_min / 10
+    const micro::Walls::Params &wp = walls_of(dry);
+    wall_info.core_inset           = 2.0 * r_max;
+    wall_info.core_porosity        = micro::core_porosity(
+        dry.packing(), wp.lo, wp.hi, wall_info.core_inset, 0.1 * r_min);
+    std::fprintf(
+        stderr,
+        "rve: wall box at %.4g Pa: porosity %.4f, %.4f at more than %.3g m from the "
+        "walls (compaction friction %.3g)\n",
+        wall_info.measure.stress.trace() / 3.0,
+        wall_info.measure.porosity,
+        wall_info.core_porosity,
+        wall_info.core_inset,
+        fc);
     b.packing = dry.packing();
     b.walls   = walls_of(dry);
     return b;

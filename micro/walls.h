@@ -245,6 +245,16 @@ WallMeasure wall_measure(const CellT &cell, const Vec3 &reference)
   return m;
 }
 
+/// Porosity of the core of a wall box: the box [lo, hi] shrunk by `inset` on
+/// every side, away from the looser layer along the flat walls (about half a
+/// diameter at a porosity near 0.5). Estimated on a regular grid of sample
+/// points (cell centres, spacing <= `spacing`): a point is solid if it lies in
+/// any sphere of `p` (positions in the same frame as lo, hi; not wrapped). The
+/// error is of order (spacing / r_min)^2. Throws std::invalid_argument for
+/// spacing <= 0 or an empty core.
+double core_porosity(
+    const Packing &p, const Vec3 &lo, const Vec3 &hi, double inset, double spacing);
+
 using DryWallBody  = BodyModel<Walls, LocalDamping>;
 using DryWallScene = Scene<DryPair, DryWallBody>;
 using DryWallCell  = Cell<DryWallScene>;

@@ -3,10 +3,10 @@
 # one packing, every loading case of the study, the figures and the report.
 #
 #   examples/paper/run.sh [--full | --smoke] [--spheres N] [--bin DIR]
-#                         [--out DIR] [--docs DIR]
+#                         [--out DIR] [--docs DIR] [--compare FILE]
 #
-#   (default)  500 spheres, every case; ~15 min on a quiet 2-core machine
-#              (docs/paper/report.md gives the measured time); writes the
+#   (default)  500 spheres, every case; ~6 min on a quiet machine (one core;
+#              docs/paper/report.md gives the measured time); writes the
 #              figures and report.md to docs/paper/
 #   --full     the study's 20,000 spheres (hours: the report states the
 #              estimate from the measured scaling); writes to out/paper/full/docs
@@ -16,10 +16,13 @@
 #   --bin      directory of the rve executable (default build/bin)
 #   --out      run directory (default out/paper/MODE)
 #   --docs     where the report and the figures go
+#   --compare  results.json of a larger run (e.g. --spheres 2000 --docs D:
+#              D/results.json): the report sets its numbers beside this run's
+#              and scales the 20,000-sphere time from the two
 #
 # Strains: triaxial to eps_yy = 10 %; simple shear to gamma = 30 % dry, 15 % wet
 # (the dry limit states are at gamma < 10 %; a periodic wet cell measures every
-# step under its stress servo, ~7x the dry cost).
+# step under its stress servo, which costs more per step than the dry path).
 # Cases (Loading/Path, Cell/Boundary, confinement, suction; see paper.prm):
 #   dry:  periodic triaxial at 2, 5, 10, 20 kPa; wall triaxial at 5, 10, 20 kPa;
 #         periodic simple shear at 5, 10, 20 kPa
@@ -37,6 +40,7 @@ spheres=""
 bin="$root/build/bin"
 out=""
 docs=""
+compare=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --full) mode=full ;;
@@ -45,7 +49,8 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift ;;
     --out) out=$2; shift ;;
     --docs) docs=$2; shift ;;
-    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
+    --compare) compare=$2; shift ;;
+    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -106,7 +111,15 @@ wss_p_10_100 simple_shear periodic 10e3 100e3
 wss_p_10_300 simple_shear periodic 10e3 300e3"
 fi
 echo "$cases" > "$out/cases.txt"
-echo "mode $mode spheres $n" > "$out/run_info.txt"
+# run conditions, for the report's run-time section: the load average (1 min)
+# before and after, the scheduling priority, the processor
+{
+  echo "mode $mode spheres $n"
+  echo "loadavg_start $(cut -d' ' -f1 /proc/loadavg 2> /dev/null || echo nan)"
+  echo "nice $(nice)"
+  echo "cores $(nproc 2> /dev/null || echo nan)"
+} > "$out/run_info.txt"
+grep -m1 "model name" /proc/cpuinfo 2> /dev/null | sed 's/.*: */cpu /' >> "$out/run_info.txt" || true
 t_start=$(date +%s)
 
 # 1. the packing: periodic, 1 kPa, porosity 0.36 (friction lowered while
@@ -147,8 +160,18 @@ while read -r name path boundary conf suction; do
     || { echo "run.sh: case $name failed (log: $out/$name.log)" >&2; tail -5 "$out/$name.log" >&2; exit 1; }
   echo "$n" > "$dir/n"
 done <<< "$cases"
-echo "wall_time_s $(( $(date +%s) - t_start ))" >> "$out/run_info.txt"
+{
+  echo "wall_time_s $(( $(date +%s) - t_start ))"
+  echo "loadavg_end $(cut -d' ' -f1 /proc/loadavg 2> /dev/null || echo nan)"
+  # CPU time of the rve processes of this run (bash's times, second line:
+  # children user, sys; a builtin with a redirection runs in this shell)
+  times > "$out/times.txt"
+  tail -1 "$out/times.txt" | awk '{ t = 0; for (i = 1; i <= 2; ++i) { split($i, a, "m"); t += a[1] * 60 + a[2] }
+                           printf "cpu_time_s %.0f\n", t }'
+} >> "$out/run_info.txt"
 
 # 3. figures and report
-"$py" "$here/report.py" --run "$out" --docs "$docs" --mode "$mode"
+compare_args=()
+[ -n "$compare" ] && compare_args=(--compare "$compare")
+"$py" "$here/report.py" --run "$out" --docs "$docs" --mode "$mode" "${compare_args[@]}"
 echo "run.sh: report in $docs/report.md" >&2

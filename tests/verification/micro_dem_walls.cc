@@ -8,7 +8,12 @@
 //   forces including the wall contacts over the box volume (a conservation
 //   identity: the sum over spheres of (resultant force) (x) x vanishes),
 //   within 2 % while the unbalanced force ratio is below 1e-3 (the residual is
-//   of the order of the unbalanced forces; 1e-4 measured).
+//   of the order of the unbalanced forces; 1e-4 measured);
+// - core_porosity on a simple cubic lattice of touching spheres (diameter a,
+//   pitch a) whose core spans whole lattice cells equals 1 - pi/6 (the
+//   lattice's porosity, exact) to 2e-3 at a sample spacing a/40 (the sampling
+//   error is ~(spacing/r)^2 = 2.5e-3 at most, measured < 1e-3), and the core
+//   of a box with an empty layer along its walls excludes that layer.
 #include "micro/walls.h"
 #include "verification/micro_dem_helpers.h"
 
@@ -85,4 +90,31 @@ TEST(Walls, IsotropicServoReachesTargetAndStressIdentity)
               static_cast<unsigned long long>(n),
               m.identity_residual,
               m.porosity);
+}
+
+TEST(Walls, CorePorosityOfASimpleCubicLattice)
+{
+  const double a = 1e-4;
+  const int m    = 6;
+  Packing p;
+  p.h = m * a * Mat3::Identity();
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k)
+      {
+        p.position.push_back(a * Vec3(i + 0.5, j + 0.5, k + 0.5));
+        p.radius.push_back(0.5 * a);
+      }
+  const Vec3 lo = Vec3::Zero(), hi = Vec3::Constant(m * a);
+  const double exact = 1.0 - M_PI / 6.0;
+  // core = the inner 4 x 4 x 4 lattice cells; and the whole box (inset 0)
+  EXPECT_NEAR(core_porosity(p, lo, hi, a, a / 40), exact, 2e-3);
+  EXPECT_NEAR(core_porosity(p, lo, hi, 0.0, a / 40), exact, 2e-3);
+  // an empty layer of width a along every wall: the box is looser, its core is not
+  const Vec3 lo2 = lo - Vec3::Constant(a), hi2 = hi + Vec3::Constant(a);
+  const double box = 1.0 - (1.0 - exact) * std::pow(m / (m + 2.0), 3);
+  EXPECT_NEAR(core_porosity(p, lo2, hi2, 0.0, a / 40), box, 2e-3);
+  EXPECT_NEAR(core_porosity(p, lo2, hi2, 2 * a, a / 40), exact, 2e-3);
+  EXPECT_THROW(core_porosity(p, lo, hi, 3 * a, a / 40), std::invalid_argument);
+  EXPECT_THROW(core_porosity(p, lo, hi, a, 0.0), std::invalid_argument);
 }
