@@ -63,6 +63,15 @@ def read_case(run, name):
     return summ, rows
 
 
+def read_cpu(d):
+    """CPU seconds run.sh measured for the step in directory d (file cpu_s), or NaN."""
+    try:
+        with open(os.path.join(d, "cpu_s")) as f:
+            return float(f.read())
+    except (OSError, ValueError):
+        return float("nan")
+
+
 def tensor(r, prefix):
     if prefix == "sig":
         return tuple(r["sig_" + k] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))
@@ -255,6 +264,9 @@ def main():
     psteps = sum(c["summary"]["wall_time"] * c["summary"]["particle_steps_per_second"] for c in cases)
     wall_dry = sum(c["summary"]["wall_time"] for c in dry)
     wall_wet = sum(c["summary"]["wall_time"] for c in wet)
+    # CPU time of the cases (run.sh's per-case cpu_s; NaN if any is missing):
+    # the load-independent measure of cost
+    cpu_cases = sum(read_cpu(os.path.join(a.run, "cases", c["name"])) for c in cases)
 
     # ---- figures ----
     figs = []
@@ -500,14 +512,21 @@ def main():
          if math.isfinite(cpu) and "wall_time_s" in info else "")
       + f". Measured on: {cond}.")
     res_here = {"spheres": nsph, "wall_time_s": wall}
-    if cmp_res and cmp_res.get("spheres"):
-        # measured scaling between this run and the larger one: t ~ N^k
-        n2, t2 = cmp_res["spheres"], cmp_res["wall_time_s"]
-        k = math.log(t2 / wall) / math.log(n2 / nsph)
-        est = t2 * (20000 / n2) ** k
-        w(f"- 20,000 spheres (`--full`): from this run and the {n2}-sphere run ({t2:.0f} s) the cost grows as "
-          f"N^{k:.2f}, so **≈ {est / 3600:.1f} h** on the same machine (the steps of a case do not depend on N: fixed "
-          "inertial number and strain).\n")
+    if math.isfinite(cpu_cases):
+        w(f"- CPU time of the {len(cases)} cases: {cpu_cases:.0f} s (dry {sum(read_cpu(os.path.join(a.run, 'cases', c['name'])) for c in dry):.0f} s, "
+          f"wet {sum(read_cpu(os.path.join(a.run, 'cases', c['name'])) for c in wet):.0f} s); packing "
+          f"{read_cpu(os.path.join(a.run, 'packing')):.0f} s.")
+    cmp_cpu = cmp_res.get("cpu_time_cases_s") if cmp_res else None
+    if cmp_res and cmp_res.get("spheres") and cmp_cpu and math.isfinite(cpu_cases):
+        # measured scaling of the cases' CPU time between this run and the
+        # larger one: t ~ N^k (the steps of a case do not depend on N)
+        n2 = cmp_res["spheres"]
+        k = math.log(cmp_cpu / cpu_cases) / math.log(n2 / nsph)
+        est = cmp_cpu * (20000 / n2) ** k
+        w(f"- 20,000 spheres (`--full`): the cases' CPU time grows from {cpu_cases:.0f} s here to {cmp_cpu:.0f} s "
+          f"with {n2} spheres, as N^{k:.2f} (the steps of a case do not depend on N: fixed inertial number and "
+          f"strain), so the study's size costs **≈ {est / 3600:.1f} h** of one core of this machine, plus its "
+          "packing.\n")
     else:
         # the steps of a case do not depend on N (fixed inertial number and
         # strain); the rate per particle-step falls by 9.2e6/6.7e6 from 1,000 to
@@ -530,7 +549,8 @@ def main():
                 ("RMS total", rms("total"), cmp_res.get("rms_total"), "–"),
                 ("RMS effective (σ + sχ + B)", rms("eff"), cmp_res.get("rms_eff"), "–"),
                 ("RMS effective with M", rms("effM"), cmp_res.get("rms_effM"), "–"),
-                ("wall time [s]", wall, cmp_res.get("wall_time_s"), "–")]
+                ("wall time [s]", wall, cmp_res.get("wall_time_s"), "–"),
+                ("CPU time of the cases [s]", cpu_cases, cmp_res.get("cpu_time_cases_s"), "–")]
         for name, x, y, st in rows:
             w(f"| {name} | {fmt(x, 4)} | {fmt(y, 4)} | {st} |")
         sr2 = cmp_res.get("initial_Sr_percent", {})
@@ -565,6 +585,7 @@ def main():
            "initial_Sr_percent": {c["name"]: c["Sr0"] for c in wet},
            "checks": {n: ok for n, ok, _ in checks}, "figures": [f for f, _ in figs],
            "wall_time_s": wall, "spheres": nsph,
+           "cpu_time_cases_s": cpu_cases if math.isfinite(cpu_cases) else None,
            "wall_box_porosity": wb[0]["porosity"] if wb else None,
            "wall_box_core_porosity": wb[0].get("core_porosity") if wb else None}
     tmp = os.path.join(a.docs, "results.json.tmp")

@@ -111,6 +111,14 @@ wss_p_10_100 simple_shear periodic 10e3 100e3
 wss_p_10_300 simple_shear periodic 10e3 300e3"
 fi
 echo "$cases" > "$out/cases.txt"
+# CPU seconds used so far by the finished child processes of this shell:
+# `mark_cpu; x=$(read_cpu)`. bash's times (second line: children user, sys)
+# must run in this shell: in $(...) or a pipeline it would report a subshell.
+mark_cpu() { times > "$out/.times"; }
+read_cpu() {
+  tail -1 "$out/.times" | awk '{ t = 0; for (i = 1; i <= 2; ++i) { split($i, a, "m"); t += a[1] * 60 + a[2] }
+                                 printf "%.2f\n", t }'
+}
 # run conditions, for the report's run-time section: the load average (1 min)
 # before and after, the scheduling priority, the processor
 {
@@ -126,11 +134,13 @@ t_start=$(date +%s)
 #    compressing, then restored), saved for every case
 if [ ! -f "$out/packing/packing.h5" ] || [ "$(cat "$out/packing/n" 2> /dev/null)" != "$n" ]; then
   echo "run.sh: generating the packing ($n spheres)" >&2
+  mark_cpu; c0=$(read_cpu)
   "$rve" "$prm" "${common[@]}" --set "Loading/Path=isotropic" \
     --set "Loading/Confining pressure=1e3" --set "Loading/Target strain=1e-6" \
     --set "Packing/Save as=packing.h5" --output "$out/packing" > "$out/packing.log" 2>&1 \
     || { echo "run.sh: packing generation failed (log: $out/packing.log)" >&2; tail -5 "$out/packing.log" >&2; exit 1; }
   echo "$n" > "$out/packing/n"
+  mark_cpu; awk -v a="$c0" -v b="$(read_cpu)" 'BEGIN { printf "%.2f\n", b - a }' > "$out/packing/cpu_s"
 fi
 
 # 2. the cases
@@ -151,6 +161,7 @@ while read -r name path boundary conf suction; do
   [ "$path" = simple_shear ] && [ $wet = true ] && target=$wet_shear
   elapsed=$(( $(date +%s) - t_start ))
   echo "run.sh: [$k/$total] $name ($p, $boundary, $conf Pa, suction $suction Pa) elapsed ${elapsed} s" >&2
+  mark_cpu; c0=$(read_cpu)
   "$rve" "$prm" "${common[@]}" --set "Packing/Source=file" \
     --set "Packing/File=$out/packing/packing.h5" \
     --set "Loading/Path=$p" --set "Cell/Boundary=$boundary" \
@@ -158,17 +169,16 @@ while read -r name path boundary conf suction; do
     --set "Capillary bridges/Enabled=$wet" --set "Capillary bridges/Suction=$suction" \
     --output "$dir" > "$out/$name.log" 2>&1 \
     || { echo "run.sh: case $name failed (log: $out/$name.log)" >&2; tail -5 "$out/$name.log" >&2; exit 1; }
+  mark_cpu; awk -v a="$c0" -v b="$(read_cpu)" 'BEGIN { printf "%.2f\n", b - a }' > "$dir/cpu_s"
   echo "$n" > "$dir/n"
 done <<< "$cases"
 {
   echo "wall_time_s $(( $(date +%s) - t_start ))"
   echo "loadavg_end $(cut -d' ' -f1 /proc/loadavg 2> /dev/null || echo nan)"
-  # CPU time of the rve processes of this run (bash's times, second line:
-  # children user, sys; a builtin with a redirection runs in this shell)
-  times > "$out/times.txt"
-  tail -1 "$out/times.txt" | awk '{ t = 0; for (i = 1; i <= 2; ++i) { split($i, a, "m"); t += a[1] * 60 + a[2] }
-                           printf "cpu_time_s %.0f\n", t }'
+  mark_cpu
+  echo "cpu_time_s $(read_cpu)"
 } >> "$out/run_info.txt"
+rm -f "$out/.times"
 
 # 3. figures and report
 compare_args=()
