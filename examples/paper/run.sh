@@ -29,7 +29,11 @@
 #   wet:  wall triaxial at 10 kPa x s = 10, 50, 100, 300 kPa and at 5 kPa x
 #         s = 100, 300 kPa; periodic simple shear at 10 kPa x the four suctions
 # The packing is generated once (periodic, 1 kPa, porosity 0.36) and loaded by
-# every case. The report needs python3 with matplotlib and numpy
+# every case. Run directory: packing/ and cases/NAME/ (each rve's summary.json,
+# history.csv, docs/rve.md; plus cpu_s, the CPU seconds of that rve run),
+# NAME.log, run_info.txt ("key value" lines: mode, spheres, loadavg_start,
+# loadavg_end (1-min load average), nice, cores, cpu, wall_time_s and
+# cpu_time_s of the whole script). The report needs python3 with matplotlib and numpy
 # (Debian: apt-get install python3-matplotlib python3-numpy); without them
 # report.py writes report.md and says the figures are missing.
 set -euo pipefail
@@ -50,7 +54,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift ;;
     --docs) docs=$2; shift ;;
     --compare) compare=$2; shift ;;
-    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
