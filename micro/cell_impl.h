@@ -44,32 +44,6 @@ struct ContactPlusOne<PairModel<LinearContact, X>> : std::true_type
   using Extra = X;
 };
 
-// X of a ContactPlusOne scene for simd::pair_forces: X::apply on the lane's
-// geometry into a zero force, as PairModel::evaluate does; the state reset out
-// of range, as the scalar loop does.
-template <typename X>
-struct ExtraEffect
-{
-  static constexpr bool active = true;
-  const typename X::Params *params;
-  template <typename Entry>
-  void operator()(Entry &e, bool in_range, const PairGeometry &g, double *f) const
-  {
-    auto &s = std::get<1>(e.state);
-    if (!in_range)
-    {
-      s    = typename X::State{};
-      f[0] = f[1] = f[2] = 0.0;
-      return;
-    }
-    Vec3 fx = Vec3::Zero();
-    X::apply(*params, g, s, fx);
-    f[0] = fx[0];
-    f[1] = fx[1];
-    f[2] = fx[2];
-  }
-};
-
 inline std::uint32_t image_index(int nx, int ny, int nz)
 {
   return static_cast<std::uint32_t>((nx + 1) + 3 * (ny + 1) + 9 * (nz + 1));
@@ -430,11 +404,10 @@ void Cell<S>::step_impl()
       if constexpr (detail::ContactPlusOne<Pair>::value)
       {
         using X = typename detail::ContactPlusOne<Pair>::Extra;
-        first_pair =
-            simd::pair_forces(pairs_.data(),
-                              pairs_.size(),
-                              in,
-                              detail::ExtraEffect<X>{&std::get<1>(pair_params_)});
+        typename simd::ExtraFor<X>::type extra;
+        extra.params = &std::get<1>(pair_params_);
+        extra.dt     = dt;
+        first_pair   = simd::pair_forces(pairs_.data(), pairs_.size(), in, extra);
       }
       else
         first_pair = simd::pair_forces(pairs_.data(), pairs_.size(), in);

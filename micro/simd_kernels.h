@@ -114,9 +114,86 @@ struct NoExtra
 {
   static constexpr bool active = false;
   template <typename Entry>
-  void operator()(Entry &, bool, const PairGeometry &, double *) const
+  void block(Entry *, int, const double (*)[4], double (*)[4]) const
   {
   }
+};
+
+/// Columns of the lane geometry pair_forces hands to an extra effect:
+/// G[c][lane], the numbers of Cell::step_impl's PairGeometry.
+enum GeometryColumn
+{
+  g_branch   = 0, ///< 0..2 branch vector l [m]
+  g_distance = 3, ///< |l| [m]
+  g_normal   = 4, ///< 4..6 unit normal [-]
+  g_r1       = 7,
+  g_r2       = 8,
+  g_gap      = 9,
+  g_a1       = 10,
+  g_a2       = 11,
+  g_w1       = 12, ///< 12..14 spin of sphere 1 [rad/s]
+  g_w2       = 15, ///< 15..17 spin of sphere 2 [rad/s]
+  g_v_rel    = 18, ///< 18..20 contact-point relative velocity [m/s]
+  g_columns  = 21
+};
+
+/// An extra pair effect X (the second of PairModel<LinearContact, X>) for
+/// pair_forces, evaluated lane by lane in scalar code: X::apply on the lane's
+/// geometry into a zero force, as PairModel::evaluate does, and X's state
+/// reset out of range, as the scalar loop does. ExtraFor<X> may name a
+/// faster equivalent (micro/capillary/bridge_kernel.h).
+template <typename X>
+struct LaneEffect
+{
+  static constexpr bool active     = true;
+  const typename X::Params *params = nullptr;
+
+  /// Lane q of a block: X's force into fe[0..2][q].
+  template <typename Entry>
+  void lane(Entry &e, bool in_range, const double (*G)[4], int q, double (*fe)[4]) const
+  {
+    auto &s = std::get<1>(e.state);
+    if (!in_range)
+    {
+      s        = typename X::State{};
+      fe[0][q] = fe[1][q] = fe[2][q] = 0.0;
+      return;
+    }
+    PairGeometry g;
+    g.branch   = Vec3(G[g_branch][q], G[g_branch + 1][q], G[g_branch + 2][q]);
+    g.distance = G[g_distance][q];
+    g.normal   = Vec3(G[g_normal][q], G[g_normal + 1][q], G[g_normal + 2][q]);
+    g.r1       = G[g_r1][q];
+    g.r2       = G[g_r2][q];
+    g.gap      = G[g_gap][q];
+    g.a1       = G[g_a1][q];
+    g.a2       = G[g_a2][q];
+    g.w1       = Vec3(G[g_w1][q], G[g_w1 + 1][q], G[g_w1 + 2][q]);
+    g.w2       = Vec3(G[g_w2][q], G[g_w2 + 1][q], G[g_w2 + 2][q]);
+    g.v_rel    = Vec3(G[g_v_rel][q], G[g_v_rel + 1][q], G[g_v_rel + 2][q]);
+    g.dt       = dt;
+    Vec3 f     = Vec3::Zero();
+    X::apply(*params, g, s, f);
+    fe[0][q] = f[0];
+    fe[1][q] = f[1];
+    fe[2][q] = f[2];
+  }
+  /// The 4 pairs of a block (bit q of in_range: lane q within the search
+  /// range): X's forces into fe[0..2][lane].
+  template <typename Entry>
+  void block(Entry *e, int in_range, const double (*G)[4], double (*fe)[4]) const
+  {
+    for (int q = 0; q < 4; ++q)
+      lane(e[q], ((in_range >> q) & 1) != 0, G, q, fe);
+  }
+  double dt = 0.0; ///< [s], set by the cell
+};
+
+/// The pair_forces extra effect used for X (default: lane by lane).
+template <typename X>
+struct ExtraFor
+{
+  using type = LaneEffect<X>;
 };
 
 #if MICRO_SIMD_AVX2
@@ -299,10 +376,7 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
       {
         std::get<0>(e[q].state).spring.setZero();
         if constexpr (Extra::active)
-        {
-          double f[3];
-          extra(e[q], false, PairGeometry{}, f);
-        }
+          std::get<1>(e[q].state) = std::tuple_element_t<1, decltype(Entry::state)>{};
       }
       continue;
     }
@@ -398,34 +472,13 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
     if constexpr (Extra::active)
     {
       // the pair geometry lane by lane, as Cell::step_impl builds it
-      alignas(32) double G[21][4];
-      const __m256d cols[21] = {lx, ly,  lz,  d,   nx,  ny,  nz,  r1, r2, gap, a1,
-                                a2, w1x, w1y, w1z, w2x, w2y, w2z, vx, vy, vz};
-      for (int c = 0; c < 21; ++c)
+      alignas(32) double G[g_columns][4];
+      const __m256d cols[g_columns] = {lx, ly,  lz,  d,   nx,  ny,  nz,  r1, r2, gap, a1,
+                                       a2, w1x, w1y, w1z, w2x, w2y, w2z, vx, vy, vz};
+      for (int c = 0; c < g_columns; ++c)
         _mm256_store_pd(G[c], cols[c]);
-      alignas(32) double fe[3][4];
-      const int inr = _mm256_movemask_pd(in_range);
-      for (int q = 0; q < 4; ++q)
-      {
-        PairGeometry g;
-        g.branch   = Vec3(G[0][q], G[1][q], G[2][q]);
-        g.distance = G[3][q];
-        g.normal   = Vec3(G[4][q], G[5][q], G[6][q]);
-        g.r1       = G[7][q];
-        g.r2       = G[8][q];
-        g.gap      = G[9][q];
-        g.a1       = G[10][q];
-        g.a2       = G[11][q];
-        g.w1       = Vec3(G[12][q], G[13][q], G[14][q]);
-        g.w2       = Vec3(G[15][q], G[16][q], G[17][q]);
-        g.v_rel    = Vec3(G[18][q], G[19][q], G[20][q]);
-        g.dt       = in.dt;
-        double f[3];
-        extra(e[q], ((inr >> q) & 1) != 0, g, f);
-        fe[0][q] = f[0];
-        fe[1][q] = f[1];
-        fe[2][q] = f[2];
-      }
+      alignas(32) double fe[3][4] = {};
+      extra.block(e, _mm256_movemask_pd(in_range), G, fe);
       Fx = add(Fx, _mm256_load_pd(fe[0]));
       Fy = add(Fy, _mm256_load_pd(fe[1]));
       Fz = add(Fz, _mm256_load_pd(fe[2]));

@@ -68,6 +68,8 @@ class BridgeTable
               std::vector<double> fields);
 
   const BridgeTableSpec &spec() const { return spec_; }
+  /// Nodes in w of a pair curve (pair_curve, force_on_curve).
+  int gap_nodes() const { return nw_; }
 
   /// Interpolated D*_rupt; throws std::out_of_range outside the table.
   double rupture_gap(double ratio, double sstar) const;

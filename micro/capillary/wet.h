@@ -2,6 +2,7 @@
 // controlled suction (pendular_bridge.h) and local damping.
 #pragma once
 
+#include "micro/capillary/bridge_kernel.h"
 #include "micro/capillary/pendular_bridge.h"
 #include "micro/cell.h"
 #include "micro/contact.h"

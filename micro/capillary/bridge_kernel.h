@@ -1,0 +1,147 @@
+// The wet scene's bridges in the vectorised contact kernel
+// (simd::pair_forces with an extra effect, micro/simd_kernels.h): four pairs
+// at a time with AVX2 for the table model on the common path (a bridge that
+// exists and holds), lane by lane with PendularBridge::apply for the rest
+// (formation, rupture, out of range, the exact and approx models).
+//
+// Bit for bit PendularBridge::apply: the same scalar operations of
+// BridgeTable::force_on_curve and PendularBridge::attraction in the same order
+// per lane, no fused multiply-add (compiled for "avx2" without "fma"), and the
+// same zero where the scalar code returns early.
+// tests/unit/micro_dem_simd_kernels.cc checks it against the scalar loop.
+#pragma once
+
+#include "micro/capillary/pendular_bridge.h"
+#include "micro/simd_kernels.h"
+
+#include <tuple>
+
+namespace micro
+{
+namespace capillary
+{
+struct BridgeLanes : simd::LaneEffect<PendularBridge>
+{
+  /// The forces of PendularBridge on the 4 pairs of a kernel block (see
+  /// simd::LaneEffect::block).
+  template <typename Entry>
+  void block(Entry *e, int in_range, const double (*G)[4], double (*fe)[4]) const
+  {
+#if MICRO_SIMD_AVX2
+    const PendularBridge::Params &p = *params;
+    if (p.model != BridgeModel::table)
+    {
+      simd::LaneEffect<PendularBridge>::block(e, in_range, G, fe);
+      return;
+    }
+    // common path: in range, the bridge exists and holds (!(gap > D_rupt));
+    // in range without a bridge and apart: apply does nothing (zero force)
+    int vec = 0;
+    for (int q = 0; q < 4; ++q)
+    {
+      const PendularBridge::State &s = std::get<1>(e[q].state);
+      const bool in                  = ((in_range >> q) & 1) != 0;
+      if (in && s.exists && !(G[simd::g_gap][q] > s.rupture_gap))
+        vec |= 1 << q;
+      else if (in && !s.exists && G[simd::g_gap][q] > 0.0)
+        fe[0][q] = fe[1][q] = fe[2][q] = 0.0;
+      else
+        lane(e[q], in, G, q, fe);
+    }
+    if (vec != 0)
+      table_forces(e, vec, G, fe);
+#else
+    simd::LaneEffect<PendularBridge>::block(e, in_range, G, fe);
+#endif
+  }
+
+#if MICRO_SIMD_AVX2
+ private:
+  // attraction() of the table model and force = 0 - A n on the lanes of
+  // `vec` (after the scalar lanes: form() may grow the curve cache).
+  template <typename Entry>
+  __attribute__((target("avx2"), noinline)) void
+  table_forces(Entry *e, int vec, const double (*G)[4], double (*fe)[4]) const
+  {
+    using namespace simd::detail;
+    const PendularBridge::Params &p = *params;
+    const TableCurveCache &c        = *p.curves;
+    const int nw                    = p.table->gap_nodes();
+    const double *cv[4];
+    alignas(32) double rupt[4];
+    int first = 0;
+    while (!((vec >> first) & 1))
+      ++first;
+    for (int q = 0; q < 4; ++q)
+    {
+      // lanes off the path read a valid curve and give unused numbers
+      const std::uint32_t k = std::get<1>(e[(vec >> q) & 1 ? q : first].state).curve;
+      cv[q]                 = c.curve(k);
+      rupt[q]               = c.rupture_gap(k);
+    }
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d one  = _mm256_set1_pd(1.0);
+    const __m256d r1 = _mm256_load_pd(G[simd::g_r1]), r2 = _mm256_load_pd(G[simd::g_r2]);
+    const __m256d gap = _mm256_load_pd(G[simd::g_gap]);
+    // rmin = r1 < r2 ? r1 : r2
+    const __m256d rmin = select(_mm256_cmp_pd(r1, r2, _CMP_LT_OQ), r1, r2);
+    // BridgeTable::force_on_curve(curve, D*_rupt, gap / rmin)
+    const __m256d gs     = _mm256_div_pd(gap, rmin);
+    const __m256d R      = _mm256_load_pd(rupt);
+    const __m256d beyond = _mm256_cmp_pd(gs, R, _CMP_GT_OQ);
+    const __m256d gp     = _mm256_and_pd(_mm256_cmp_pd(gs, zero, _CMP_GT_OQ), gs);
+    const __m256d w      = mul(_mm256_sqrt_pd(sub(one, _mm256_div_pd(gp, R))),
+                          _mm256_set1_pd(double(nw - 1)));
+    __m128i s            = _mm_sub_epi32(_mm256_cvttpd_epi32(w), _mm_set1_epi32(1));
+    s = _mm_min_epi32(_mm_max_epi32(s, _mm_setzero_si128()), _mm_set1_epi32(nw - 4));
+    const __m256d t = sub(w, _mm256_cvtepi32_pd(s));
+    const __m256d a = sub(t, one), b = sub(t, _mm256_set1_pd(2.0)),
+                  cc = sub(t, _mm256_set1_pd(3.0));
+    alignas(16) int si[4];
+    _mm_store_si128(reinterpret_cast<__m128i *>(si), s);
+    __m256d v0, v1, v2, v3;
+    {
+      __m256d rows[4];
+      for (int q = 0; q < 4; ++q)
+        rows[q] = _mm256_loadu_pd(cv[q] + si[q]);
+      __m256d cols[4];
+      transpose4(rows[0], rows[1], rows[2], rows[3], cols);
+      v0 = cols[0];
+      v1 = cols[1];
+      v2 = cols[2];
+      v3 = cols[3];
+    }
+    const __m256d sixth = _mm256_set1_pd(1.0 / 6);
+    const __m256d half  = _mm256_set1_pd(0.5);
+    const __m256d X0 =
+        mul(mul(mul(_mm256_xor_pd(a, _mm256_set1_pd(-0.0)), b), cc), sixth);
+    const __m256d X1 = mul(mul(mul(t, b), cc), half);
+    const __m256d X2 = mul(mul(mul(t, a), cc), half);
+    const __m256d X3 = mul(mul(mul(t, a), b), sixth);
+    const __m256d F  = _mm256_andnot_pd(
+        beyond, add(sub(add(mul(X0, v0), mul(X1, v1)), mul(X2, v2)), mul(X3, v3)));
+    // PendularBridge::attraction: 2 pi gamma rmin F*
+    const __m256d A =
+        mul(mul(_mm256_set1_pd(6.283185307179586 * p.surface_tension), rmin), F);
+    // force -= A n, from a zero force
+    const __m256d m = _mm256_castsi256_pd(_mm256_setr_epi64x(
+        vec & 1 ? -1 : 0, vec & 2 ? -1 : 0, vec & 4 ? -1 : 0, vec & 8 ? -1 : 0));
+    for (int k = 0; k < 3; ++k)
+    {
+      const __m256d f = sub(zero, mul(A, _mm256_load_pd(G[simd::g_normal + k])));
+      _mm256_store_pd(fe[k], select(m, f, _mm256_load_pd(fe[k])));
+    }
+  }
+#endif
+};
+} // namespace capillary
+
+namespace simd
+{
+template <>
+struct ExtraFor<capillary::PendularBridge>
+{
+  using type = capillary::BridgeLanes;
+};
+} // namespace simd
+} // namespace micro
