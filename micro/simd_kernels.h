@@ -289,11 +289,12 @@ select(__m256d mask, __m256d yes, __m256d no)
 /// loop would. Returns m. Call only if supported().
 ///
 /// Extra (active = true): the scene is PairModel<LinearContact, X> with one
-/// more effect X (the wet scene: X = PendularBridge), evaluated lane by lane
-/// in scalar code: extra(entry, in_range, g, f) gets the pair's geometry g
-/// (the same numbers as the scalar loop's) and returns X's force in f[0..2]
-/// (zero, with X's state reset, out of range), which is added to the contact
-/// force as Cell::step_impl does (contact + X). Without Extra, blocks of 4
+/// more effect X (the wet scene: X = PendularBridge): extra.block(e, in_range,
+/// G, fe) gets each block's lane geometry G (GeometryColumn; the same numbers
+/// as the scalar loop's PairGeometry) and the in-range lanes, and returns X's
+/// forces in fe (zero, with X's state reset, out of range: LaneEffect, or a
+/// vectorised equivalent named by ExtraFor<X>); they are added to the contact
+/// forces as Cell::step_impl does (contact + X). Without Extra, blocks of 4
 /// pairs of which none touches only reset the springs; with it, blocks of
 /// which none is in range.
 template <typename Entry, typename Extra = NoExtra>
