@@ -145,6 +145,46 @@ macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell)
             C[i][j][a][b] += K * l[j] * l[b] / V;
       }
   }
+  if constexpr (Pair::template contains<micro::capillary::PendularBridge>())
+  {
+    // Bridges: the force on sphere 2 is f = -F(gap) n, so under dl
+    // df = -[F' n n + (F / |l|) (I - n n)] dl with F' = dF/dgap (< 0: the
+    // attraction falls as the gap opens, a negative normal stiffness; the
+    // second term is the rotation of the attraction with the branch).
+    using Bridge             = micro::capillary::PendularBridge;
+    constexpr std::size_t kb = Pair::template index<Bridge>();
+    const auto &bp           = std::get<kb>(cell.pair_params());
+    for (const auto &p : cell.pairs())
+    {
+      const auto &st = std::get<kb>(p.state);
+      if (!st.exists)
+        continue;
+      const micro::PairGeometry g = cell.geometry(p);
+      if (g.gap > st.rupture_gap)
+        continue;
+      const double F         = Bridge::attraction(bp, g, st);
+      const double d         = 1e-4 * std::min(g.r1, g.r2);
+      micro::PairGeometry lo = g, hi = g;
+      lo.gap -= d;
+      hi.gap = std::min(g.gap + d, st.rupture_gap);
+      const double dF =
+          hi.gap > lo.gap
+              ? (Bridge::attraction(bp, hi, st) - Bridge::attraction(bp, lo, st)) /
+                    (hi.gap - lo.gap)
+              : 0.0;
+      const double kt = F / g.distance;
+      const Vec3 &n   = g.normal;
+      const Vec3 &l   = g.branch;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int a = 0; a < 3; ++a)
+        {
+          const double K = (dF - kt) * n[i] * n[a] + (i == a ? kt : 0.0);
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int b = 0; b < 3; ++b)
+              C[i][j][a][b] += K * l[j] * l[b] / V;
+        }
+    }
+  }
   const macro::Stress3 s = to_macro_stress(cell.measure().stress);
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
@@ -408,17 +448,29 @@ template <typename S>
 macro::Tangent3 DemMaterialPoint<S>::tangent(const TangentType type,
                                              TrialInfo *info) const
 {
-  const Cell &c = trial_cell();
+  return tangent_of(trial_cell(), type, info);
+}
+
+template <typename S>
+macro::Tangent3 DemMaterialPoint<S>::tangent_of(const Cell &c,
+                                                const TangentType type,
+                                                TrialInfo *info) const
+{
   if (c.measure().contacts == 0)
     return floor_;
   switch (type)
   {
     case TangentType::micromechanical:
-      return micromechanical_tangent(c);
+      return control_.tangent_scale * micromechanical_tangent(c);
     case TangentType::numerical:
-      return numerical_tangent(c, control_, info);
+    {
+      DemControl t = control_;
+      if (control_.tangent_tolerance > 0.0)
+        t.unbalanced_tolerance = control_.tangent_tolerance;
+      return numerical_tangent(c, t, info);
+    }
     case TangentType::secant:
-      return secant_n_ * micromechanical_tangent(c);
+      return control_.tangent_scale * secant_n_ * micromechanical_tangent(c);
   }
   return floor_;
 }
@@ -436,10 +488,24 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
     has_trial_ = true;
     info_.run  = impose_and_relax(
         trial_, strain - strain_n_, bounded_strain_rate(committed_, control_), control_);
-    out.stress            = to_macro_stress(trial_.measure().stress);
-    info_.contacts        = trial_.measure().contacts;
-    const auto t1         = Clock::now();
-    out.tangent           = tangent(control_.tangent, &info_);
+    out.stress     = to_macro_stress(trial_.measure().stress);
+    info_.contacts = trial_.measure().contacts;
+    const auto t1  = Clock::now();
+    if (control_.tangent_update == TangentUpdate::step)
+    {
+      // once per load step, at the committed (relaxed) cell; reused by every
+      // later trial until commit (a revert keeps the committed cell)
+      if (!has_step_tangent_)
+      {
+        step_tangent_     = tangent_of(committed_, control_.tangent, &info_);
+        has_step_tangent_ = true;
+      }
+      // also when the trial cell lost its contacts: the committed stiffness
+      // keeps the FE matrix from dropping to the floor while Newton iterates
+      out.tangent = step_tangent_;
+    }
+    else
+      out.tangent = tangent(control_.tangent, &info_);
     info_.tangent_seconds = seconds_since(t1);
     if (info_.contacts == 0)
     {
@@ -502,9 +568,10 @@ void DemMaterialPoint<S>::commit()
     if (denom > 0.0)
       secant_n_ = std::clamp((ds * d) / denom, 1e-3, 10.0);
   }
-  committed_ = trial_;
-  strain_n_  = strain_t_;
-  has_trial_ = false;
+  committed_        = trial_;
+  strain_n_         = strain_t_;
+  has_trial_        = false;
+  has_step_tangent_ = false;
 }
 
 template <typename S>
@@ -594,6 +661,8 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
   strain_t_  = eps;
   secant_n_  = secant;
   suction_   = suction;
+  // the step tangent is recomputed from the loaded cell (the same numbers)
+  has_step_tangent_ = false;
 }
 
 template <typename S>

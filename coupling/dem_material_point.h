@@ -106,6 +106,9 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
 /// geometric terms sigma_il delta_jk - sigma_ij delta_kl of the current
 /// (tension-positive) stress, symmetrised. An upper bound of the relaxed
 /// stiffness: the affine field ignores the particles' non-affine relaxation.
+/// A wet scene adds every existing pendular bridge: (1/V) sum_b [F' n_i n_k +
+/// (F/|l|)(delta_ik - n_i n_k)] l_j l_l with F(gap) the attraction and F' its
+/// slope (central difference, 1e-4 min(r1, r2)), F' < 0 (softening).
 template <typename Scene>
 macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell);
 
@@ -223,6 +226,9 @@ class DemMaterialPoint : public macro::MaterialPoint
   const TrialInfo &last_trial() const { return info_; }
   /// A tangent of the given type at the last trial cell (for studies).
   macro::Tangent3 tangent(TangentType type, TrialInfo *info = nullptr) const;
+  /// A tangent of the given type at `c` (Coupling/Tangent scale and Tangent
+  /// tolerance applied).
+  macro::Tangent3 tangent_of(const Cell &c, TangentType type, TrialInfo *info) const;
   const DemControl &control() const { return control_; }
   void set_tangent_type(TangentType t) { control_.tangent = t; }
   /// Trials that ended with a warning since construction [-].
@@ -246,7 +252,9 @@ class DemMaterialPoint : public macro::MaterialPoint
   double secant_n_ = 1.0;   // committed secant ratio [-]
   macro::Tangent3 floor_;   // isotropic floor [Pa]
   TrialInfo info_;
-  std::size_t warnings_ = 0;
+  macro::Tangent3 step_tangent_;  // Tangent update = step: of the committed cell
+  bool has_step_tangent_ = false; // computed since the last commit
+  std::size_t warnings_  = 0;
   PointCost cost_;
 };
 

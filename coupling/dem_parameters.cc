@@ -46,6 +46,14 @@ void DemControl::validate() const
         "Coupling/Perturbation",
         "(0, 1e-2]",
         perturbation);
+  check(tangent_tolerance >= 0.0 && tangent_tolerance < 1.0,
+        "Coupling/Tangent tolerance",
+        "[0, 1)",
+        tangent_tolerance);
+  check(tangent_scale > 0.0 && tangent_scale <= 10.0,
+        "Coupling/Tangent scale",
+        "(0, 10]",
+        tangent_scale);
   check(friction_angle > 0.0 && friction_angle < M_PI / 2.0,
         "Coupling/Friction angle",
         "(0, 90) degrees (value shown in radians)",
@@ -108,6 +116,15 @@ TangentType tangent_type(const std::string &n)
     return TangentType::secant;
   throw std::invalid_argument("tangent type '" + n +
                               "' unknown: micromechanical|numerical|secant");
+}
+
+TangentUpdate tangent_update(const std::string &n)
+{
+  if (n == "iteration")
+    return TangentUpdate::iteration;
+  if (n == "step")
+    return TangentUpdate::step;
+  throw std::invalid_argument("tangent update '" + n + "': allowed iteration|step");
 }
 
 std::string to_string(const TangentType t)
@@ -199,6 +216,28 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "1e-5",
                     Double(0.0, 1e-2),
                     "Strain perturbation h of the numerical tangent [-].");
+  prm.declare_entry("Tangent update",
+                    "iteration",
+                    Selection("iteration|step"),
+                    "Where the tangent is evaluated: iteration (at the trial cell, in "
+                    "every trial) or step (at the committed, relaxed cell, once per load "
+                    "step at its first trial, reused in every Newton iteration and step "
+                    "cut until the next commit; with Tangent = numerical the strain "
+                    "perturbations of the relaxed cell cost once per step).");
+  prm.declare_entry(
+      "Tangent tolerance",
+      "0",
+      Double(0.0, 1.0),
+      "Unbalanced force tolerance of the perturbed runs of the numerical "
+      "tangent [-]; 0: Unbalanced force tolerance. A tighter value than the "
+      "trials' tolerance keeps the relaxation drift out of the tangent.");
+  prm.declare_entry(
+      "Tangent scale",
+      "1",
+      Double(0.0, 10.0),
+      "Factor on the micromechanical (affine) tangent and the secant "
+      "tangent [-] (1: the affine upper bound as derived; e.g. 0.5: a fixed "
+      "softening towards the relaxed response). Not applied to numerical.");
   prm.declare_entry("Friction angle",
                     "30",
                     Double(0.0, 90.0),
@@ -237,6 +276,9 @@ DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
   c.tangent               = tangent_type(prm.get("Tangent"));
   c.scheme                = perturbation_scheme(prm.get("Perturbation scheme"));
   c.perturbation          = prm.get_double("Perturbation");
+  c.tangent_update        = tangent_update(prm.get("Tangent update"));
+  c.tangent_tolerance     = prm.get_double("Tangent tolerance");
+  c.tangent_scale         = prm.get_double("Tangent scale");
   c.friction_angle        = prm.get_double("Friction angle") * deg;
   c.cohesion              = prm.get_double("Cohesion");
   c.tangent_floor         = prm.get_double("Tangent floor");

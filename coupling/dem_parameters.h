@@ -28,6 +28,13 @@ enum class TangentType
   secant           ///< micromechanical scaled by the secant ratio of the committed step
 };
 
+/// Where and how often the tangent is evaluated (docs/coupling.md §Tangents).
+enum class TangentUpdate
+{
+  iteration, ///< at the trial cell, in every trial (every Newton iteration)
+  step       ///< at the committed (relaxed) cell, once per load step, reused
+};
+
 /// Finite-difference scheme of the numerical tangent.
 enum class PerturbationScheme
 {
@@ -55,7 +62,14 @@ struct DemControl
   bool require_equilibrium  = false; ///< no equilibrium -> ok = false (cut the step)
   TangentType tangent       = TangentType::micromechanical;
   PerturbationScheme scheme = PerturbationScheme::central;
-  double perturbation   = 1e-5; ///< strain perturbation h of the numerical tangent [-]
+  double perturbation = 1e-5; ///< strain perturbation h of the numerical tangent [-]
+  TangentUpdate tangent_update = TangentUpdate::iteration;
+  /// Unbalanced force tolerance of the numerical tangent's perturbed runs
+  /// [-]; 0: unbalanced_tolerance.
+  double tangent_tolerance = 0.0;
+  /// Factor on the micromechanical (affine) tangent, and on the secant one
+  /// [-] (1: the affine bound as derived; < 1: a fixed softening).
+  double tangent_scale  = 1.0;
   double friction_angle = 0.5235987755982988; ///< dry envelope phi [rad]
   double cohesion       = 0.0;                ///< dry envelope c [Pa]
   double tangent_floor  = 1e-3;   ///< isotropic floor, fraction of the initial
@@ -98,6 +112,7 @@ MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm);
 /// Parse names used by the entries ("micromechanical" -> TangentType ...);
 /// throw std::invalid_argument naming the allowed values.
 TangentType tangent_type(const std::string &name);
+TangentUpdate tangent_update(const std::string &name);
 PerturbationScheme perturbation_scheme(const std::string &name);
 RotationMode rotation_mode(const std::string &name);
 std::string to_string(TangentType t);
