@@ -114,16 +114,18 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   MPI_Barrier(comm);
 
   macro::ProblemSettings<dim> s;
-  s.solver.fe_degree             = m.fe_degree;
-  s.solver.b_bar                 = m.b_bar;
-  s.solver.reduced_integration   = m.reduced_integration;
-  s.solver.linear_solver         = m.linear_solver;
-  s.solver.linear_tolerance      = m.linear_tolerance;
-  s.solver.newton_tolerance      = m.newton_tolerance;
-  s.solver.max_newton_iterations = m.max_newton_iterations;
-  s.solver.line_search           = m.line_search;
-  s.solver.verbose               = p.dem.print_newton;
-  const bool footing             = m.geometry == "footing";
+  s.solver.fe_degree               = m.fe_degree;
+  s.solver.b_bar                   = m.b_bar;
+  s.solver.reduced_integration     = m.reduced_integration;
+  s.solver.linear_solver           = m.linear_solver;
+  s.solver.linear_tolerance        = m.linear_tolerance;
+  s.solver.newton_tolerance        = m.newton_tolerance;
+  s.solver.newton_noise_tolerance  = m.newton_noise_tolerance;
+  s.solver.newton_stagnation_ratio = m.newton_stagnation_ratio;
+  s.solver.max_newton_iterations   = m.max_newton_iterations;
+  s.solver.line_search             = m.line_search;
+  s.solver.verbose                 = p.dem.print_newton;
+  const bool footing               = m.geometry == "footing";
   if (footing)
   {
     s.footing.half_width = 0.5 * m.footing_width;
@@ -222,7 +224,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
              "time_s\n";
   else
     curve << "step,stage,load_factor,gravity_factor,settlement_m,reaction,pressure_Pa,"
-             "newton_iterations,cuts,failed_share,new_failed_share,max_utilisation,"
+             "newton_iterations,newton_at_floor,cuts,failed_share,new_failed_share,"
+             "max_utilisation,"
              "band_to_surface,wall_time_s"
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   std::unique_ptr<HistoryWriter<dim>> histories;
@@ -276,9 +279,10 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     last = i;
     curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
           << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
-          << i.newton_iterations << ',' << i.cuts << ',' << i.failed_share << ','
-          << i.new_failed_share << ',' << i.max_utilisation << ','
-          << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time;
+          << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ',' << i.cuts
+          << ',' << i.failed_share << ',' << i.new_failed_share << ','
+          << i.max_utilisation << ',' << (i.band_to_surface ? 1 : 0) << ','
+          << i.wall_time;
     std::string extra;
     if (driver)
       driver->after_step(problem, i, curve, extra);

@@ -90,6 +90,20 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "1e-8",
                     Double(0.0, 1.0),
                     "Relative residual |r| / (|f_int| + |f_ext|) for convergence.");
+  prm.declare_entry(
+      "Newton noise tolerance",
+      "0",
+      Double(0.0, 1.0),
+      "Noise floor of the relative residual (DEM points: the stress noise left by "
+      "their unbalanced-force tolerance): a step whose residual is below this and "
+      "stagnates (|r_k| > Newton stagnation ratio |r_k-1|, from the second iteration "
+      "on) is accepted and marked in curve.csv (newton_at_floor = 1); 0: off (only "
+      "Newton tolerance).");
+  prm.declare_entry("Newton stagnation ratio",
+                    "0.5",
+                    Double(0.0, 1.0),
+                    "Newton noise tolerance: the residual stagnates when it fell by "
+                    "less than this factor in the last iteration [-].");
   prm.declare_entry("Max Newton iterations",
                     "15",
                     Integer(1, 200),
@@ -102,32 +116,34 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
 void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Macro");
-  dimension             = prm.get_integer("Dimension");
-  geometry              = prm.get("Geometry");
-  mesh_file             = prm.get("Mesh file");
-  width                 = prm.get_double("Width");
-  depth                 = prm.get_double("Depth");
-  length                = prm.get_double("Length");
-  footing_width         = prm.get_double("Footing width");
-  rough_footing         = prm.get_bool("Rough footing");
-  cells_under_footing   = prm.get_integer("Cells under footing");
-  cells_beside_footing  = prm.get_integer("Cells beside footing");
-  cells_in_depth        = prm.get_integer("Cells in depth");
-  cells_in_length       = prm.get_integer("Cells in length");
-  slope_height          = prm.get_double("Slope height");
-  slope_angle           = prm.get_double("Slope angle");
-  toe_distance          = prm.get_double("Toe distance");
-  depth_below_toe       = prm.get_double("Depth below toe");
-  cell_size             = prm.get_double("Cell size");
-  refinements           = prm.get_integer("Global refinements");
-  fe_degree             = prm.get_integer("Finite element degree");
-  b_bar                 = prm.get_bool("B-bar");
-  reduced_integration   = prm.get("Quadrature") == "reduced";
-  linear_solver         = prm.get("Linear solver");
-  linear_tolerance      = prm.get_double("Linear tolerance");
-  newton_tolerance      = prm.get_double("Newton tolerance");
-  max_newton_iterations = prm.get_integer("Max Newton iterations");
-  line_search           = prm.get_bool("Line search");
+  dimension               = prm.get_integer("Dimension");
+  geometry                = prm.get("Geometry");
+  mesh_file               = prm.get("Mesh file");
+  width                   = prm.get_double("Width");
+  depth                   = prm.get_double("Depth");
+  length                  = prm.get_double("Length");
+  footing_width           = prm.get_double("Footing width");
+  rough_footing           = prm.get_bool("Rough footing");
+  cells_under_footing     = prm.get_integer("Cells under footing");
+  cells_beside_footing    = prm.get_integer("Cells beside footing");
+  cells_in_depth          = prm.get_integer("Cells in depth");
+  cells_in_length         = prm.get_integer("Cells in length");
+  slope_height            = prm.get_double("Slope height");
+  slope_angle             = prm.get_double("Slope angle");
+  toe_distance            = prm.get_double("Toe distance");
+  depth_below_toe         = prm.get_double("Depth below toe");
+  cell_size               = prm.get_double("Cell size");
+  refinements             = prm.get_integer("Global refinements");
+  fe_degree               = prm.get_integer("Finite element degree");
+  b_bar                   = prm.get_bool("B-bar");
+  reduced_integration     = prm.get("Quadrature") == "reduced";
+  linear_solver           = prm.get("Linear solver");
+  linear_tolerance        = prm.get_double("Linear tolerance");
+  newton_tolerance        = prm.get_double("Newton tolerance");
+  newton_noise_tolerance  = prm.get_double("Newton noise tolerance");
+  newton_stagnation_ratio = prm.get_double("Newton stagnation ratio");
+  max_newton_iterations   = prm.get_integer("Max Newton iterations");
+  line_search             = prm.get_bool("Line search");
   prm.leave_subsection();
   if (geometry == "footing" && !(footing_width > 0.0 && footing_width / 2 < width))
     throw std::invalid_argument("Macro/Footing width = " + std::to_string(footing_width) +

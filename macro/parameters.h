@@ -22,19 +22,21 @@ struct MacroParameters
   double footing_width = 2.0;  ///< B [m] (half of it is modelled, x = 0 symmetry)
   bool rough_footing   = true;
   unsigned int cells_under_footing = 4, cells_beside_footing = 10, cells_in_depth = 8,
-               cells_in_length       = 2;
-  double slope_height                = 5.0;  ///< H [m]
-  double slope_angle                 = 90.0; ///< [deg], 90: vertical cut
-  double toe_distance                = 10.0; ///< [m] from x = 0 to the toe
-  double depth_below_toe             = 5.0;  ///< [m]
-  double cell_size                   = 1.0;  ///< [m] slope mesh
-  unsigned int refinements           = 0;
-  unsigned int fe_degree             = 2;
-  bool b_bar                         = false;    ///< B-bar strain (volumetric projection)
-  bool reduced_integration           = false;    ///< Quadrature = reduced (QGauss(k))
-  std::string linear_solver          = "direct"; ///< direct | cg | gmres
-  double linear_tolerance            = 1e-10;
-  double newton_tolerance            = 1e-8;
+               cells_in_length   = 2;
+  double slope_height            = 5.0;  ///< H [m]
+  double slope_angle             = 90.0; ///< [deg], 90: vertical cut
+  double toe_distance            = 10.0; ///< [m] from x = 0 to the toe
+  double depth_below_toe         = 5.0;  ///< [m]
+  double cell_size               = 1.0;  ///< [m] slope mesh
+  unsigned int refinements       = 0;
+  unsigned int fe_degree         = 2;
+  bool b_bar                     = false;    ///< B-bar strain (volumetric projection)
+  bool reduced_integration       = false;    ///< Quadrature = reduced (QGauss(k))
+  std::string linear_solver      = "direct"; ///< direct | cg | gmres
+  double linear_tolerance        = 1e-10;
+  double newton_tolerance        = 1e-8;
+  double newton_noise_tolerance  = 0.0; ///< accept a stagnating |r| below this (0: off)
+  double newton_stagnation_ratio = 0.5; ///< stagnating: |r_k| > this |r_{k-1}|
   unsigned int max_newton_iterations = 15;
   bool line_search                   = true;
 

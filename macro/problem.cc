@@ -451,8 +451,10 @@ template <int dim>
 bool Problem<dim>::solve_step(const LoadStage &stage,
                               const double lambda_old,
                               const double lambda_new,
-                              unsigned int &iterations)
+                              unsigned int &iterations,
+                              bool &at_noise_floor)
 {
+  at_noise_floor = false;
   make_constraints(step_constraints_, &stage, lambda_old, lambda_new);
   const double gravity = eval(stage.gravity, lambda_new, 0.0);
   const auto &s        = settings_.solver;
@@ -486,6 +488,14 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
       if (n.residual <= std::max(s.newton_tolerance * n.scale, s.newton_abs_tolerance))
       {
         iterations = it;
+        return true;
+      }
+      if (s.newton_noise_tolerance > 0.0 && it >= 2 && previous > 0.0 &&
+          n.residual <= s.newton_noise_tolerance * n.scale &&
+          n.residual > s.newton_stagnation_ratio * previous)
+      {
+        iterations     = it;
+        at_noise_floor = true;
         return true;
       }
       previous = n.residual;
@@ -689,7 +699,8 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     const double step    = std::min(dl, stage.end - lambda);
     const double lnew    = lambda + step;
     unsigned int its     = 0;
-    const bool converged = solve_step(stage, lambda, lnew, its);
+    bool at_floor        = false;
+    const bool converged = solve_step(stage, lambda, lnew, its, at_floor);
     if (!converged)
     {
       revert_points();
@@ -729,6 +740,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     info.reaction          = reaction_;
     info.pressure          = footing_area_ > 0.0 ? reaction_ / footing_area_ : 0.0;
     info.newton_iterations = its;
+    info.at_noise_floor    = at_floor;
     info.cuts              = cuts;
     info.band_to_surface   = failed_band_reaches_surface();
     info.wall_time         = wall_.wall_time();

@@ -69,6 +69,13 @@ struct SolverSettings
   double newton_tolerance            = 1e-8; ///< relative residual |r| / |f_int|+|f_ext|
   double newton_abs_tolerance = 1e-9; ///< absolute residual [N] (per unit length in 2D)
   unsigned int max_newton_iterations = 15;
+  /// Noise floor of the residual (e.g. DEM points relaxed to a finite
+  /// unbalanced-force tolerance): a step is also accepted when |r| <=
+  /// noise_tolerance (|f_int| + |f_ext|) and the residual stagnates (|r| >
+  /// stagnation_ratio |r_previous|, from the second iteration on); the step
+  /// reports it (StepInfo::at_noise_floor). 0: off.
+  double newton_noise_tolerance  = 0.0;
+  double newton_stagnation_ratio = 0.5;
   bool line_search = true;  ///< backtracking when an iteration raises the residual
   bool verbose     = false; ///< print the residual of every Newton iteration
 };
@@ -124,13 +131,16 @@ struct StepInfo
   double reaction = 0.0; ///< [N/m] (2D) or [N] (3D): footing force, compression positive
   double pressure = 0.0; ///< [Pa] mean footing pressure, reaction / footing area
   unsigned int newton_iterations = 0;
-  unsigned int cuts              = 0;   ///< step cuts before this step converged
-  double failed_share            = 0.0; ///< share of quadrature points on the envelope
-  double new_failed_share        = 0.0; ///< share that reached it in this step
-  double max_utilisation         = 0.0; ///< max f/f_max
-  bool band_to_surface = false; ///< a connected band of failed cells links the footing
-                                ///< (or base) to the free surface
-  double wall_time = 0.0;       ///< [s] since the Problem was set up
+  /// Accepted at the noise floor (SolverSettings::newton_noise_tolerance),
+  /// not at the Newton tolerance.
+  bool at_noise_floor     = false;
+  unsigned int cuts       = 0;     ///< step cuts before this step converged
+  double failed_share     = 0.0;   ///< share of quadrature points on the envelope
+  double new_failed_share = 0.0;   ///< share that reached it in this step
+  double max_utilisation  = 0.0;   ///< max f/f_max
+  bool band_to_surface    = false; ///< a connected band of failed cells links the footing
+                                   ///< (or base) to the free surface
+  double wall_time = 0.0;          ///< [s] since the Problem was set up
 };
 
 /// Outcome of a stage.
@@ -316,7 +326,8 @@ class Problem
   bool solve_step(const LoadStage &stage,
                   double lambda_old,
                   double lambda_new,
-                  unsigned int &iterations);
+                  unsigned int &iterations,
+                  bool &at_noise_floor);
   void commit_points(double &failed_share, double &new_share, double &max_util);
   void revert_points();
   double compute_reaction() const;
