@@ -29,6 +29,9 @@ TEST(DemParameters, DefaultsMatchTheStructs)
   EXPECT_NEAR(c.friction_angle, d.friction_angle, 1e-15);
   EXPECT_EQ(c.tangent, d.tangent);
   EXPECT_EQ(c.scheme, d.scheme);
+  EXPECT_EQ(c.tangent_update, d.tangent_update);
+  EXPECT_DOUBLE_EQ(c.tangent_tolerance, d.tangent_tolerance);
+  EXPECT_DOUBLE_EQ(c.tangent_scale, d.tangent_scale);
   EXPECT_EQ(c.max_relaxation_steps, d.max_relaxation_steps);
   const MicroParameters m = parse_micro_parameters(prm);
   EXPECT_EQ(m.packing.n_spheres, 200u);
@@ -50,6 +53,9 @@ TEST(DemParameters, EntriesAreRead)
                               "  set Tangent = numerical\n"
                               "  set Perturbation scheme = forward\n"
                               "  set Perturbation = 2e-5\n"
+                              "  set Tangent update = step\n"
+                              "  set Tangent tolerance = 1e-5\n"
+                              "  set Tangent scale = 0.5\n"
                               "  set Friction angle = 35\n"
                               "  set Require equilibrium = true\n"
                               "end\n"
@@ -62,6 +68,9 @@ TEST(DemParameters, EntriesAreRead)
   EXPECT_EQ(c.tangent, TangentType::numerical);
   EXPECT_EQ(c.scheme, PerturbationScheme::forward);
   EXPECT_DOUBLE_EQ(c.perturbation, 2e-5);
+  EXPECT_EQ(c.tangent_update, TangentUpdate::step);
+  EXPECT_DOUBLE_EQ(c.tangent_tolerance, 1e-5);
+  EXPECT_DOUBLE_EQ(c.tangent_scale, 0.5);
   EXPECT_NEAR(c.friction_angle, 35.0 * M_PI / 180.0, 1e-15);
   EXPECT_TRUE(c.require_equilibrium);
   const MicroParameters m = parse_micro_parameters(prm);
@@ -93,6 +102,10 @@ TEST(DemParameters, BadValuesNameTheEntry)
   d.unbalanced_tolerance = 1.5;
   EXPECT_THROW(d.validate(), std::invalid_argument);
   EXPECT_THROW(tangent_type("exact"), std::invalid_argument);
+  EXPECT_THROW(tangent_update("never"), std::invalid_argument);
+  DemControl e;
+  e.tangent_scale = 0.0;
+  EXPECT_THROW(e.validate(), std::invalid_argument);
 }
 
 TEST(DemParameters, TemplateCellFollowsTheMicroEntries)

@@ -1,0 +1,134 @@
+// Newton acceptance at a noise floor (SolverSettings::newton_noise_tolerance,
+// `Macro/Newton noise tolerance`). One plane-strain Q1 element (1 m x 1 m,
+// base fixed, top pushed down 1 mm in 2 steps, sides free) of a linear
+// elastic material (E = 10 MPa, nu = 0.3) whose stress carries a
+// deterministic "relaxation noise" of amplitude 100 Pa: sigma + 100 sin(1e7
+// eps_xx) I, with the elastic tangent (a stand-in for DEM points relaxed to a
+// finite unbalanced-force tolerance: their stress is not a smooth function of
+// the strain). Quantity: whether the stage reaches its end and how the steps
+// are flagged. References (from the construction): with the Newton tolerance
+// 1e-8 alone the residual cannot fall below the noise (~1e-2 of |f_int| +
+// |f_ext|), so the stage does not reach its end; with a noise tolerance of
+// 0.2 (above that floor) every step is accepted after >= 2 iterations and
+// reports at_noise_floor; with a noise tolerance of 1e-4 (below the floor)
+// the stage fails again: the floor acceptance never loosens more than its
+// stated tolerance. Without the noise (amplitude 0) Newton converges at the
+// Newton tolerance and no step is flagged.
+#include <cmath>
+#include <deal.II/base/function.h>
+#include <gtest/gtest.h>
+#include <macro/materials/linear_elastic.h>
+#include <macro/mesh.h>
+#include <macro/problem.h>
+
+namespace
+{
+using namespace dealii;
+
+class Noisy : public macro::MaterialPoint
+{
+ public:
+  explicit Noisy(const double amplitude)
+      : elastic_(10e6, 0.3)
+      , amplitude_(amplitude)
+  {
+  }
+  macro::MaterialResponse trial(const macro::Strain3 &e) override
+  {
+    macro::MaterialResponse r = elastic_.trial(e);
+    r.stress += amplitude_ * std::sin(1e7 * e[0][0]) * unit_symmetric_tensor<3>();
+    return r;
+  }
+  void commit() override { elastic_.commit(); }
+  void revert() override { elastic_.revert(); }
+  macro::MaterialState state() const override { return elastic_.state(); }
+  void save(std::vector<double> &d) const override { elastic_.save(d); }
+  void load(const std::vector<double> &d) override { elastic_.load(d); }
+  std::unique_ptr<macro::MaterialPoint> clone() const override
+  {
+    return std::make_unique<Noisy>(*this);
+  }
+
+ private:
+  macro::LinearElastic elastic_;
+  double amplitude_;
+};
+
+class Push : public Function<2>
+{
+ public:
+  Push()
+      : Function<2>(2)
+  {
+  }
+  double value(const Point<2> &, const unsigned int c) const override
+  {
+    return c == 1 ? -1e-3 : 0.0;
+  }
+};
+
+struct Outcome
+{
+  bool reached_end   = false;
+  unsigned int steps = 0, flagged = 0, min_iterations = 1000;
+};
+
+Outcome run(const double amplitude, const double noise_tolerance)
+{
+  macro::ProblemSettings<2> s;
+  s.solver.fe_degree              = 1;
+  s.solver.newton_tolerance       = 1e-8;
+  s.solver.newton_abs_tolerance   = 1e-12;
+  s.solver.newton_noise_tolerance = noise_tolerance;
+  s.solver.max_newton_iterations  = 10;
+  s.solver.line_search            = false;
+  // base (id 2) fixed, top (id 3) pushed down; sides free
+  s.dirichlet.push_back({2, ComponentMask(), nullptr});
+  s.dirichlet.push_back({3, ComponentMask({false, true}), std::make_shared<Push>()});
+  macro::Problem<2> problem(MPI_COMM_WORLD, s);
+  macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
+  problem.setup([&](const Point<2> &, double)
+                { return std::make_unique<Noisy>(amplitude); });
+  macro::LoadStage stage;
+  stage.dirichlet            = [](double l) { return l; };
+  stage.control.initial_step = 0.5;
+  stage.control.max_step     = 0.5;
+  stage.control.min_step     = 0.1;
+  Outcome o;
+  const macro::StageResult r =
+      problem.run_stage(stage,
+                        [&](const macro::StepInfo &i)
+                        {
+                          o.flagged += i.at_noise_floor ? 1 : 0;
+                          o.min_iterations =
+                              std::min(o.min_iterations, i.newton_iterations);
+                        });
+  o.reached_end = r.reached_end;
+  o.steps       = r.steps;
+  return o;
+}
+} // namespace
+
+TEST(MacroNewtonNoiseFloor, AcceptsAStagnatingResidualOnlyBelowItsTolerance)
+{
+  const Outcome smooth = run(0.0, 0.0);
+  EXPECT_TRUE(smooth.reached_end);
+  EXPECT_EQ(smooth.flagged, 0u);
+
+  const Outcome strict = run(100.0, 0.0);
+  EXPECT_FALSE(strict.reached_end);
+
+  const Outcome floor = run(100.0, 0.2);
+  EXPECT_TRUE(floor.reached_end);
+  EXPECT_EQ(floor.flagged, floor.steps);
+  EXPECT_GE(floor.min_iterations, 2u);
+
+  const Outcome tight = run(100.0, 1e-4);
+  EXPECT_FALSE(tight.reached_end);
+  std::printf("smooth: %u steps; noisy: strict end %d, floor 0.2: %u steps all flagged, "
+              "floor 1e-4: end %d\n",
+              smooth.steps,
+              strict.reached_end ? 1 : 0,
+              floor.steps,
+              tight.reached_end ? 1 : 0);
+}
