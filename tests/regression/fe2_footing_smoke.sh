@@ -19,7 +19,7 @@ python3 - <<'PY' || fail=1
 import csv, json, sys
 rows = list(csv.DictReader(open("out/curve.csv")))
 need = ["step", "stage", "load_factor", "gravity_factor", "settlement_m", "reaction", "pressure_Pa",
-        "newton_iterations", "cuts", "failed_share", "new_failed_share", "max_utilisation",
+        "newton_iterations", "newton_at_floor", "cuts", "failed_share", "new_failed_share", "max_utilisation",
         "band_to_surface", "wall_time_s"]
 assert list(rows[0].keys()) == need, rows[0].keys()
 s = [float(r["settlement_m"]) for r in rows]; q = [float(r["pressure_Pa"]) for r in rows]
