@@ -84,7 +84,8 @@ Outcome run(const double amplitude, const double noise_tolerance)
   s.solver.line_search            = false;
   // base (id 2) fixed, top (id 3) pushed down; sides free
   s.dirichlet.push_back({2, ComponentMask(), nullptr});
-  s.dirichlet.push_back({3, ComponentMask({false, true}), std::make_shared<Push>()});
+  s.dirichlet.push_back(
+      {3, ComponentMask(std::vector<bool>{false, true}), std::make_shared<Push>()});
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
   problem.setup([&](const Point<2> &, double)
@@ -94,6 +95,7 @@ Outcome run(const double amplitude, const double noise_tolerance)
   stage.control.initial_step = 0.5;
   stage.control.max_step     = 0.5;
   stage.control.min_step     = 0.1;
+  stage.limit                = macro::LimitMode::non_convergence; // report, not throw
   Outcome o;
   const macro::StageResult r =
       problem.run_stage(stage,
