@@ -122,6 +122,19 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     "Repartition the mesh by the measured DEM cost of each mesh cell "
                     "every this many converged steps (the points move with their "
                     "cells); 0: never.");
+  prm.declare_entry("Repartition weights",
+                    "time",
+                    Selection("time|steps"),
+                    "Cost of a mesh cell for Repartition every: time (measured DEM wall "
+                    "time of its points since the last repartitioning) or steps (their "
+                    "DEM time steps: deterministic, blind to the cost per step).");
+  prm.declare_entry("Repartition threshold",
+                    "0",
+                    Double(0.0),
+                    "Repartition only when the summed cell weights max/mean over the "
+                    "ranks exceed this [-]; 0: 1 + the largest cell weight / the mean "
+                    "rank weight (p4est balances to within one cell, so a partition "
+                    "that close is kept); 1: always.");
   prm.declare_entry("Print Newton iterations",
                     "false",
                     Bool(),
@@ -145,18 +158,20 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
 void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Coupling");
-  fidelity             = coupling::fidelity(prm.get("Fidelity"));
-  adaptive_utilisation = prm.get_double("Adaptive utilisation");
-  adaptive_strain      = prm.get_double("Adaptive strain bound");
-  initial_state        = prm.get("Initial state");
-  uniform_pressure     = prm.get_double("Uniform initial pressure");
-  k0                   = prm.get_double("K0");
-  minimum_stress       = prm.get_double("Minimum initial stress");
-  stress_bin           = prm.get_double("Initial stress bin");
-  suction_bin          = prm.get_double("Suction bin");
-  minimum_suction      = prm.get_double("Minimum suction");
-  repartition_every    = prm.get_integer("Repartition every");
-  print_newton         = prm.get_bool("Print Newton iterations");
+  fidelity              = coupling::fidelity(prm.get("Fidelity"));
+  adaptive_utilisation  = prm.get_double("Adaptive utilisation");
+  adaptive_strain       = prm.get_double("Adaptive strain bound");
+  initial_state         = prm.get("Initial state");
+  uniform_pressure      = prm.get_double("Uniform initial pressure");
+  k0                    = prm.get_double("K0");
+  minimum_stress        = prm.get_double("Minimum initial stress");
+  stress_bin            = prm.get_double("Initial stress bin");
+  suction_bin           = prm.get_double("Suction bin");
+  minimum_suction       = prm.get_double("Minimum suction");
+  repartition_every     = prm.get_integer("Repartition every");
+  repartition_by_steps  = prm.get("Repartition weights") == "steps";
+  repartition_threshold = prm.get_double("Repartition threshold");
+  print_newton          = prm.get_bool("Print Newton iterations");
   calibration_pressures.clear();
   for (const auto &v :
        dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
@@ -164,6 +179,12 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   calibration_strain   = prm.get_double("Calibration target strain");
   calibration_inertial = prm.get_double("Calibration inertial number");
   prm.leave_subsection();
+  if (repartition_every > 0 && fidelity != Fidelity::full &&
+      fidelity != Fidelity::adaptive)
+    throw std::invalid_argument(
+        "Coupling/Repartition every = " + std::to_string(repartition_every) +
+        ": repartitioning by DEM cost needs Coupling/Fidelity = full or adaptive (0 "
+        "otherwise)");
   if (initial_state == "uniform" && !(uniform_pressure > 0.0))
     throw std::invalid_argument(
         "Coupling/Uniform initial pressure must be > 0 [Pa] for Initial state = uniform");
@@ -461,15 +482,16 @@ class DemDriver : public Fe2Driver<dim>
   std::string curve_columns() const override
   {
     return ",dem_trials,dem_steps,dem_points_run,dem_warnings,dem_s_max,dem_s_mean,"
-           "imbalance,particle_steps_per_s";
+           "imbalance,particle_steps_per_s,repartitioned_cells,weight_imbalance_before,"
+           "weight_imbalance_after,weight_cell_max";
   }
 
   void after_step(macro::Problem<dim> &problem,
-                  const macro::StepInfo &,
+                  const macro::StepInfo &info,
                   std::ostream &row,
                   std::string &progress) override
   {
-    PointCost now;
+    PointCost now     = offset_;
     std::uint64_t run = 0;
     std::size_t k     = 0;
     for (const auto &cell : problem.triangulation().active_cell_iterators())
@@ -506,12 +528,19 @@ class DemDriver : public Fe2Driver<dim>
     imbalance_max_      = std::max(imbalance_max_, imb);
     imbalance_sum_ += imb * s_max;
     weight_sum_ += s_max;
+    Repartition rep;
+    if (p_.dem.repartition_every > 0 && info.global_step % p_.dem.repartition_every == 0)
+      rep = repartition(problem);
     row << std::setprecision(6) << ',' << trials << ',' << steps << ',' << points << ','
-        << warnings << ',' << s_max << ',' << s_mean << ',' << imb << ',' << rate
+        << warnings << ',' << s_max << ',' << s_mean << ',' << imb << ',' << rate << ','
+        << rep.moved << ',' << rep.before << ',' << rep.after << ',' << rep.cell_max
         << std::setprecision(10);
     std::ostringstream os;
     os << std::setprecision(3) << "  DEM " << s_max << " s (imbalance " << imb << ", "
        << points << " points ran)";
+    if (rep.done)
+      os << "  repartitioned: " << rep.moved << " cells moved, weights max/mean "
+         << rep.before << " -> " << rep.after;
     progress = os.str();
   }
 
@@ -540,10 +569,148 @@ class DemDriver : public Fe2Driver<dim>
        << (secs > 0.0 ? steps * dry_->size() / secs : 0.0)
        << ", \"imbalance_max\": " << imbalance_max_ << ", \"imbalance_weighted_mean\": "
        << (weight_sum_ > 0.0 ? imbalance_sum_ / weight_sum_ : 1.0)
-       << ", \"ranks\": " << n_ranks << "},\n";
+       << ", \"ranks\": " << n_ranks << ", \"repartitions\": " << repartitions_
+       << ", \"repartition_moved_cells\": " << moved_cells_
+       << ", \"repartition_s_max_rank\": " << max(repartition_seconds_, comm_) << "},\n";
   }
 
  private:
+  /// What one repartitioning did (curve.csv columns; zeros: none this step).
+  struct Repartition
+  {
+    bool done          = false;
+    unsigned int moved = 0; ///< cells that changed rank
+    double before      = 0; ///< max/mean over ranks of the summed cell weights
+    double after       = 0;
+    double cell_max    = 0; ///< largest cell weight / mean rank weight
+  };
+
+  /// The cost measure of Repartition weights: DEM seconds or DEM steps.
+  double cost_of(const PointCost &c) const
+  {
+    return p_.dem.repartition_by_steps ? double(c.steps) : c.seconds;
+  }
+
+  /// DEM cost of each locally owned cell since the last repartitioning.
+  std::map<dealii::CellId, double> cell_costs(macro::Problem<dim> &problem) const
+  {
+    std::map<dealii::CellId, double> c;
+    for (const auto &cell : problem.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+      {
+        double s = 0.0;
+        for (const auto &d : problem.point_data(cell))
+          if (const PointCost *pc = point_cost(*d->point))
+            s += cost_of(*pc);
+        const auto b  = cost_base_.find(cell->id());
+        c[cell->id()] = s - (b == cost_base_.end() ? 0.0 : b->second);
+      }
+    return c;
+  }
+
+  /// Sum of this rank's cell costs [s] and the per-point cost totals.
+  PointCost local_cost(macro::Problem<dim> &problem) const
+  {
+    PointCost t;
+    for (const auto &cell : problem.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &d : problem.point_data(cell))
+          if (const PointCost *c = point_cost(*d->point))
+          {
+            t.trials += c->trials;
+            t.steps += c->steps;
+            t.seconds += c->seconds;
+            t.warnings += c->warnings;
+          }
+    return t;
+  }
+
+  /// Cost-weighted repartitioning (docs/fe2.md §Parallel): the weight of a
+  /// mesh cell is the DEM cost (Repartition weights: time or steps) of its
+  /// points since the last repartitioning, in units of 1/1000 of the mean cell's (at
+  /// least 1); the points' states move with their cells (macro::Problem::repartition).
+  Repartition repartition(macro::Problem<dim> &problem)
+  {
+    Repartition r;
+    const auto t0    = Clock::now();
+    const auto costs = cell_costs(problem);
+    double local     = 0.0;
+    for (const auto &c : costs)
+      local += c.second;
+    using dealii::Utilities::MPI::max;
+    using dealii::Utilities::MPI::sum;
+    const double total   = sum(local, comm_);
+    const double n_cells = problem.triangulation().n_global_active_cells();
+    if (!(total > 0.0))
+      return r; // nothing measured yet
+    std::map<dealii::CellId, unsigned int> w;
+    double w_local = 0.0;
+    for (const auto &[id, c] : costs)
+    {
+      const double v =
+          std::min(1e6, std::max(1.0, std::round(1e3 * c * n_cells / total)));
+      w[id] = static_cast<unsigned int>(v);
+      w_local += v;
+    }
+    const double n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm_);
+    const double w_total = sum(w_local, comm_);
+    r.before             = max(w_local, comm_) / (w_total / n_ranks);
+    r.after              = r.before;
+    // p4est cuts the space-filling curve where the prefix sum of the weights
+    // crosses k/R of the total: the result is balanced to within one cell's
+    // weight, so a partition already that close is left alone (a new one
+    // need not be better)
+    double w_cell = 0.0;
+    for (const auto &c : w)
+      w_cell = std::max(w_cell, double(c.second));
+    r.cell_max             = max(w_cell, comm_) / (w_total / n_ranks);
+    const double threshold = p_.dem.repartition_threshold > 0.0
+                                 ? p_.dem.repartition_threshold
+                                 : 1.0 + max(w_cell, comm_) / (w_total / n_ranks);
+    if (!(r.before > threshold))
+      return r;
+    // every rank learns every cell's weight (for the balance after the move)
+    using Id = dealii::CellId::binary_type;
+    std::vector<std::pair<Id, unsigned int>> mine;
+    for (const auto &[id, v] : w)
+      mine.emplace_back(id.template to_binary<dim>(), v);
+    std::map<Id, unsigned int> all;
+    for (const auto &v : dealii::Utilities::MPI::all_gather(comm_, mine))
+      all.insert(v.begin(), v.end());
+    const PointCost before = local_cost(problem);
+    r.moved = problem.repartition([&w](const auto &cell) { return w.at(cell->id()); },
+                                  [this](const Point<dim> &x, const double reduction)
+                                  { return make_point(x, reduction); });
+    r.done  = true;
+    // cost bookkeeping of the new partition: arrived points start at zero
+    const PointCost after = local_cost(problem);
+    offset_.trials += before.trials - after.trials;
+    offset_.steps += before.steps - after.steps;
+    offset_.seconds += before.seconds - after.seconds;
+    offset_.warnings += before.warnings - after.warnings;
+    cost_base_.clear();
+    last_trials_.clear();
+    double w_after = 0.0;
+    for (const auto &cell : problem.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+      {
+        double s = 0.0;
+        for (const auto &d : problem.point_data(cell))
+          if (const PointCost *pc = point_cost(*d->point))
+          {
+            s += cost_of(*pc);
+            last_trials_.push_back(pc->trials);
+          }
+        cost_base_[cell->id()] = s;
+        w_after += all.at(cell->id().template to_binary<dim>());
+      }
+    r.after = max(w_after, comm_) / (w_total / n_ranks);
+    ++repartitions_;
+    moved_cells_ += r.moved;
+    repartition_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  }
+
   std::size_t preparations() const
   {
     std::size_t n = dry_cells_->preparations();
@@ -649,6 +816,10 @@ class DemDriver : public Fe2Driver<dim>
   std::size_t n_local_points_         = 0;
   std::vector<std::uint64_t> last_trials_;
   PointCost total_;
+  PointCost offset_; // cost of points that left this rank (repartitioning)
+  std::map<dealii::CellId, double> cost_base_; // cell cost at the last repartitioning
+  unsigned int repartitions_ = 0, moved_cells_ = 0;
+  double repartition_seconds_ = 0.0;
   double imbalance_max_ = 1.0, imbalance_sum_ = 0.0, weight_sum_ = 0.0;
 };
 

@@ -31,8 +31,11 @@ struct Fe2DemOptions
   double stress_bin      = 2e3; ///< initial stresses rounded to this [Pa]
   double suction_bin     = 1e3; ///< suctions rounded to this [Pa]
   double minimum_suction = 1e2; ///< below: a dry cell [Pa]
-  unsigned int repartition_every = 0; ///< steps between cost repartitions; 0: never
-  bool print_newton = false;          ///< residual of every Newton iteration on stdout
+  unsigned int repartition_every = 0;     ///< steps between cost repartitions; 0: never
+  bool repartition_by_steps      = false; ///< weights: DEM steps (true) or DEM time
+  double repartition_threshold =
+      0.0; ///< weight imbalance that triggers it; 0: p4est's granularity
+  bool print_newton = false; ///< residual of every Newton iteration on stdout
   std::vector<double> calibration_pressures = {20e3, 40e3, 80e3}; ///< [Pa]
   double calibration_strain                 = 0.1;  ///< triaxial target strain [-]
   double calibration_inertial               = 5e-4; ///< inertial number [-]

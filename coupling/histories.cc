@@ -89,21 +89,16 @@ void HistoryWriter<dim>::blocks(const long long row,
 }
 
 template <int dim>
-HistoryWriter<dim>::HistoryWriter(const std::string &dir,
-                                  macro::Problem<dim> &problem,
-                                  const std::string &restart_dir,
-                                  const unsigned long long rows,
-                                  PointRecorder recorder)
-    : problem_(problem)
-    , recorder_(std::move(recorder))
-    , final_(dir + "/histories.h5")
+void HistoryWriter<dim>::index_points(std::vector<unsigned int> &ids,
+                                      std::vector<unsigned int> &qs,
+                                      std::vector<double> &xs)
 {
-  const MPI_Comm comm = problem.communicator();
-  const unsigned n_q  = problem.quadrature().size();
+  const MPI_Comm comm = problem_.communicator();
+  const unsigned n_q  = problem_.quadrature().size();
   // Point order: cells sorted by id (all ranks' ids gathered), then q.
   using Id = CellId::binary_type;
   std::vector<std::pair<Id, typename DoFHandler<dim>::active_cell_iterator>> mine;
-  for (const auto &cell : problem.dof_handler().active_cell_iterators())
+  for (const auto &cell : problem_.dof_handler().active_cell_iterators())
     if (cell->is_locally_owned())
       mine.emplace_back(cell->id().template to_binary<dim>(), cell);
   std::sort(mine.begin(),
@@ -117,10 +112,13 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     all.insert(all.end(), v.begin(), v.end());
   std::sort(all.begin(), all.end());
   total_ = all.size() * n_q;
-  std::vector<unsigned int> ids, qs;
-  std::vector<double> xs;
+  ids.clear();
+  qs.clear();
+  xs.clear();
+  cells_.clear();
+  runs_.clear();
   FEValues<dim> fv(
-      problem.dof_handler().get_fe(), problem.quadrature(), update_quadrature_points);
+      problem_.dof_handler().get_fe(), problem_.quadrature(), update_quadrature_points);
   for (const auto &[id, cell] : mine)
   {
     cells_.push_back(cell);
@@ -139,11 +137,29 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
         xs.push_back(fv.quadrature_point(q)[d]);
     }
   }
-  local_                 = qs.size();
+  local_             = qs.size();
+  partition_version_ = problem_.partition_version();
+}
+
+template <int dim>
+HistoryWriter<dim>::HistoryWriter(const std::string &dir,
+                                  macro::Problem<dim> &problem,
+                                  const std::string &restart_dir,
+                                  const unsigned long long rows,
+                                  PointRecorder recorder)
+    : problem_(problem)
+    , recorder_(std::move(recorder))
+    , final_(dir + "/histories.h5")
+{
+  std::vector<unsigned int> ids, qs;
+  std::vector<double> xs;
+  index_points(ids, qs, xs);
+  const MPI_Comm comm    = problem.communicator();
   const std::string part = final_ + ".part";
   const hsize_t P        = total_;
   if (restart_dir.empty())
   {
+    using Id = CellId::binary_type;
     file_ = std::make_unique<h5::File>(h5::File::create(final_, "histories", comm, part));
     auto &f = *file_;
     f.set_attribute("format", format_tag);
@@ -210,6 +226,12 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
 template <int dim>
 void HistoryWriter<dim>::append(const macro::StepInfo &info)
 {
+  if (problem_.partition_version() != partition_version_)
+  {
+    std::vector<unsigned int> ids, qs;
+    std::vector<double> xs;
+    index_points(ids, qs, xs); // the cells moved (macro::Problem::repartition)
+  }
   std::vector<std::vector<double>> t(n_tensors), s(n_scalars);
   for (auto &v : t)
     v.reserve(6 * local_);

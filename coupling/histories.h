@@ -67,6 +67,12 @@ class HistoryWriter
   std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> cells_;
   std::vector<std::pair<hsize_t, hsize_t>> runs_;
   unsigned long long rows_ = 0, total_ = 0, local_ = 0;
+  unsigned int partition_version_ = 0;
+  /// cells_, runs_, local_, total_ of the current partition; the point table
+  /// (cell ids, quadrature indices, positions) of this rank's points.
+  void index_points(std::vector<unsigned int> &ids,
+                    std::vector<unsigned int> &qs,
+                    std::vector<double> &xs);
   /// Blocks of this rank's runs at `row` (row < 0: no leading step index)
   /// with trailing extent `tail`.
   void blocks(long long row,

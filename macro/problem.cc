@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -18,6 +19,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -291,6 +293,7 @@ void Problem<dim>::setup(const MaterialFactory<dim> &factory, const double reduc
            << "), " << Utilities::MPI::n_mpi_processes(comm_) << " rank(s)\n";
   }
   setup_quadrature_point_data(factory, reduction);
+  reduction_          = reduction;
   balanced_           = false;
   owned_solution_     = 0.0;
   committed_          = 0.0;
@@ -660,6 +663,151 @@ void Problem<dim>::restore(const LA::MPI::Vector &displacement,
   global_step_        = global_step;
   reaction_           = reaction;
   committed_reaction_ = reaction;
+}
+
+namespace
+{
+// Plain doubles in a byte buffer (the cell data of repartition()).
+void put(std::vector<char> &buf, const double *v, const std::size_t n)
+{
+  const std::size_t at = buf.size();
+  buf.resize(at + n * sizeof(double));
+  std::memcpy(buf.data() + at, v, n * sizeof(double));
+}
+void get(const char *&p, const char *end, double *v, const std::size_t n)
+{
+  if (p + n * sizeof(double) > end)
+    throw std::runtime_error("macro::Problem::repartition: truncated cell data");
+  std::memcpy(v, p, n * sizeof(double));
+  p += n * sizeof(double);
+}
+} // namespace
+
+template <int dim>
+unsigned int Problem<dim>::repartition(const CellWeight &weight,
+                                       const MaterialFactory<dim> &factory)
+{
+  if (!system_ready_)
+    throw std::logic_error("macro::Problem::repartition before setup()");
+  const unsigned int n_dofs_cell = fe_->n_dofs_per_cell();
+  const unsigned int n_q         = quadrature_.size();
+  // Per-cell data: displacement and balance force at the cell's dofs, then
+  // per point was_failed, the length of its saved state and the state.
+  LA::MPI::Vector u(owned_, relevant_, comm_), b(owned_, relevant_, comm_);
+  u = committed_;
+  if (balanced_)
+    b = balance_;
+  std::map<CellId, std::vector<char>> packed;
+  std::map<CellId, std::vector<std::shared_ptr<QuadraturePointData>>> kept;
+  Vector<double> values(n_dofs_cell);
+  std::vector<double> saved;
+  for (const auto &cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      std::vector<char> &buf = packed[cell->id()];
+      cell->get_dof_values(u, values);
+      put(buf, values.data(), n_dofs_cell);
+      cell->get_dof_values(b, values);
+      put(buf, values.data(), n_dofs_cell);
+      const auto data = qp_data_.get_data(cell);
+      for (unsigned int q = 0; q < n_q; ++q)
+      {
+        data[q]->point->save(saved);
+        const double head[2] = {data[q]->was_failed ? 1.0 : 0.0, double(saved.size())};
+        put(buf, head, 2);
+        put(buf, saved.data(), saved.size());
+      }
+      kept[cell->id()] = data;
+    }
+  qp_data_.clear();
+
+  using TriaCell            = typename Triangulation<dim>::cell_iterator;
+  const unsigned int handle = tria_.register_data_attach(
+      [&packed](const TriaCell &cell, const typename Triangulation<dim>::CellStatus)
+      { return packed.at(cell->id()); },
+      /*returns_variable_size_data=*/true);
+  {
+    boost::signals2::scoped_connection c = tria_.signals.weight.connect(
+        [&weight](const TriaCell &cell, const typename Triangulation<dim>::CellStatus)
+        { return std::max(1u, weight(cell)); });
+    tria_.repartition();
+  }
+  std::map<CellId, std::vector<char>> received;
+  tria_.notify_ready_to_unpack(
+      handle,
+      [&received](const TriaCell &cell,
+                  const typename Triangulation<dim>::CellStatus,
+                  const boost::iterator_range<std::vector<char>::const_iterator> &r)
+      { received[cell->id()].assign(r.begin(), r.end()); });
+  packed.clear();
+
+  setup_system(); // dofs, constraints, matrix, vectors of the new partition
+  FEValues<dim> fv(*fe_, quadrature_, update_quadrature_points);
+  std::vector<types::global_dof_index> idx(n_dofs_cell);
+  std::vector<double> du(n_dofs_cell), db(n_dofs_cell);
+  LA::MPI::Vector new_balance(owned_, comm_);
+  unsigned int arrived = 0;
+  std::string error;
+  for (const auto &cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      const auto it = received.find(cell->id());
+      if (it == received.end())
+      {
+        error = "macro::Problem::repartition: no data arrived with a cell";
+        break;
+      }
+      const char *p = it->second.data(), *end = p + it->second.size();
+      get(p, end, du.data(), n_dofs_cell);
+      get(p, end, db.data(), n_dofs_cell);
+      cell->get_dof_indices(idx);
+      for (unsigned int i = 0; i < n_dofs_cell; ++i)
+        if (owned_.is_element(idx[i]))
+        {
+          committed_[idx[i]]  = du[i];
+          new_balance[idx[i]] = db[i];
+        }
+      qp_data_.initialize(cell, n_q);
+      const auto data = qp_data_.get_data(cell);
+      const auto old  = kept.find(cell->id());
+      if (old == kept.end())
+      {
+        ++arrived;
+        fv.reinit(cell);
+      }
+      for (unsigned int q = 0; q < n_q; ++q)
+      {
+        double head[2];
+        get(p, end, head, 2);
+        saved.resize(static_cast<std::size_t>(head[1]));
+        get(p, end, saved.data(), saved.size());
+        data[q]->was_failed = head[0] != 0.0;
+        if (old != kept.end())
+          data[q]->point = std::move(old->second[q]->point);
+        else
+        {
+          data[q]->point = factory(fv.quadrature_point(q), reduction_);
+          if (!data[q]->point)
+            throw std::runtime_error(
+                "macro::Problem: the material factory returned no point");
+          data[q]->point->load(saved);
+        }
+      }
+    }
+  for (const auto &e : Utilities::MPI::all_gather(comm_, error))
+    if (!e.empty())
+      throw std::runtime_error(e);
+  committed_.compress(VectorOperation::insert);
+  new_balance.compress(VectorOperation::insert);
+  if (balanced_)
+  {
+    balance_.reinit(owned_, comm_);
+    balance_ = new_balance;
+  }
+  owned_solution_ = committed_;
+  solution_       = owned_solution_;
+  ++partition_version_;
+  return Utilities::MPI::sum(arrived, comm_);
 }
 
 template <int dim>

@@ -253,6 +253,25 @@ class Problem
   void
   restore(const LA::MPI::Vector &displacement, unsigned int global_step, double reaction);
   unsigned int global_step() const { return global_step_; }
+
+  /// Weight of a locally owned active cell for repartition() (> 0).
+  using CellWeight = std::function<unsigned int(
+      const typename dealii::Triangulation<dim>::cell_iterator &)>;
+  /// Cost-weighted repartitioning between converged steps: p4est repartitions
+  /// the active cells so that the sum of `weight` is balanced over the ranks
+  /// (contiguous pieces of the space-filling curve: balanced to within about
+  /// one cell's weight); the DoFs, constraints, matrix and vectors are set up
+  /// again; the committed displacement and the balance force of
+  /// balance_initial_state() move with their cells as per-cell DoF values;
+  /// every point's committed state moves with its cell (MaterialPoint::save
+  /// packed into the cell's variable-size data, deal.II register_data_attach
+  /// / notify_ready_to_unpack) and is loaded into a point from `factory`
+  /// (the setup() factory, called with the same strength reduction); points
+  /// of cells that stay keep their objects. Returns the number of cells that
+  /// changed rank (all ranks). Invalidates cell iterators held elsewhere:
+  /// partition_version() counts the calls.
+  unsigned int repartition(const CellWeight &weight, const MaterialFactory<dim> &factory);
+  unsigned int partition_version() const { return partition_version_; }
   /// (time, file) records of the .pvd written by output_results().
   std::vector<std::pair<double, std::string>> &output_records() { return pvd_records_; }
 
@@ -363,12 +382,14 @@ class Problem
   unsigned int n_qp_global_ = 0;
   LA::MPI::Vector balance_; // subtracted from every residual (balance_initial_state)
   bool balanced_ = false;
-  dealii::IndexSet footing_dofs_;   // y components on the footing
-  double footing_area_       = 0.0; // [m] or [m^2]
-  bool system_ready_         = false;
-  double reaction_           = 0.0;
-  double committed_reaction_ = 0.0;
-  unsigned int global_step_  = 0;
+  dealii::IndexSet footing_dofs_;        // y components on the footing
+  double footing_area_            = 0.0; // [m] or [m^2]
+  bool system_ready_              = false;
+  double reaction_                = 0.0;
+  double committed_reaction_      = 0.0;
+  unsigned int global_step_       = 0;
+  unsigned int partition_version_ = 0;
+  double reduction_               = 1.0; // strength reduction of the last setup()
   StageState stage_state_;
   std::vector<std::pair<double, std::string>> pvd_records_;
 };
