@@ -99,10 +99,12 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
     r.strain_steps   = n;
     r.strain_rate    = micro::sym(L).norm();
     const double tol = c.unbalanced_tolerance;
-    // a cell without contacts has nothing to relax (stress 0, free flight):
-    // stop at once instead of spending the whole budget
+    // a cell without any pair force (no contact, no bridge) has nothing to
+    // relax (stress 0, free flight): stop at once instead of spending the
+    // whole budget; distant capillary bridges still pull (contacts counts
+    // overlaps only), so a wet cell relaxes until they are gone or balanced
     auto stop = [tol](const micro::CellMeasure &m)
-    { return m.unbalanced < tol || m.contacts == 0; };
+    { return m.unbalanced < tol || m.interactions == 0; };
     if (!stop(cell.measure()))
       r.relaxation_steps = cell.run_until(stop, c.check_interval, c.max_relaxation_steps);
   }
@@ -510,7 +512,10 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
     if (info_.contacts == 0)
     {
       info_.floor_tangent = true;
-      info_.warning       = "the cell has no contacts (stress 0, floor tangent)";
+      info_.warning       = trial_.measure().interactions == 0
+                                ? "the cell has no contacts (stress 0, floor tangent)"
+                                : "the cell has no contacts (stress of distant capillary "
+                                  "bridges only, floor tangent)";
     }
     if (!info_.run.converged)
     {
