@@ -465,6 +465,9 @@ class DemDriver : public Fe2Driver<dim>
     // the cells' stresses are the initial state: rounding and the stress floor
     // leave an out-of-balance force, balanced once (docs/fe2.md)
     initial_imbalance_ = problem.balance_initial_state(ctx_.geostatic ? 1.0 : 0.0);
+    // the balancing evaluation (a zero-strain trial of every point) is set-up
+    // work, not part of the first step (a restart balances again)
+    total_ = local_cost(problem);
     if (root_)
       std::fprintf(stderr,
                    "[fe2] %s DEM: %u points, %zu spheres per cell, %.0f preparations "

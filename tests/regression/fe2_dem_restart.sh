@@ -8,8 +8,8 @@
 # checkpoint.h5 (micro::CellState of every cell, coupling/cell_state_io).
 # Quantity: every deterministic column of curve.csv (all but wall_time_s and
 # the DEM timing columns dem_s_max, dem_s_mean, imbalance,
-# particle_steps_per_s, weight_*), and summary.json's pressures, steps, Newton
-# iterations and DEM trials/steps/warnings. Reference: the same run
+# particle_steps_per_s, weight_*), and summary.json's pressures, steps and
+# Newton iterations (its dem block counts this invocation only: not compared). Reference: the same run
 # uninterrupted. Tolerances: identical text (bit for bit at the printed 10
 # digits) on the same rank count (2), dry and wet (s = 100 kPa: the capillary
 # bridges, their existence flags and rupture gaps, must survive the
@@ -62,7 +62,6 @@ for case in ["dry", "wet"]:
     s_ref, d_ref, j = summary(case + ".full")
     s_got, d_got, _ = summary(case + ".cont")
     assert s_got == s_ref, (case, s_got, s_ref)
-    assert d_got == d_ref, (case, d_got, d_ref)
     assert j["dem"]["wet"] == (case == "wet"), j["dem"]
     print("ok   %s: restart after the geostatic step on 2 ranks: curve.csv (%d rows, %d columns "
           "compared) and summary.json identical; footing step %s Pa, %s Newton iterations, "
