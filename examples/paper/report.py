@@ -266,7 +266,9 @@ def main():
     wall_wet = sum(c["summary"]["wall_time"] for c in wet)
     # CPU time of the cases (run.sh's per-case cpu_s; NaN if any is missing):
     # the load-independent measure of cost
-    cpu_cases = sum(read_cpu(os.path.join(a.run, "cases", c["name"])) for c in cases)
+    for c in cases:
+        c["cpu"] = read_cpu(os.path.join(a.run, "cases", c["name"]))
+    cpu_cases = sum(c["cpu"] for c in cases)
 
     # ---- figures ----
     figs = []
@@ -518,8 +520,8 @@ def main():
       + f". Measured on: {cond}.")
     res_here = {"spheres": nsph, "wall_time_s": wall}
     if math.isfinite(cpu_cases):
-        w(f"- CPU time of the {len(cases)} cases: {cpu_cases:.0f} s (dry {sum(read_cpu(os.path.join(a.run, 'cases', c['name'])) for c in dry):.0f} s, "
-          f"wet {sum(read_cpu(os.path.join(a.run, 'cases', c['name'])) for c in wet):.0f} s); packing "
+        w(f"- CPU time of the {len(cases)} cases: {cpu_cases:.0f} s (dry {sum(c['cpu'] for c in dry):.0f} s, "
+          f"wet {sum(c['cpu'] for c in wet):.0f} s); packing "
           f"{read_cpu(os.path.join(a.run, 'packing')):.0f} s.")
     cmp_cpu = cmp_res.get("cpu_time_cases_s") if cmp_res else None
     if cmp_res and cmp_res.get("spheres") and cmp_cpu and math.isfinite(cpu_cases):

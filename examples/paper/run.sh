@@ -123,6 +123,11 @@ read_cpu() {
   tail -1 "$out/.times" | awk '{ t = 0; for (i = 1; i <= 2; ++i) { split($i, a, "m"); t += a[1] * 60 + a[2] }
                                  printf "%.2f\n", t }'
 }
+# prints the CPU seconds since the mark_cpu/read_cpu value $1
+cpu_since() {
+  mark_cpu
+  awk -v a="$1" -v b="$(read_cpu)" 'BEGIN { printf "%.2f\n", b - a }'
+}
 # run conditions, for the report's run-time section: the load average (1 min)
 # before and after, the scheduling priority, the processor
 {
@@ -144,7 +149,7 @@ if [ ! -f "$out/packing/packing.h5" ] || [ "$(cat "$out/packing/n" 2> /dev/null)
     --set "Packing/Save as=packing.h5" --output "$out/packing" > "$out/packing.log" 2>&1 \
     || { echo "run.sh: packing generation failed (log: $out/packing.log)" >&2; tail -5 "$out/packing.log" >&2; exit 1; }
   echo "$n" > "$out/packing/n"
-  mark_cpu; awk -v a="$c0" -v b="$(read_cpu)" 'BEGIN { printf "%.2f\n", b - a }' > "$out/packing/cpu_s"
+  cpu_since "$c0" > "$out/packing/cpu_s"
 fi
 
 # 2. the cases
@@ -173,7 +178,7 @@ while read -r name path boundary conf suction; do
     --set "Capillary bridges/Enabled=$wet" --set "Capillary bridges/Suction=$suction" \
     --output "$dir" > "$out/$name.log" 2>&1 \
     || { echo "run.sh: case $name failed (log: $out/$name.log)" >&2; tail -5 "$out/$name.log" >&2; exit 1; }
-  mark_cpu; awk -v a="$c0" -v b="$(read_cpu)" 'BEGIN { printf "%.2f\n", b - a }' > "$dir/cpu_s"
+  cpu_since "$c0" > "$dir/cpu_s"
   echo "$n" > "$dir/n"
 done <<< "$cases"
 {
