@@ -41,11 +41,20 @@ struct StopRun
 {
 };
 
+// Bearing capacity factors of a strip footing (phi in radians): Prandtl-Reissner
+// N_q and N_c (exact for a weightless Mohr-Coulomb soil), Vesic's N_gamma
+// (an estimate; the weight term has no closed form).
+double prandtl_nq(const double phi)
+{
+  return std::exp(M_PI * std::tan(phi)) * std::pow(std::tan(M_PI / 4 + phi / 2), 2);
+}
 double prandtl_nc(const double phi)
 {
-  const double nq =
-      std::exp(M_PI * std::tan(phi)) * std::pow(std::tan(M_PI / 4 + phi / 2), 2);
-  return (nq - 1.0) / std::tan(phi);
+  return (prandtl_nq(phi) - 1.0) / std::tan(phi);
+}
+double vesic_ngamma(const double phi)
+{
+  return 2.0 * (prandtl_nq(phi) + 1.0) * std::tan(phi);
 }
 
 template <int dim>
@@ -151,6 +160,12 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       return b;
     };
 
+  const double q0 = ld.surcharge;
+  if (q0 > 0.0 && !(footing && ld.type == "settlement"))
+    throw std::runtime_error("fe2: Loading/Surcharge (" + std::to_string(q0) +
+                             " Pa) needs Macro/Geometry = footing and Loading/Type = "
+                             "settlement; allowed: 0 otherwise");
+  s.surcharge = q0;
   if (driver)
     s.point_field_names = driver->point_fields();
   macro::Problem<dim> problem(comm, s);
@@ -164,12 +179,13 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   context.geostatic   = geostatic;
   context.suction     = [&](const Point<dim> &x)
   { return ld.suction_at(x[1], mat.water_density); };
-  context.initial_stress = [&, gamma, k0](const Point<dim> &x)
+  // sigma_v = q0 + gamma depth (ground surface at y = 0), K0 sigma_v horizontally
+  context.initial_stress = [&, gamma, k0, q0](const Point<dim> &x)
   {
     macro::Stress3 sigma0;
-    if (geostatic)
+    if (geostatic || q0 > 0.0)
     {
-      sigma0[1][1] = gamma * std::min(x[1], 0.0);
+      sigma0[1][1] = -q0 + (geostatic ? gamma * std::min(x[1], 0.0) : 0.0);
       sigma0[0][0] = sigma0[2][2] = k0 * sigma0[1][1];
     }
     return sigma0;
@@ -365,12 +381,22 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       res.limit_reaction    = r.peak_reaction;
       res.settlement_at_end = last.settlement;
       res.band_to_surface   = last.band_to_surface;
-      if (!geostatic && mc && ld.suction_distribution == "uniform")
+      if (mc && ld.suction_distribution == "uniform")
       {
-        const double phi  = mat.friction_angle * M_PI / 180.0;
-        const double c    = mat.cohesion + mat.apparent_cohesion(ld.suction);
-        res.analytic      = c * prandtl_nc(phi);
-        res.analytic_name = "Prandtl c N_c (weightless soil, c = c' + p_s tan(phi)) [Pa]";
+        const double phi = mat.friction_angle * M_PI / 180.0;
+        const double c   = mat.cohesion + mat.apparent_cohesion(ld.suction);
+        res.analytic     = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
+        res.analytic_name =
+            "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; c = c' + p_s "
+            "tan(phi), q = Loading/Surcharge) [Pa]";
+        if (geostatic)
+        {
+          res.analytic += 0.5 * gamma * m.footing_width * vesic_ngamma(phi);
+          res.analytic_name =
+              "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
+              "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); c = "
+              "c' + p_s tan(phi), q = Loading/Surcharge) [Pa]";
+        }
       }
     }
     else

@@ -174,6 +174,15 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
       "settlement: geostatic initial stress with K0 = 1 - sin(phi) first.");
   prm.declare_entry("Gravitational acceleration", "9.81", Double(0.0, 100.0), "[m/s^2]");
   prm.declare_entry(
+      "Surcharge",
+      "0",
+      Double(0.0, 1e9),
+      "[Pa] settlement: uniform vertical pressure on the free ground surface "
+      "beside the footing (an overburden, e.g. of an embedment), a dead load "
+      "from the start; the initial vertical stress is Surcharge (+ gamma depth "
+      "with Self weight), K0 times that horizontally, and the footing starts "
+      "at the same pressure.");
+  prm.declare_entry(
       "Maximum settlement", "0.1", Double(0.0), "[m] end of the settlement ramp.");
   prm.declare_entry(
       "Maximum gravity factor", "5", Double(0.0), "[-] end of the gravity ramp.");
@@ -231,6 +240,7 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   type                  = prm.get("Type");
   self_weight           = prm.get_bool("Self weight");
   gravity               = prm.get_double("Gravitational acceleration");
+  surcharge             = prm.get_double("Surcharge");
   max_settlement        = prm.get_double("Maximum settlement");
   max_gravity_factor    = prm.get_double("Maximum gravity factor");
   fs_low                = prm.get_double("FS lower bound");

@@ -50,8 +50,9 @@ struct LoadingParameters
   std::string type = "settlement"; ///< settlement | gravity increase | strength reduction
   bool self_weight = false;        ///< gravity acts (footing: geostatic initial state)
   double gravity   = 9.81;         ///< [m/s^2]
-  double max_settlement     = 0.1; ///< [m]
-  double max_gravity_factor = 5.0; ///< [-] gravity increase
+  double surcharge = 0.0; ///< [Pa] pressure on the free ground surface (settlement)
+  double max_settlement     = 0.1;                         ///< [m]
+  double max_gravity_factor = 5.0;                         ///< [-] gravity increase
   double fs_low = 0.5, fs_high = 3.0, fs_tolerance = 0.01; ///< [-] strength reduction
   std::string suction_distribution = "uniform";            ///< uniform | hydrostatic
   double suction                   = 0.0;                  ///< [Pa] uniform value

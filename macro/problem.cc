@@ -329,6 +329,10 @@ Problem<dim>::assemble_system(const bool with_matrix,
   std::vector<double> theta(n_q), theta_bar(n_q);
   // Strain operators as 3D tensors (plane strain: zz = 0, or the B-bar term).
   std::vector<Strain3> b_op(n_dofs), c_b(n_dofs);
+  const double surcharge = settings_.surcharge;
+  const QGauss<dim - 1> face_quadrature(settings_.solver.fe_degree + 1);
+  FEFaceValues<dim> ff(
+      *fe_, face_quadrature, update_values | update_normal_vectors | update_JxW_values);
   VolumetricProjection<dim> bbar(settings_.solver.fe_degree);
   const bool use_bbar = settings_.solver.b_bar;
   const Strain3 I3    = unit_symmetric_tensor<3>();
@@ -388,6 +392,19 @@ Problem<dim>::assemble_system(const bool with_matrix,
               cell_matrix(i, j) += (b_op[i] * c_b[j]) * jxw;
         }
       }
+      if (surcharge != 0.0 && cell->at_boundary())
+        for (const unsigned int f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              cell->face(f)->boundary_id() == settings_.surcharge_id)
+          {
+            ff.reinit(cell, f);
+            for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+            {
+              const Tensor<1, dim> t = -surcharge * ff.normal_vector(q);
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                cell_fext(i) += (ff[disp].value(i, q) * t) * ff.JxW(q);
+            }
+          }
       cell->get_dof_indices(dofs);
       for (unsigned int i = 0; i < n_dofs; ++i)
         cell_rhs(i) = cell_fext(i) - cell_fint(i);

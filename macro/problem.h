@@ -178,6 +178,12 @@ struct ProblemSettings
   FootingSettings footing;
   /// Body force at gravity multiplier 1 [N/m^3] (e.g. (0, -gamma)); empty: none.
   std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &)> body_force;
+  /// Surcharge: a uniform pressure [Pa] on the faces with boundary id
+  /// `surcharge_id` (the free ground surface beside a footing: 3), normal to
+  /// the face and pointing into the body; a dead load, always fully applied
+  /// (the initial stress of the points must carry it). 0: none.
+  double surcharge                        = 0.0;
+  dealii::types::boundary_id surcharge_id = 3;
   /// Cells that touch the free surface: boundary ids treated as "surface" for
   /// the failed-band check (default: 3).
   std::vector<dealii::types::boundary_id> surface_ids = {3};

@@ -10,7 +10,10 @@
 // full integration gives +13.8 % on this mesh and needs 1792 cells for
 // +3.2 %, examples/footing/mesh_study.sh and docs/fe2.md show both).
 // A second test with dilatancy psi = 5 deg < phi reports its limit load
-// against the same value without asserting it.
+// against the same value without asserting it. A third loads a cohesionless
+// weightless soil under a surface surcharge q (ProblemSettings::surcharge,
+// initial stress q vertically, K0 q horizontally): Prandtl-Reissner
+// q_u = q N_q, exact for the associated weightless soil, rough or smooth.
 #include "macro/materials/mohr_coulomb.h"
 #include "macro/mesh.h"
 #include "macro/problem.h"
@@ -30,8 +33,11 @@ struct Result
   double q_limit, steps, band;
 };
 
-Result
-footing(const double phi_deg, const double psi_deg, const double p_s, const bool rough)
+Result footing(const double phi_deg,
+               const double psi_deg,
+               const double p_s,
+               const bool rough,
+               const double surcharge = 0.0)
 {
   macro::ProblemSettings<2> s;
   s.solver.fe_degree           = 2;
@@ -42,6 +48,7 @@ footing(const double phi_deg, const double psi_deg, const double p_s, const bool
   ComponentMask mx(2, false), all(2, true);
   mx.set(0, true);
   s.dirichlet = {{0, mx, nullptr}, {1, mx, nullptr}, {2, all, nullptr}};
+  s.surcharge = surcharge;
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_footing_domain<2>(
       problem.triangulation(),
@@ -62,7 +69,18 @@ footing(const double phi_deg, const double psi_deg, const double p_s, const bool
   mc.cohesion        = 0.0;
   problem.setup(
       [&](const Point<2> &, double)
-      { return std::make_unique<macro::MohrCoulombPoint>(mc, p_s / 0.5, p_s); });
+      {
+        auto pt = std::make_unique<macro::MohrCoulombPoint>(mc, p_s / 0.5, p_s);
+        if (surcharge > 0.0)
+        {
+          const double k0 = 1.0 - std::sin(mc.friction_angle);
+          macro::Stress3 s0;
+          s0[1][1] = -surcharge;
+          s0[0][0] = s0[2][2] = -k0 * surcharge;
+          pt->set_initial_stress(s0);
+        }
+        return pt;
+      });
   macro::LoadStage stage;
   stage.name                  = "footing";
   stage.settlement            = [](double l) { return 0.1 * l; }; // up to 0.1 m = 0.05 B
@@ -90,11 +108,13 @@ footing(const double phi_deg, const double psi_deg, const double p_s, const bool
   return {r.peak_pressure, double(r.steps), band ? 1.0 : 0.0};
 }
 
+double prandtl_nq(const double phi)
+{
+  return std::exp(M_PI * std::tan(phi)) * std::pow(std::tan(M_PI / 4 + phi / 2), 2);
+}
 double prandtl_nc(const double phi)
 {
-  const double nq =
-      std::exp(M_PI * std::tan(phi)) * std::pow(std::tan(M_PI / 4 + phi / 2), 2);
-  return (nq - 1.0) / std::tan(phi);
+  return (prandtl_nq(phi) - 1.0) / std::tan(phi);
 }
 } // namespace
 
@@ -128,4 +148,23 @@ TEST(MacroFootingPrandtl, NonAssociatedReported)
               r.q_limit,
               r.q_limit / ref);
   EXPECT_GT(r.q_limit, 0.0);
+}
+
+TEST(MacroFootingPrandtl, SurchargeNq)
+{
+  // q_u = q N_q (Prandtl-Reissner); the footing starts at q (the initial
+  // vertical stress under it), so a surcharge that did not reach the free
+  // surface would fail here (the soil beside the footing would carry nothing)
+  const double phi = 20.0, q = 20.0e3; // [deg], [Pa]
+  const double ref = q * prandtl_nq(phi * deg);
+  const Result r   = footing(phi, phi, 0.0, true, q);
+  const double err = r.q_limit / ref - 1.0;
+  std::printf("Prandtl-Reissner: q = %.0f Pa, N_q = %.3f, q N_q = %.1f Pa; FE q_u = %.1f "
+              "Pa, error %+.2f %%\n",
+              q,
+              prandtl_nq(phi * deg),
+              ref,
+              r.q_limit,
+              100 * err);
+  EXPECT_LT(std::abs(err), 0.05);
 }
