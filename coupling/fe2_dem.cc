@@ -82,8 +82,9 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Initial state",
                     "geostatic",
                     Selection("geostatic|uniform"),
-                    "Initial total stress of the cells: geostatic (sigma_v = gamma "
-                    "depth under self weight, K0 sigma_v horizontally) or uniform "
+                    "Initial total stress of the cells: geostatic (sigma_v = "
+                    "Loading/Surcharge + gamma depth under self weight, K0 sigma_v "
+                    "horizontally) or uniform "
                     "(isotropic Uniform initial pressure). The macro initial stress is "
                     "the cells' stress.");
   prm.declare_entry("Uniform initial pressure",
