@@ -117,7 +117,8 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
 // --------------------------------------------------------------- tangents ----
 
 template <typename Scene>
-macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell)
+macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell,
+                                        const bool bridges)
 {
   using Pair = typename Scene::Pair;
   static_assert(Pair::template contains<micro::LinearContact>(),
@@ -134,59 +135,67 @@ macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell)
     const double kn = micro::LinearContact::stiffness(cp, g.r1, g.r2);
     double ks       = cp.stiffness_ratio * kn;
     const double fn = -kn * g.gap;
-    if (ks * std::get<k>(p.state).spring.norm() >= cp.friction * fn * (1.0 - 1e-9))
+    // tangential force on sphere 2 (the spring, capped states included)
+    const Vec3 ft = -ks * std::get<k>(p.state).spring;
+    if (ft.norm() >= cp.friction * fn * (1.0 - 1e-9))
       ks = 0.0; // sliding: no tangential stiffness on loading
     const Vec3 &n = g.normal;
     const Vec3 &l = g.branch;
+    // the force fn n + ft turns with the branch: fn dn = (fn / |l|) (I - n n)
+    // dl, and the spring carried with the contact plane gives dft = -n (ft .
+    // dl) / |l| (docs/coupling.md §Tangents)
+    const double kr = fn / g.distance;
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int a = 0; a < 3; ++a)
       {
-        const double K = (kn - ks) * n[i] * n[a] + (i == a ? ks : 0.0);
+        const double K = (kn - ks + kr) * n[i] * n[a] + (i == a ? ks - kr : 0.0) +
+                         n[i] * ft[a] / g.distance;
         for (unsigned int j = 0; j < 3; ++j)
           for (unsigned int b = 0; b < 3; ++b)
             C[i][j][a][b] += K * l[j] * l[b] / V;
       }
   }
   if constexpr (Pair::template contains<micro::capillary::PendularBridge>())
-  {
-    // Bridges: the force on sphere 2 is f = -F(gap) n, so under dl
-    // df = -[F' n n + (F / |l|) (I - n n)] dl with F' = dF/dgap (< 0: the
-    // attraction falls as the gap opens, a negative normal stiffness; the
-    // second term is the rotation of the attraction with the branch).
-    using Bridge             = micro::capillary::PendularBridge;
-    constexpr std::size_t kb = Pair::template index<Bridge>();
-    const auto &bp           = std::get<kb>(cell.pair_params());
-    for (const auto &p : cell.pairs())
+    if (bridges)
     {
-      const auto &st = std::get<kb>(p.state);
-      if (!st.exists)
-        continue;
-      const micro::PairGeometry g = cell.geometry(p);
-      if (g.gap > st.rupture_gap)
-        continue;
-      const double F         = Bridge::attraction(bp, g, st);
-      const double d         = 1e-4 * std::min(g.r1, g.r2);
-      micro::PairGeometry lo = g, hi = g;
-      lo.gap -= d;
-      hi.gap = std::min(g.gap + d, st.rupture_gap);
-      const double dF =
-          hi.gap > lo.gap
-              ? (Bridge::attraction(bp, hi, st) - Bridge::attraction(bp, lo, st)) /
-                    (hi.gap - lo.gap)
-              : 0.0;
-      const double kt = F / g.distance;
-      const Vec3 &n   = g.normal;
-      const Vec3 &l   = g.branch;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int a = 0; a < 3; ++a)
-        {
-          const double K = (dF - kt) * n[i] * n[a] + (i == a ? kt : 0.0);
-          for (unsigned int j = 0; j < 3; ++j)
-            for (unsigned int b = 0; b < 3; ++b)
-              C[i][j][a][b] += K * l[j] * l[b] / V;
-        }
+      // Bridges: the force on sphere 2 is f = -F(gap) n, so under dl
+      // df = -[F' n n + (F / |l|) (I - n n)] dl with F' = dF/dgap (< 0: the
+      // attraction falls as the gap opens, a negative normal stiffness; the
+      // second term is the rotation of the attraction with the branch).
+      using Bridge             = micro::capillary::PendularBridge;
+      constexpr std::size_t kb = Pair::template index<Bridge>();
+      const auto &bp           = std::get<kb>(cell.pair_params());
+      for (const auto &p : cell.pairs())
+      {
+        const auto &st = std::get<kb>(p.state);
+        if (!st.exists)
+          continue;
+        const micro::PairGeometry g = cell.geometry(p);
+        if (g.gap > st.rupture_gap)
+          continue;
+        const double F         = Bridge::attraction(bp, g, st);
+        const double d         = 1e-4 * std::min(g.r1, g.r2);
+        micro::PairGeometry lo = g, hi = g;
+        lo.gap -= d;
+        hi.gap = std::min(g.gap + d, st.rupture_gap);
+        const double dF =
+            hi.gap > lo.gap
+                ? (Bridge::attraction(bp, hi, st) - Bridge::attraction(bp, lo, st)) /
+                      (hi.gap - lo.gap)
+                : 0.0;
+        const double kt = F / g.distance;
+        const Vec3 &n   = g.normal;
+        const Vec3 &l   = g.branch;
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int a = 0; a < 3; ++a)
+          {
+            const double K = (dF - kt) * n[i] * n[a] + (i == a ? kt : 0.0);
+            for (unsigned int j = 0; j < 3; ++j)
+              for (unsigned int b = 0; b < 3; ++b)
+                C[i][j][a][b] += K * l[j] * l[b] / V;
+          }
+      }
     }
-  }
   const macro::Stress3 s = to_macro_stress(cell.measure().stress);
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
@@ -746,7 +755,8 @@ template RunReport impose_and_relax(micro::Cell<micro::DryScene> &,
                                     const macro::Strain3 &,
                                     double,
                                     const DemControl &);
-template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::DryScene> &);
+template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::DryScene> &,
+                                                 bool);
 template macro::Tangent3
 numerical_tangent(const micro::Cell<micro::DryScene> &, const DemControl &, TrialInfo *);
 template PreparationReport
@@ -760,7 +770,8 @@ template RunReport impose_and_relax(micro::Cell<micro::WetScene> &,
                                     const macro::Strain3 &,
                                     double,
                                     const DemControl &);
-template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::WetScene> &);
+template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::WetScene> &,
+                                                 bool);
 template macro::Tangent3
 numerical_tangent(const micro::Cell<micro::WetScene> &, const DemControl &, TrialInfo *);
 template PreparationReport

@@ -109,8 +109,11 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
 /// A wet scene adds every existing pendular bridge: (1/V) sum_b [F' n_i n_k +
 /// (F/|l|)(delta_ik - n_i n_k)] l_j l_l with F(gap) the attraction and F' its
 /// slope (central difference, 1e-4 min(r1, r2)), F' < 0 (softening).
+/// `bridges = false` leaves the bridge stiffness out (the dry formula on a
+/// wet cell; for the verification test only).
 template <typename Scene>
-macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell);
+macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell,
+                                        bool bridges = true);
 
 /// Numerical tangent [Pa] of a relaxed cell: for each of the 6 strain
 /// components a copy of `cell` receives the perturbation h (eps_kk = h, or
