@@ -4,6 +4,8 @@
 //             [--cache FILE]   (raw binary packing: loaded if present, else saved)
 //             [--null-effect]  (scene with an extra no-op effect: composition cost)
 //             [--suction S [--model table|approx|exact]]  (the scene wet)
+//             [--servo]        (the normal stresses servo-controlled: every
+//                              step measured at the stress level)
 //             [--scalar]       (the scalar loops even where a kernel runs)
 //             [--simd L[,L...]] (scalar or avx2 kernels; a list such as
 //                              scalar,avx2 alternates them run by run for A/B
@@ -26,6 +28,12 @@
 // from the radii, default resolution), approx (Willett, volume from the
 // table) or exact (Young-Laplace per radius pair: slow, use few steps).
 // Only the last step of a run is measured (stresses, bridge tensors).
+//
+// --servo: the shear at constant mean stress instead of constant volume: the
+// three normal components are stress controlled (held at the packing's mean
+// stress after the first step, servo every step, cap 100 1/s), so every
+// step is a servo step (Cell::step_impl<true, false>: stresses per effect,
+// servo stiffness, counts), as in an rve triaxial or an FE² cell.
 #include "micro/capillary/wet.h"
 #include "micro/packing.h"
 #include "micro/simd_kernels.h"
@@ -115,6 +123,7 @@ int main(int argc, char **argv)
   std::uint64_t seed = 1;
   std::string cache;
   bool null_effect  = false;
+  bool servo        = false;
   double suction    = -1.0; // < 0: dry
   std::string model = "table";
   std::vector<bool> levels; // kernels on/off per run (alternating); empty: default
@@ -142,6 +151,8 @@ int main(int argc, char **argv)
       null_effect = true;
     else if (a == "--scalar")
       levels.assign(1, false);
+    else if (a == "--servo")
+      servo = true;
     else if (a == "--simd")
     {
       levels.clear();
@@ -174,7 +185,7 @@ int main(int argc, char **argv)
     {
       std::fprintf(stderr,
                    "usage: dem_bench [--particles N] [--steps S] [--skin F] [--repeat K] "
-                   "[--seed S] [--cache FILE] [--null-effect] [--scalar] "
+                   "[--seed S] [--cache FILE] [--null-effect] [--servo] [--scalar] "
                    "[--simd scalar|avx2[,...]] [--suction S "
                    "[--model table|approx|exact]]\n");
       return a == "--help" ? 0 : 2;
@@ -265,6 +276,9 @@ int main(int argc, char **argv)
     }
 
     cp.time_step = 1e-7;
+    if (servo)
+      std::printf("control: normal stresses servo-controlled every step, L_xy "
+                  "prescribed\n");
     std::printf("pair kernel: %s\n",
                 micro::simd::enabled()
                     ? "AVX2 (LinearContact scenes)"
@@ -289,6 +303,13 @@ int main(int argc, char **argv)
         L(0, 1)       = 1e-5 / cp.time_step;
         cell.set_control(micro::BoundaryControl::strain_rate(L));
         cell.step(1); // first neighbour build outside the timing
+        if (servo)
+        {
+          micro::BoundaryControl b = micro::BoundaryControl::isotropic(
+              cell.measure().inv.p, 1e-5 / cp.time_step);
+          b.velocity_gradient = L;
+          cell.set_control(b);
+        }
         const std::uint64_t rb0 = cell.rebuilds();
         const auto t1           = std::chrono::steady_clock::now();
         const std::clock_t c1   = std::clock();

@@ -37,11 +37,14 @@ namespace detail
 template <typename P>
 struct ContactPlusOne : std::false_type
 {
+  static constexpr bool no_stiffness = false;
 };
 template <typename X>
 struct ContactPlusOne<PairModel<LinearContact, X>> : std::true_type
 {
   using Extra = X;
+  // the kernel's servo stiffness is the contact's alone
+  static constexpr bool no_stiffness = !has_stiffness<X>::value;
 };
 
 inline std::uint32_t image_index(int nx, int ny, int nz)
@@ -388,9 +391,13 @@ void Cell<S>::step_impl()
 
   const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
                L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
+  // Vectorised pairs: unmeasured and servo steps (stresses, K, counts: not
+  // the effects' accumulators of a full measure) of the dry scene and of
+  // contact + X where X adds no stiffness (K's k is the contact's kn).
   std::size_t first_pair = 0; // pairs before it done by the vectorised kernel
-  if constexpr (!Measure && (std::is_same_v<Pair, PairModel<LinearContact>> ||
-                             detail::ContactPlusOne<Pair>::value))
+  if constexpr (!Full && (std::is_same_v<Pair, PairModel<LinearContact>> ||
+                          (detail::ContactPlusOne<Pair>::value &&
+                           (!Measure || detail::ContactPlusOne<Pair>::no_stiffness))))
     if (simd::enabled())
     {
       double shift4[27][4], L_rows[9];
@@ -401,16 +408,33 @@ void Cell<S>::step_impl()
         L_rows[k] = L(k / 3, k % 3);
       const simd::PairInput in{
           sp, wr, shift4, L_rows, range, dt, std::get<0>(pair_params_)};
+      simd::PairSums sums;
       if constexpr (detail::ContactPlusOne<Pair>::value)
       {
         using X = typename detail::ContactPlusOne<Pair>::Extra;
         typename simd::ExtraFor<X>::type extra;
         extra.params = &std::get<1>(pair_params_);
         extra.dt     = dt;
-        first_pair   = simd::pair_forces(pairs_.data(), pairs_.size(), in, extra);
+        first_pair =
+            simd::pair_forces<Measure>(pairs_.data(), pairs_.size(), in, extra, &sums);
       }
       else
-        first_pair = simd::pair_forces(pairs_.data(), pairs_.size(), in);
+        first_pair = simd::pair_forces<Measure>(
+            pairs_.data(), pairs_.size(), in, simd::NoExtra{}, &sums);
+      if constexpr (Measure)
+      {
+        // the scalar loop continues these sums with the remaining pairs
+        for (std::size_t e = 0; e < Pair::size; ++e)
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              stress[e](i, j) = sums.stress[e][i][j];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            K_(i, j) = sums.stiffness[i][j];
+        contacts  = sums.contacts;
+        loaded    = sums.loaded;
+        force_sum = sums.force_sum;
+      }
     }
   for (std::size_t k = first_pair; k < pairs_.size(); ++k)
   {
@@ -510,7 +534,7 @@ void Cell<S>::step_impl()
   if constexpr (Body::positional)
     Body::begin_step(body_params_, dt);
   std::size_t first_sphere = 0; // spheres before it done by the vectorised kernel
-  if constexpr (!Measure && std::is_same_v<Body, BodyModel<LocalDamping>>)
+  if constexpr (!Full && std::is_same_v<Body, BodyModel<LocalDamping>>)
     if (simd::enabled())
     {
       double L_rows[9], F_rows[9];
@@ -519,12 +543,14 @@ void Cell<S>::step_impl()
         L_rows[k] = L(k / 3, k % 3);
         F_rows[k] = F_rel(k / 3, k % 3);
       }
-      const simd::IntegrateResult r = simd::integrate(
+      const simd::IntegrateResult r = simd::integrate<Measure>(
           n,
           simd::IntegrateInput{
               sp, wr, xb, L_rows, F_rows, dt, std::get<0>(body_params_).coefficient});
-      first_sphere = r.done;
-      disp2_max    = r.disp2_max;
+      first_sphere  = r.done;
+      disp2_max     = r.disp2_max;
+      resultant_sum = r.resultant_sum;
+      kinetic       = r.kinetic;
       if (r.bad < r.done)
         bad = r.bad;
     }

@@ -28,8 +28,11 @@
 #include "micro/sphere.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <tuple>
 #include <type_traits>
 
@@ -57,14 +60,22 @@ inline bool supported()
 
 namespace detail
 {
+// UNSAT_SIMD=off (or 0) in the environment starts the process with the
+// scalar loops (A/B timing of whole runs such as `rve`, with one binary).
+inline bool env_off()
+{
+  const char *v = std::getenv("UNSAT_SIMD");
+  return v != nullptr && (std::strcmp(v, "off") == 0 || std::strcmp(v, "0") == 0);
+}
 inline bool &enabled_flag()
 {
-  static bool e = supported();
+  static bool e = supported() && !env_off();
   return e;
 }
 } // namespace detail
 
-/// Whether cells use the vectorised kernel (default: when supported).
+/// Whether cells use the vectorised kernel (default: when supported, unless
+/// the environment has UNSAT_SIMD=off).
 inline bool enabled()
 {
   return detail::enabled_flag();
@@ -88,6 +99,20 @@ struct PairInput
   LinearContact::Params params;
 };
 
+/// Sums of a measured (servo) step over the pairs a kernel did, each formed
+/// in list order exactly as Cell::step_impl's scalar loop forms it (so the
+/// scalar loop continues them with the remaining pairs): per effect the
+/// Love-Weber sum f_E (x) l, the servo stiffness sum of the contacts, the
+/// counts and the sum of |pair force|. Row-major rows of 4 (the 4th unused).
+struct PairSums
+{
+  alignas(32) double stress[2][3][4] = {};  ///< [effect][i][j]: sum f_i l_j [N m]
+  alignas(32) double stiffness[3][4] = {};  ///< [i][j]: sum of the K_ij terms [N m]
+  std::size_t contacts               = 0;   ///< pairs with gap < 0
+  std::size_t loaded                 = 0;   ///< pairs with |f| > 0
+  double force_sum                   = 0.0; ///< sum of |f| [N]
+};
+
 /// What the integration kernel reads and writes (BodyModel<LocalDamping>).
 struct IntegrateInput
 {
@@ -107,6 +132,9 @@ struct IntegrateResult
   std::size_t done = 0;
   double disp2_max = 0.0;
   std::size_t bad  = 0;
+  // measured steps only (integrate<true>), summed in sphere order:
+  double resultant_sum = 0.0; ///< sum of |resultant force| [N]
+  double kinetic       = 0.0; ///< kinetic energy at the mid-step velocities [J]
 };
 
 /// No effect besides LinearContact (the dry scene): pair_forces' default.
@@ -280,6 +308,14 @@ select(__m256d mask, __m256d yes, __m256d no)
 {
   return _mm256_blendv_pd(no, yes, mask);
 }
+
+// (v_0 + v_1) + v_2: the scalar x*x + y*y + z*z of squares in a row.
+__attribute__((target("avx2"), always_inline)) inline double sum3(__m256d v)
+{
+  const __m128d lo = _mm256_castpd256_pd128(v);
+  return _mm_cvtsd_f64(
+      _mm_add_sd(_mm_add_sd(lo, _mm_unpackhi_pd(lo, lo)), _mm256_extractf128_pd(v, 1)));
+}
 } // namespace detail
 
 /// Evaluate LinearContact on pairs [0, m) of `pairs` with m the largest
@@ -297,9 +333,21 @@ select(__m256d mask, __m256d yes, __m256d no)
 /// forces as Cell::step_impl does (contact + X). Without Extra, blocks of 4
 /// pairs of which none touches only reset the springs; with it, blocks of
 /// which none is in range.
-template <typename Entry, typename Extra = NoExtra>
+///
+/// Measure (a servo step, Cell::step_impl<true, false>): also the sums of
+/// PairSums into *sums (from zero), lane by lane in list order with the
+/// scalar loop's operations (f_E l_j per effect, the K_ij term of a contact
+/// ((k n_i^2 or k (n_i^2 + (1 - n_i^2)/2)) l_j) l_j, |f| = sqrt of the sum
+/// of squares in x, y, z order), so they are bit for bit the scalar loop's.
+/// Rows of 4 in registers: row i of a sum gets f_i l (a broadcast times the
+/// branch row), so no transposes are needed.
+template <bool Measure = false, typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
-pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra = {})
+pair_forces(Entry *pairs,
+            std::size_t n,
+            const PairInput &in,
+            const Extra &extra = {},
+            PairSums *sums     = nullptr)
 {
   using namespace detail;
   static_assert(sizeof(Sphere) == 12 * sizeof(double) && sizeof(Wrench) == 48,
@@ -327,6 +375,12 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
   __m256d Lm[9];
   for (int k = 0; k < 9; ++k)
     Lm[k] = _mm256_set1_pd(in.L[k]);
+
+  // measured sums: rows of f_c (x) l, f_X (x) l and K
+  __m256d Sc[3] = {zero, zero, zero}, Sx[3] = {zero, zero, zero},
+          Sk[3]        = {zero, zero, zero};
+  std::size_t contacts = 0, loaded = 0;
+  double force_sum = 0.0;
 
   const std::size_t m = n == 0 ? 0 : ((n - 1) / 4) * 4;
   for (std::size_t k = 0; k < m; k += 4)
@@ -470,6 +524,13 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
     __m256d Fx = _mm256_and_pd(on, add(mul(fn, nx), fx));
     __m256d Fy = _mm256_and_pd(on, add(mul(fn, ny), fy));
     __m256d Fz = _mm256_and_pd(on, add(mul(fn, nz), fz));
+    alignas(32) double fc[3][4], fe[3][4] = {};
+    if constexpr (Measure)
+    {
+      _mm256_store_pd(fc[0], Fx);
+      _mm256_store_pd(fc[1], Fy);
+      _mm256_store_pd(fc[2], Fz);
+    }
     if constexpr (Extra::active)
     {
       // the pair geometry lane by lane, as Cell::step_impl builds it
@@ -478,11 +539,62 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
                                        a2, w1x, w1y, w1z, w2x, w2y, w2z, vx, vy, vz};
       for (int c = 0; c < g_columns; ++c)
         _mm256_store_pd(G[c], cols[c]);
-      alignas(32) double fe[3][4] = {};
       extra.block(e, _mm256_movemask_pd(in_range), G, fe);
       Fx = add(Fx, _mm256_load_pd(fe[0]));
       Fy = add(Fy, _mm256_load_pd(fe[1]));
       Fz = add(Fz, _mm256_load_pd(fe[2]));
+    }
+    if constexpr (Measure)
+    {
+      // K terms of the contacts (k = kn: the extra effect has no stiffness),
+      // zero elsewhere: coefficient A_i = k n_i^2 (K_ii), B_i = k (n_i^2 +
+      // (1 - n_i^2)/2) (K_ij, j != i)
+      const __m256d kc  = _mm256_and_pd(on, kn);
+      const __m256d one = _mm256_set1_pd(1.0);
+      alignas(32) double cA[3][4], cB[3][4], fm[4];
+      const __m256d nn[3] = {nx, ny, nz};
+      for (int i = 0; i < 3; ++i)
+      {
+        const __m256d n2 = mul(nn[i], nn[i]);
+        _mm256_store_pd(cA[i], mul(kc, n2));
+        _mm256_store_pd(cB[i], mul(kc, add(n2, mul(half, sub(one, n2)))));
+      }
+      _mm256_store_pd(fm,
+                      _mm256_sqrt_pd(add(add(mul(Fx, Fx), mul(Fy, Fy)), mul(Fz, Fz))));
+      contacts += static_cast<std::size_t>(__builtin_popcount(_mm256_movemask_pd(on)));
+      for (int q = 0; q < 4; ++q)
+      {
+        const __m256d l = rl[q]; // (lx, ly, lz, r2 - r1): 4th lane unused
+        for (int i = 0; i < 3; ++i)
+        {
+          Sc[i] = add(Sc[i], mul(_mm256_broadcast_sd(&fc[i][q]), l));
+          if constexpr (Extra::active)
+            Sx[i] = add(Sx[i], mul(_mm256_broadcast_sd(&fe[i][q]), l));
+        }
+        Sk[0] = add(Sk[0],
+                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[0][q]),
+                                            _mm256_broadcast_sd(&cA[0][q]),
+                                            0x1),
+                            l),
+                        l));
+        Sk[1] = add(Sk[1],
+                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[1][q]),
+                                            _mm256_broadcast_sd(&cA[1][q]),
+                                            0x2),
+                            l),
+                        l));
+        Sk[2] = add(Sk[2],
+                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[2][q]),
+                                            _mm256_broadcast_sd(&cA[2][q]),
+                                            0x4),
+                            l),
+                        l));
+        if (fm[q] > 0.0)
+        {
+          ++loaded;
+          force_sum += fm[q];
+        }
+      }
     }
     const __m256d tx = sub(mul(ny, Fz), mul(nz, Fy));
     const __m256d ty = sub(mul(nz, Fx), mul(nx, Fz));
@@ -490,11 +602,15 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
     // a: f -= F, t -= a1 t; b: f += F, t -= a2 t (written as += -(a2 t))
     __m256d ra[4], rb[4];
     __m128d ra2[4], rb2[4];
-    transpose4(Fx, Fy, Fz, _mm256_and_pd(on, mul(a1, tx)), ra);
-    pairs2(_mm256_and_pd(on, mul(a1, ty)), _mm256_and_pd(on, mul(a1, tz)), ra2);
-    transpose4(Fx, Fy, Fz, _mm256_xor_pd(_mm256_and_pd(on, mul(a2, tx)), sign), rb);
-    pairs2(_mm256_xor_pd(_mm256_and_pd(on, mul(a2, ty)), sign),
-           _mm256_xor_pd(_mm256_and_pd(on, mul(a2, tz)), sign),
+    // torques of the pairs the scalar loop evaluates: in range with an extra
+    // effect (the round-off torque n x f of a central bridge force at a
+    // distance is not zero), else touching
+    const __m256d tm = Extra::active ? in_range : on;
+    transpose4(Fx, Fy, Fz, _mm256_and_pd(tm, mul(a1, tx)), ra);
+    pairs2(_mm256_and_pd(tm, mul(a1, ty)), _mm256_and_pd(tm, mul(a1, tz)), ra2);
+    transpose4(Fx, Fy, Fz, _mm256_xor_pd(_mm256_and_pd(tm, mul(a2, tx)), sign), rb);
+    pairs2(_mm256_xor_pd(_mm256_and_pd(tm, mul(a2, ty)), sign),
+           _mm256_xor_pd(_mm256_and_pd(tm, mul(a2, tz)), sign),
            rb2);
     for (int q = 0; q < 4; ++q)
     {
@@ -508,6 +624,19 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
       _mm_storeu_pd(tb, _mm_add_pd(_mm_loadu_pd(tb), rb2[q]));
     }
   }
+  if constexpr (Measure)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      _mm256_store_pd(sums->stress[0][i], Sc[i]);
+      _mm256_store_pd(sums->stress[1][i], Sx[i]);
+      _mm256_store_pd(sums->stiffness[i], Sk[i]);
+    }
+    sums->contacts  = contacts;
+    sums->loaded    = loaded;
+    sums->force_sum = force_sum;
+  }
+  (void)sums;
   return m;
 }
 
@@ -517,7 +646,8 @@ pair_forces(Entry *pairs, std::size_t n, const PairInput &in, const Extra &extra
 /// since the build. Each sphere is one register row (x, y, z, -); the same
 /// scalar operations in the same order as the cell's loop. Call only if
 /// supported().
-__attribute__((target("avx2"), noinline)) inline IntegrateResult
+template <bool Measure = false>
+__attribute__((target("avx2"), noinline)) IntegrateResult
 integrate(std::size_t n, const IntegrateInput &in)
 {
   using namespace detail;
@@ -545,6 +675,13 @@ integrate(std::size_t n, const IntegrateInput &in)
     const __m256d ii    = _mm256_permute4x64_pd(W, 0xff);
     const __m256d v_mid = add(V, mul(mul(hdt, im), f));
     const __m256d w_mid = add(W, mul(mul(hdt, ii), t));
+    if constexpr (Measure)
+    {
+      // |f|, and 0.5 m |v_mid|^2 + 0.5 I |w_mid|^2, as the scalar loop
+      res.resultant_sum += std::sqrt(sum3(mul(f, f)));
+      res.kinetic += 0.5 * (1.0 / s.inv_mass) * sum3(mul(v_mid, v_mid)) +
+                     0.5 / s.inv_inertia * sum3(mul(w_mid, w_mid));
+    }
     // LocalDamping::apply: f -= c |f| sign(v)
     f                = sub(f, mul(mul(c, _mm256_and_pd(abs, f)), sign_of(v_mid)));
     t                = sub(t, mul(mul(c, _mm256_and_pd(abs, t)), sign_of(w_mid)));
@@ -565,11 +702,7 @@ integrate(std::size_t n, const IntegrateInput &in)
                           add(add(mul(F0, _mm256_permute4x64_pd(R, 0x00)),
                                   mul(F1, _mm256_permute4x64_pd(R, 0x55))),
                               mul(F2, _mm256_permute4x64_pd(R, 0xaa))));
-    const __m256d e2 = mul(e, e);
-    const __m128d lo = _mm256_castpd256_pd128(e2);
-    const __m128d d2 =
-        _mm_add_sd(_mm_add_sd(lo, _mm_unpackhi_pd(lo, lo)), _mm256_extractf128_pd(e2, 1));
-    const double d2s = _mm_cvtsd_f64(d2);
+    const double d2s = sum3(mul(e, e));
     if (!(d2s <= 1e300))
       res.bad = i;
     disp2 = std::max(disp2, d2s);
@@ -578,12 +711,14 @@ integrate(std::size_t n, const IntegrateInput &in)
   return res;
 }
 #else
-template <typename Entry, typename Extra = NoExtra>
-std::size_t pair_forces(Entry *, std::size_t, const PairInput &, const Extra & = {})
+template <bool Measure = false, typename Entry, typename Extra = NoExtra>
+std::size_t pair_forces(
+    Entry *, std::size_t, const PairInput &, const Extra & = {}, PairSums * = nullptr)
 {
   return 0;
 }
-inline IntegrateResult integrate(std::size_t, const IntegrateInput &)
+template <bool Measure = false>
+IntegrateResult integrate(std::size_t, const IntegrateInput &)
 {
   return {};
 }

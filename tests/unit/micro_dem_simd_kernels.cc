@@ -5,6 +5,8 @@
 // with all 9 components, once with each path, both contact stiffness modes
 // (kn from E and radii, constant kn), and the wet scene (table bridges at
 // 10 kPa suction: bridges form, stretch to a distance and break).
+// The same under the stress servo on all 9 components (servo steps measured
+// at the stress level: stresses per effect, servo stiffness, counts).
 // Reference: the scalar loops (the code every physics test verified before
 // the kernels existed). Tolerance: none, bit for bit (==) on every position,
 // velocity, spin, tangential spring and stress component, since the kernels
@@ -49,20 +51,56 @@ WetCell make(const Packing &p, const LinearContact::Params &c, WetCell *)
   return WetCell(p, {c, bridges()}, {dem_test::damping()}, dem_test::cell_parameters());
 }
 
+/// How the cell is driven: a prescribed velocity gradient (all steps but the
+/// last of each step(n) unmeasured), or the stress servo on all 9 components
+/// (every servo step measured at the stress level: Cell::step_impl<true,
+/// false>, the kernels with PairSums) holding the total or the contact stress.
+struct Drive
+{
+  bool servo              = false;
+  ServoStress held        = ServoStress::total;
+  unsigned servo_interval = 1;
+};
+
 template <typename CellT>
-Trace run(const Packing &p, const LinearContact::Params &c, bool kernel)
+Trace run(const Packing &p, const LinearContact::Params &c, bool kernel, Drive drive = {})
 {
   simd::set_enabled(kernel);
   CellT cell = make(p, c, static_cast<CellT *>(nullptr));
-  Mat3 L;
-  L << 0.2, 1.0, 0.1, 0.05, -0.3, 0.2, 0.1, -0.1, 0.1;
-  cell.set_control(BoundaryControl::strain_rate(L * (2e-4 / cell.time_step())));
+  if (!drive.servo)
+  {
+    Mat3 L;
+    L << 0.2, 1.0, 0.1, 0.05, -0.3, 0.2, 0.1, -0.1, 0.1;
+    cell.set_control(BoundaryControl::strain_rate(L * (2e-4 / cell.time_step())));
+  }
+  else
+  {
+    // every component servoed towards a target off the packing's stress, so
+    // each stress and stiffness component of every servo step sets a
+    // component of L (targets reachable: the servo is not at its rate cap)
+    const Mat3 s0   = cell.measure_step().stress;
+    const double p0 = s0.trace() / 3.0;
+    Mat3 d;
+    d << 1.0, 0.3, -0.2, 0.25, -1.0, 0.25, -0.15, 0.2, 0.5;
+    BoundaryControl b;
+    for (auto &row : b.stress_controlled)
+      row.fill(true);
+    b.target_stress   = s0 + 0.1 * p0 * d;
+    b.max_strain_rate = 2e-4 / cell.time_step();
+    b.gain            = 0.05;
+    b.servo_interval  = drive.servo_interval;
+    b.servo_stress    = drive.held;
+    cell.set_control(b);
+  }
   Trace t;
   for (int k = 0; k < 12; ++k)
   {
-    cell.step(50); // 49 steps with the kernel (if on), one measured scalar step
+    cell.step(50); // 49 steps with the kernel (if on), one fully measured scalar step
     for (int i = 0; i < 9; ++i)
+    {
       t.stress.push_back(cell.measure().stress(i));
+      t.stress.push_back(cell.velocity_gradient()(i));
+    }
     if constexpr (std::is_same_v<CellT, WetCell>)
     {
       const auto &a = cell.template accumulator<PendularBridge>();
@@ -115,18 +153,23 @@ void expect_same(const std::vector<double> &a,
 }
 
 template <typename CellT = DryCell>
-void compare(const LinearContact::Params &c)
+void compare(const LinearContact::Params &c, Drive drive = {})
 {
   if (!simd::supported())
     GTEST_SKIP() << "no AVX2 on this CPU: only the scalar loop runs";
   const Packing p  = dem_test::small_packing(150, 5);
-  const Trace vec  = run<CellT>(p, c, true);
-  const Trace scal = run<CellT>(p, c, false);
+  const Trace vec  = run<CellT>(p, c, true, drive);
+  const Trace scal = run<CellT>(p, c, false, drive);
   // the comparison means something: many pairs, contacts, sliding, rebuilds
+  // (under the servo the cell creeps towards its target: few slide, the
+  // list may not be rebuilt)
   EXPECT_GT(scal.pairs, 200u);
   EXPECT_GT(scal.touching, 100u);
-  EXPECT_GT(scal.sliding, 0u);
-  EXPECT_GT(scal.rebuilds, 1u);
+  if (!drive.servo)
+  {
+    EXPECT_GT(scal.sliding, 0u);
+    EXPECT_GT(scal.rebuilds, 1u);
+  }
   EXPECT_EQ(vec.pairs, scal.pairs);
   EXPECT_EQ(vec.touching, scal.touching);
   EXPECT_EQ(vec.rebuilds, scal.rebuilds);
@@ -142,7 +185,10 @@ void compare(const LinearContact::Params &c)
   {
     // bridges at contact and at a distance were evaluated by the kernel
     EXPECT_GT(scal.bridges, 1000u);
-    EXPECT_GT(scal.distant, 10u);
+    if (!drive.servo)
+    {
+      EXPECT_GT(scal.distant, 10u);
+    }
   }
 }
 } // namespace
@@ -163,6 +209,34 @@ TEST(ContactKernel, SameAsScalarLoopConstantStiffness)
 TEST(ContactKernel, WetSceneSameAsScalarLoop)
 {
   compare<WetCell>(dem_test::contact());
+}
+
+// Servo steps (measured at the stress level) run the kernels with the sums
+// of simd::PairSums and the integration's resultant and kinetic sums; the
+// servo sets L from the total (or contact) stress and the stiffness K of
+// every step, so one rounding of one component of either shows in L and
+// then in every position.
+TEST(ContactKernel, ServoStepsSameAsScalarLoop)
+{
+  compare(dem_test::contact(), Drive{true});
+}
+
+TEST(ContactKernel, ServoStepsSameAsScalarLoopConstantStiffnessInterval3)
+{
+  LinearContact::Params c = dem_test::contact();
+  c.normal_stiffness      = 5e4; // [N/m]
+  c.stiffness_ratio       = 2.0 / 7.0;
+  compare(c, Drive{true, ServoStress::total, 3});
+}
+
+TEST(ContactKernel, WetServoStepsSameAsScalarLoop)
+{
+  compare<WetCell>(dem_test::contact(), Drive{true});
+}
+
+TEST(ContactKernel, WetServoOnContactStressSameAsScalarLoop)
+{
+  compare<WetCell>(dem_test::contact(), Drive{true, ServoStress::contact});
 }
 
 TEST(ContactKernel, SwitchStaysOffWithoutSupport)
