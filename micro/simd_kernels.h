@@ -309,6 +309,17 @@ select(__m256d mask, __m256d yes, __m256d no)
   return _mm256_blendv_pd(no, yes, mask);
 }
 
+// Row I of a contact's servo stiffness term, (c_Ij l_j) l_j with c_II =
+// A_I and c_Ij = B_I (j != I) of lane q (Cell::step_impl's K_ term).
+template <int I>
+__attribute__((target("avx2"), always_inline)) inline __m256d
+stiffness_row(const double (*A)[4], const double (*B)[4], int q, __m256d l)
+{
+  const __m256d c = _mm256_blend_pd(
+      _mm256_broadcast_sd(&B[I][q]), _mm256_broadcast_sd(&A[I][q]), 1 << I);
+  return mul(mul(c, l), l);
+}
+
 // (v_0 + v_1) + v_2: the scalar x*x + y*y + z*z of squares in a row.
 __attribute__((target("avx2"), always_inline)) inline double sum3(__m256d v)
 {
@@ -571,24 +582,9 @@ pair_forces(Entry *pairs,
           if constexpr (Extra::active)
             Sx[i] = add(Sx[i], mul(_mm256_broadcast_sd(&fe[i][q]), l));
         }
-        Sk[0] = add(Sk[0],
-                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[0][q]),
-                                            _mm256_broadcast_sd(&cA[0][q]),
-                                            0x1),
-                            l),
-                        l));
-        Sk[1] = add(Sk[1],
-                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[1][q]),
-                                            _mm256_broadcast_sd(&cA[1][q]),
-                                            0x2),
-                            l),
-                        l));
-        Sk[2] = add(Sk[2],
-                    mul(mul(_mm256_blend_pd(_mm256_broadcast_sd(&cB[2][q]),
-                                            _mm256_broadcast_sd(&cA[2][q]),
-                                            0x4),
-                            l),
-                        l));
+        Sk[0] = add(Sk[0], stiffness_row<0>(cA, cB, q, l));
+        Sk[1] = add(Sk[1], stiffness_row<1>(cA, cB, q, l));
+        Sk[2] = add(Sk[2], stiffness_row<2>(cA, cB, q, l));
         if (fm[q] > 0.0)
         {
           ++loaded;
