@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
 # The FE² footing of footing_fe2.prm dry and at two suctions, each beside the
 # continuum surrogate calibrated from the same DEM cells (Coupling/Fidelity =
-# continuum) and the analytic estimate; writes out/footing_suction/table.csv
+# continuum) and the analytic value; writes out/footing_suction/table.csv
 # and prints it. Usage (from the repository root):
 #   bash examples/footing/suction_study.sh [BIN_DIR] [RANKS] [SUCTIONS...]
 #   (defaults: build/bin, 2, 20e3 100e3; as root export
 #    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
-# Analytic estimate: q_u = c N_c + 0.5 gamma B N_gamma (Terzaghi superposition,
-#   Prandtl N_c, Vesic N_gamma = 2 (N_q + 1) tan phi) with the calibrated
-#   friction angle phi and the apparent cohesion c = p_s tan phi of the
-#   calibrated suction stress p_s (PHYSICS.md §4).
-# Cost: each DEM run is one footing_fe2 run (docs/fe2.md), wet cells ~2x dry.
+#   WET_SETTLEMENT (default 0.08 m) is the settlement ramp of the wet runs
+#   (their capacity is ~3x the dry one, so they need a longer ramp).
+# Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
+#   q_u = c N_c + q N_q with the calibrated friction angle phi and the
+#   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
+#   (PHYSICS.md §4); taken from the continuum run's summary.json.
+# Cost: each DEM run is one footing_fe2 run (docs/fe2.md: ~6 min dry on 2
+#   ranks), a wet one ~2-3x that.
 set -eu
 bin=${1:-build/bin}; np=${2:-2}; shift $(( $# > 2 ? 2 : $# )) || true
 suctions=${*:-"20e3 100e3"}
@@ -26,18 +29,15 @@ run() { # name, extra --set arguments
 run dry_full
 run dry_continuum --set "Coupling/Fidelity=continuum"
 for s in $suctions; do
-  wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s")
+  wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s"
+       --set "Loading/Maximum settlement=${WET_SETTLEMENT:-0.08}")
   run "wet_${s}_full" "${wet[@]}"
   run "wet_${s}_continuum" "${wet[@]}" --set "Coupling/Fidelity=continuum"
 done
 python3 - "$out" $suctions <<'PY'
 import json, math, sys
 out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
-def nc_ngamma(phi):
-    nq = math.exp(math.pi * math.tan(phi)) * math.tan(math.pi / 4 + phi / 2) ** 2
-    return (nq - 1) / math.tan(phi), 2 * (nq + 1) * math.tan(phi)
 rows = ["suction_Pa,q_full_Pa,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
-gamma = 9.81 * 0.6 * 2650; B = 1.0
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
@@ -47,9 +47,7 @@ for s in suctions:
     if s != "0":
         ps = float(cal["suction_stress_table"].split(",")[-1].split(":")[1])
     capp = ps * math.tan(phi) + cal["cohesion"]
-    nc, ng = nc_ngamma(phi)
-    qa = capp * nc + 0.5 * gamma * B * ng
-    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{c['limit_pressure_Pa']:.6g},{qa:.6g},"
+    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Restart of a DEM run equals the uninterrupted run (issue 6). Setting: the
 # footing smoke configuration of fe2_dem_footing_smoke.sh (footing_fe2.prm,
-# Fidelity = full, 8 Q1 cells, 32 DEM cells of 150 spheres) shortened to the
-# geostatic step + one footing step of 0.5 mm; the restarted run stops after
-# the geostatic step (Output/Stop after steps = 1) and continues with
-# fe2 --restart, so the footing step runs on DEM cells read back from
-# checkpoint.h5 (micro::CellState of every cell, coupling/cell_state_io).
+# Fidelity = full, 8 cells, 32 DEM cells of 150 spheres) shortened to two
+# footing steps of 0.5 mm; the restarted run stops after the first step
+# (Output/Stop after steps = 1) and continues with fe2 --restart, so the
+# second footing step runs on DEM cells read back from checkpoint.h5
+# (micro::CellState of every cell, coupling/cell_state_io) that have already
+# been loaded once (springs, sliding contacts, stretched bridges).
 # Quantity: every deterministic column of curve.csv (all but wall_time_s and
 # the DEM timing columns dem_s_max, dem_s_mean, imbalance,
 # particle_steps_per_s, weight_*), and summary.json's pressures, steps and
@@ -13,9 +14,13 @@
 # uninterrupted. Tolerances: identical text (bit for bit at the printed 10
 # digits) on the same rank count (2), dry and wet (s = 100 kPa: the capillary
 # bridges, their existence flags and rupture gaps, must survive the
-# checkpoint); a 2-rank checkpoint continued on 1 rank: relative 1e-6 (another
-# partition changes the summation order of assembly and MUMPS; the DEM
-# cells amplify it over the Newton iterations, as in mpi/fe2_dem_ranks).
+# checkpoint); a 2-rank checkpoint continued on 1 rank: relative 2e-4 (another
+# partition changes the summation order of assembly and MUMPS at round-off;
+# in a loaded step that can move a cell's relaxation stop by one check
+# interval (dem_steps differ: 48413 vs 48355 measured), and the stress of a
+# cell relaxed to the unbalanced ratio 1e-3 is only defined to that level:
+# measured 1.9e-5 on the reaction; a partition-dependent seed, rotation or
+# preparation differs by 1e-3 or more, mpi/fe2_dem_ranks).
 # Usage: fe2_dem_restart.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -24,8 +29,8 @@ prm="$src/examples/footing/footing_fe2.prm"
 run() { # NP OUT [args]
   local np=$1 out=$2; shift 2
   mpiexec -n "$np" --oversubscribe "$bin/fe2" "$prm" --output "$out" \
-    --set "Loading/Maximum settlement=0.0005" --set "Loading/Initial step=1" \
-    --set "Loading/Maximum step=1" --set "Macro/Cells beside footing=2" \
+    --set "Loading/Maximum settlement=0.001" --set "Loading/Initial step=0.5" \
+    --set "Loading/Maximum step=0.5" --set "Macro/Cells beside footing=2" \
     --set "Macro/Cells in depth=2" --set "Output/Write fields=false" "$@"
 }
 wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=100e3")
@@ -57,14 +62,14 @@ def summary(d):
     return {k: j[k] for k in keys}, {k: j["dem"][k] for k in dem_keys}, j
 for case in ["dry", "wet"]:
     ref, got = curve(case + ".full"), curve(case + ".cont")
-    assert len(ref) == 2 and ref[0]["stage"] == "geostatic" and ref[1]["stage"] == "footing", ref
+    assert len(ref) == 2 and ref[0]["stage"] == "footing" and ref[1]["stage"] == "footing", ref
     assert got == ref, (case, got, ref)
     s_ref, d_ref, j = summary(case + ".full")
     s_got, d_got, _ = summary(case + ".cont")
     assert s_got == s_ref, (case, s_got, s_ref)
     assert j["dem"]["wet"] == (case == "wet"), j["dem"]
-    print("ok   %s: restart after the geostatic step on 2 ranks: curve.csv (%d rows, %d columns "
-          "compared) and summary.json identical; footing step %s Pa, %s Newton iterations, "
+    print("ok   %s: restart after footing step 1 on 2 ranks: curve.csv (%d rows, %d columns "
+          "compared) and summary.json identical; footing step 2 %s Pa, %s Newton iterations, "
           "%s DEM trials" % (case, len(ref), len(ref[0]), ref[1]["pressure_Pa"],
                              ref[1]["newton_iterations"], ref[1]["dem_trials"]))
 ref = curve("dry.full"); got = curve("dry.r1b")
@@ -77,6 +82,6 @@ for a, b in zip(got, ref):
         x, y = float(a[k]), float(b[k])
         worst = max(worst, abs(x - y) / abs(y) if y else abs(x))
 print("     2-rank checkpoint continued on 1 rank: max relative difference %.2g" % worst)
-assert worst < 1e-6, worst
+assert worst < 2e-4, worst
 PY
 exit $fail
