@@ -384,18 +384,31 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       if (mc && ld.suction_distribution == "uniform")
       {
         const double phi = mat.friction_angle * M_PI / 180.0;
-        const double c   = mat.cohesion + mat.apparent_cohesion(ld.suction);
-        res.analytic     = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
+        // DEM cells: their own suction stress (mean of the prepared cells)
+        const double ps_cells = driver ? driver->cells_suction_stress()
+                                       : std::numeric_limits<double>::quiet_NaN();
+        const bool cells      = std::isfinite(ps_cells);
+        const double c        = mat.cohesion + (cells ? ps_cells * std::tan(phi)
+                                                      : mat.apparent_cohesion(ld.suction));
+        res.analytic_cohesion = c;
+        res.analytic          = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
         res.analytic_name =
-            "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; c = c' + p_s "
-            "tan(phi), q = Loading/Surcharge) [Pa]";
+            std::string(
+                "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; c = c' + "
+                "p_s tan(phi), phi = Material/Friction angle, q = "
+                "Loading/Surcharge") +
+            (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "") +
+            ") [Pa]";
         if (geostatic)
         {
           res.analytic += 0.5 * gamma * m.footing_width * vesic_ngamma(phi);
           res.analytic_name =
               "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
               "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); c = "
-              "c' + p_s tan(phi), q = Loading/Surcharge) [Pa]";
+              "c' + p_s tan(phi), q = Loading/Surcharge" +
+              std::string(cells ? ", p_s = mean suction stress of the prepared DEM cells"
+                                : "") +
+              ") [Pa]";
         }
       }
     }
@@ -544,6 +557,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
        << "  \"band_to_surface\": " << (res.band_to_surface ? "true" : "false") << ",\n"
        << "  \"analytic\": " << res.analytic << ",\n"
        << "  \"analytic_name\": \"" << json_escape(res.analytic_name) << "\",\n"
+       << "  \"analytic_cohesion_Pa\": " << res.analytic_cohesion << ",\n"
        << "  \"relative_error\": "
        << (res.analytic > 0.0 ? measured / res.analytic - 1.0 : 0.0) << ",\n"
        << "  \"steps\": " << res.steps << ",\n"

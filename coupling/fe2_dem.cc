@@ -374,6 +374,15 @@ const PointCost *point_cost(const macro::MaterialPoint &p)
   return nullptr;
 }
 
+double point_suction_stress(const macro::MaterialPoint &p)
+{
+  if (auto *w = dynamic_cast<const WetMaterialPoint *>(&p))
+    return w->state().suction_stress;
+  if (auto *b = dynamic_cast<const AdaptivePoint<micro::WetScene> *>(&p))
+    return b->dem().state().suction_stress;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 // ---------------------------------------------------------------- driver ----
 
 namespace
@@ -455,14 +464,26 @@ class DemDriver : public Fe2Driver<dim>
   void after_setup(macro::Problem<dim> &problem) override
   {
     n_local_points_ = 0;
+    double ps_sum = 0.0, n_wet = 0.0;
     for (const auto &cell : problem.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
+      {
         n_local_points_ += problem.point_data(cell).size();
+        for (const auto &d : problem.point_data(cell))
+          if (const double ps = point_suction_stress(*d->point); std::isfinite(ps))
+          {
+            ps_sum += ps;
+            n_wet += 1.0;
+          }
+      }
     const auto sum = [this](double v) { return dealii::Utilities::MPI::sum(v, comm_); };
-    const double n_prep = sum(static_cast<double>(preparations()));
-    const double steps  = sum(static_cast<double>(preparation_steps()));
-    const double secs   = dealii::Utilities::MPI::max(preparation_seconds_, comm_);
-    prep_summary_       = {n_prep, steps, secs};
+    const double n_prep     = sum(static_cast<double>(preparations()));
+    const double steps      = sum(static_cast<double>(preparation_steps()));
+    const double secs       = dealii::Utilities::MPI::max(preparation_seconds_, comm_);
+    prep_summary_           = {n_prep, steps, secs};
+    const double wet_points = sum(n_wet);
+    cells_ps_               = wet_points > 0.0 ? sum(ps_sum) / wet_points
+                                               : std::numeric_limits<double>::quiet_NaN();
     // the cells' stresses are the initial state: rounding and the stress floor
     // leave an out-of-balance force, balanced once (docs/fe2.md)
     initial_imbalance_ = problem.balance_initial_state(ctx_.geostatic ? 1.0 : 0.0);
@@ -549,6 +570,7 @@ class DemDriver : public Fe2Driver<dim>
   }
 
   double dem_seconds() const override { return total_.seconds; }
+  double cells_suction_stress() const override { return cells_ps_; }
 
   void summary(macro::Problem<dim> &, std::ostream &js) override
   {
@@ -816,6 +838,7 @@ class DemDriver : public Fe2Driver<dim>
   micro::capillary::PendularBridge::Params bridge_;
   std::map<double, std::shared_ptr<PreparedCells<micro::WetScene>>> wet_cells_;
   double template_seconds_ = 0.0, preparation_seconds_ = 0.0, initial_imbalance_ = 0.0;
+  double cells_ps_ = std::numeric_limits<double>::quiet_NaN(); ///< mean initial p_s [Pa]
   std::array<double, 3> prep_summary_ = {0, 0, 0};
   std::size_t n_local_points_         = 0;
   std::vector<std::uint64_t> last_trials_;

@@ -61,6 +61,10 @@ class AdaptivePoint : public macro::MaterialPoint
 /// Cost of a point of any DEM kind (nullptr for a continuum point).
 const PointCost *point_cost(const macro::MaterialPoint &p);
 
+/// Suction stress p_s of a wet DEM point's committed state [Pa] (docs/coupling.md
+/// §state); NaN for a dry or continuum point.
+double point_suction_stress(const macro::MaterialPoint &p);
+
 /// The driver of the DEM fidelities full and adaptive.
 template <int dim>
 std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p,

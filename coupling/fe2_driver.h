@@ -11,6 +11,7 @@
 
 #include <deal.II/base/point.h>
 #include <functional>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -63,6 +64,12 @@ class Fe2Driver
   }
   /// DEM wall time on this rank so far [s] (0: none).
   virtual double dem_seconds() const { return 0.0; }
+  /// Mean suction stress p_s of the wet DEM cells in their initial state [Pa],
+  /// the same on all ranks (used by the analytic estimate); NaN: no wet cells.
+  virtual double cells_suction_stress() const
+  {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   /// Extra summary.json members, each written as `  "key": value,\n`.
   virtual void summary(macro::Problem<dim> &, std::ostream &) {}
 };

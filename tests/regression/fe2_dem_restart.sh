@@ -68,6 +68,8 @@ for case in ["dry", "wet"]:
     s_got, d_got, _ = summary(case + ".cont")
     assert s_got == s_ref, (case, s_got, s_ref)
     assert j["dem"]["wet"] == (case == "wet"), j["dem"]
+    # the analytic value takes the wet cells' own suction stress: c > 0 wet, 0 dry
+    assert (j["analytic_cohesion_Pa"] > 0.0) == (case == "wet"), j["analytic_cohesion_Pa"]
     print("ok   %s: restart after footing step 1 on 2 ranks: curve.csv (%d rows, %d columns "
           "compared) and summary.json identical; footing step 2 %s Pa, %s Newton iterations, "
           "%s DEM trials" % (case, len(ref), len(ref[0]), ref[1]["pressure_Pa"],
