@@ -2,7 +2,7 @@
 # The FE² footing of footing_fe2.prm dry and at two suctions, each beside the
 # continuum surrogate calibrated from the same DEM cells (Coupling/Fidelity =
 # continuum) and the analytic value; writes out/footing_suction/table.csv
-# and prints it. Usage (from the repository root):
+# and prints it (columns: docs/fe2.md, "Footing suction study"). Usage (from the repository root):
 #   bash examples/footing/suction_study.sh [BIN_DIR] [RANKS] [SUCTIONS...]
 #   (defaults: build/bin, 2, 20e3 100e3; as root export
 #    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
@@ -37,7 +37,7 @@ done
 python3 - "$out" $suctions <<'PY'
 import json, math, sys
 out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
-rows = ["suction_Pa,q_full_Pa,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
+rows = ["suction_Pa,q_full_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
@@ -47,7 +47,11 @@ for s in suctions:
     if s != "0":
         ps = float(cal["suction_stress_table"].split(",")[-1].split(":")[1])
     capp = ps * math.tan(phi) + cal["cohesion"]
-    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
+    # full_plateau 1: the FE² curve levelled off (a capacity); 0: q_full is the last
+    # converged pressure (end of the ramp or Newton stalled), a lower bound
+    plateau = 1 if f["message"].startswith("peak load") else 0
+    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
+                f"{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
