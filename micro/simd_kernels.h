@@ -140,7 +140,8 @@ struct IntegrateResult
 /// No effect besides LinearContact (the dry scene): pair_forces' default.
 struct NoExtra
 {
-  static constexpr bool active = false;
+  static constexpr bool active       = false;
+  static constexpr bool in_registers = false;
   template <typename Entry>
   void block(Entry *, int, const double (*)[4], double (*)[4]) const
   {
@@ -173,8 +174,11 @@ enum GeometryColumn
 template <typename X>
 struct LaneEffect
 {
-  static constexpr bool active     = true;
-  const typename X::Params *params = nullptr;
+  static constexpr bool active = true;
+  /// false: pair_forces hands this effect the geometry as G[c][lane] arrays
+  /// (block); true: as registers (simd::BlockGeometry, block_registers).
+  static constexpr bool in_registers = false;
+  const typename X::Params *params   = nullptr;
 
   /// Lane q of a block: X's force into fe[0..2][q].
   template <typename Entry>
@@ -329,6 +333,27 @@ __attribute__((target("avx2"), always_inline)) inline double sum3(__m256d v)
 }
 } // namespace detail
 
+/// The lane geometry of one block of pair_forces in registers (lane q of
+/// each: pair q of the block), for an extra effect with in_registers: the
+/// same numbers as the G columns (GeometryColumn) without the 21 stores.
+struct BlockGeometry
+{
+  __m256d branch[3], distance, normal[3], r1, r2, gap, a1, a2, w1[3], w2[3], v_rel[3];
+  __m256d in_range;  ///< all ones on lanes within the search range
+  int in_range_bits; ///< bit q: lane q within the search range
+
+  /// The columns G[c][lane] (for lanes evaluated in scalar code).
+  __attribute__((target("avx2"), always_inline)) void store(double (*G)[4]) const
+  {
+    const __m256d cols[g_columns] = {
+        branch[0], branch[1], branch[2], distance, normal[0], normal[1], normal[2],
+        r1,        r2,        gap,       a1,       a2,        w1[0],     w1[1],
+        w1[2],     w2[0],     w2[1],     w2[2],    v_rel[0],  v_rel[1],  v_rel[2]};
+    for (int c = 0; c < g_columns; ++c)
+      _mm256_store_pd(G[c], cols[c]);
+  }
+};
+
 /// Evaluate LinearContact on pairs [0, m) of `pairs` with m the largest
 /// multiple of 4 below `n` (at least one pair is left to the scalar loop, so
 /// the 4-double read of a pair's spring never leaves the array). Updates the
@@ -340,10 +365,12 @@ __attribute__((target("avx2"), always_inline)) inline double sum3(__m256d v)
 /// G, fe) gets each block's lane geometry G (GeometryColumn; the same numbers
 /// as the scalar loop's PairGeometry) and the in-range lanes, and returns X's
 /// forces in fe (zero, with X's state reset, out of range: LaneEffect, or a
-/// vectorised equivalent named by ExtraFor<X>); they are added to the contact
-/// forces as Cell::step_impl does (contact + X). Without Extra, blocks of 4
-/// pairs of which none touches only reset the springs; with it, blocks of
-/// which none is in range.
+/// vectorised equivalent named by ExtraFor<X>; one with in_registers gets
+/// the geometry as a BlockGeometry of registers through
+/// extra.block_registers(e, g, X) instead and stores it only if it needs it);
+/// they are added to the contact forces as Cell::step_impl does (contact + X). Without
+/// Extra, blocks of 4 pairs of which none touches only reset the springs; with it, blocks
+/// of which none is in range.
 ///
 /// Measure (a servo step, Cell::step_impl<true, false>): also the sums of
 /// PairSums into *sums (from zero), lane by lane in list order with the
@@ -545,15 +572,38 @@ pair_forces(Entry *pairs,
     if constexpr (Extra::active)
     {
       // the pair geometry lane by lane, as Cell::step_impl builds it
-      alignas(32) double G[g_columns][4];
-      const __m256d cols[g_columns] = {lx, ly,  lz,  d,   nx,  ny,  nz,  r1, r2, gap, a1,
-                                       a2, w1x, w1y, w1z, w2x, w2y, w2z, vx, vy, vz};
-      for (int c = 0; c < g_columns; ++c)
-        _mm256_store_pd(G[c], cols[c]);
-      extra.block(e, _mm256_movemask_pd(in_range), G, fe);
-      Fx = add(Fx, _mm256_load_pd(fe[0]));
-      Fy = add(Fy, _mm256_load_pd(fe[1]));
-      Fz = add(Fz, _mm256_load_pd(fe[2]));
+      const BlockGeometry bg{{lx, ly, lz},
+                             d,
+                             {nx, ny, nz},
+                             r1,
+                             r2,
+                             gap,
+                             a1,
+                             a2,
+                             {w1x, w1y, w1z},
+                             {w2x, w2y, w2z},
+                             {vx, vy, vz},
+                             in_range,
+                             _mm256_movemask_pd(in_range)};
+      __m256d X[3];
+      if constexpr (Extra::in_registers)
+      {
+        extra.block_registers(e, bg, X);
+        if constexpr (Measure)
+          for (int c = 0; c < 3; ++c)
+            _mm256_store_pd(fe[c], X[c]);
+      }
+      else
+      {
+        alignas(32) double G[g_columns][4];
+        bg.store(G);
+        extra.block(e, bg.in_range_bits, G, fe);
+        for (int c = 0; c < 3; ++c)
+          X[c] = _mm256_load_pd(fe[c]);
+      }
+      Fx = add(Fx, X[0]);
+      Fy = add(Fy, X[1]);
+      Fz = add(Fz, X[2]);
     }
     if constexpr (Measure)
     {

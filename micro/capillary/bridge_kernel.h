@@ -14,6 +14,7 @@
 #include "micro/capillary/pendular_bridge.h"
 #include "micro/simd_kernels.h"
 
+#include <cstdint>
 #include <tuple>
 
 namespace micro
@@ -22,46 +23,75 @@ namespace capillary
 {
 struct BridgeLanes : simd::LaneEffect<PendularBridge>
 {
-  /// The forces of PendularBridge on the 4 pairs of a kernel block (see
-  /// simd::LaneEffect::block).
-  template <typename Entry>
-  void block(Entry *e, int in_range, const double (*G)[4], double (*fe)[4]) const
-  {
-#if MICRO_SIMD_AVX2
-    const PendularBridge::Params &p = *params;
-    if (p.model != BridgeModel::table)
-    {
-      simd::LaneEffect<PendularBridge>::block(e, in_range, G, fe);
-      return;
-    }
-    // common path: in range, the bridge exists and holds (!(gap > D_rupt));
-    // in range without a bridge and apart: apply does nothing (zero force)
-    int vec = 0;
-    for (int q = 0; q < 4; ++q)
-    {
-      const PendularBridge::State &s = std::get<1>(e[q].state);
-      const bool in                  = ((in_range >> q) & 1) != 0;
-      if (in && s.exists && !(G[simd::g_gap][q] > s.rupture_gap))
-        vec |= 1 << q;
-      else if (in && !s.exists && G[simd::g_gap][q] > 0.0)
-        fe[0][q] = fe[1][q] = fe[2][q] = 0.0;
-      else
-        lane(e[q], in, G, q, fe);
-    }
-    if (vec != 0)
-      table_forces(e, vec, G, fe);
-#else
-    simd::LaneEffect<PendularBridge>::block(e, in_range, G, fe);
-#endif
-  }
+  static constexpr bool in_registers = true;
 
 #if MICRO_SIMD_AVX2
+  /// The forces of PendularBridge on the 4 pairs of a kernel block (as
+  /// simd::LaneEffect::block) from the block's geometry in registers: X's
+  /// force on lane q into lane q of fe[0..2] (zero, with the state reset, out
+  /// of range). The lanes of the common path are found with vector compares
+  /// and evaluated in registers (table_lanes); the geometry is stored for
+  /// scalar code only on blocks with a lane off it.
+  template <typename Entry>
+  __attribute__((target("avx2"), always_inline)) void
+  block_registers(Entry *e, const simd::BlockGeometry &g, __m256d fe[3]) const
+  {
+    using namespace simd::detail;
+    const PendularBridge::Params &p = *params;
+    const __m256d zero              = _mm256_setzero_pd();
+    alignas(32) double G[simd::g_columns][4], f[3][4];
+    if (p.model != BridgeModel::table)
+    {
+      for (int k = 0; k < 3; ++k)
+        _mm256_store_pd(f[k], zero);
+      g.store(G);
+      simd::LaneEffect<PendularBridge>::block(e, g.in_range_bits, G, f);
+      for (int k = 0; k < 3; ++k)
+        fe[k] = _mm256_load_pd(f[k]);
+      return;
+    }
+    // common path (vec): in range, the bridge exists and holds (!(gap >
+    // D_rupt)); zero force and no change: in range without a bridge and
+    // apart; out of range: the state reset; the rest (formation, rupture)
+    // lane by lane with PendularBridge::apply
+    const PendularBridge::State *s[4];
+    int exists = 0;
+    for (int q = 0; q < 4; ++q)
+    {
+      s[q] = &std::get<1>(e[q].state);
+      exists |= int(s[q]->exists) << q;
+    }
+    const __m256d rupt_m = _mm256_setr_pd(
+        s[0]->rupture_gap, s[1]->rupture_gap, s[2]->rupture_gap, s[3]->rupture_gap);
+    const int in     = g.in_range_bits;
+    const int holds  = ~_mm256_movemask_pd(_mm256_cmp_pd(g.gap, rupt_m, _CMP_GT_OQ));
+    const int apart  = _mm256_movemask_pd(_mm256_cmp_pd(g.gap, zero, _CMP_GT_OQ));
+    const int vec    = in & exists & holds;
+    const int scalar = in & ~vec & ~(~exists & apart);
+    for (int q = 0; q < 4; ++q)
+      if (!((in >> q) & 1))
+        std::get<1>(e[q].state) = PendularBridge::State{};
+    if (scalar != 0)
+    {
+      for (int k = 0; k < 3; ++k)
+        _mm256_store_pd(f[k], zero);
+      g.store(G);
+      for (int q = 0; q < 4; ++q)
+        if ((scalar >> q) & 1)
+          lane(e[q], true, G, q, f);
+    }
+    for (int k = 0; k < 3; ++k)
+      fe[k] = scalar != 0 ? _mm256_load_pd(f[k]) : zero;
+    if (vec != 0) // after the scalar lanes: form() may grow the curve cache
+      table_lanes(e, vec, g, fe);
+  }
+
  private:
   // attraction() of the table model and force = 0 - A n on the lanes of
-  // `vec` (after the scalar lanes: form() may grow the curve cache).
+  // `vec` into fe (the other lanes of fe kept).
   template <typename Entry>
-  __attribute__((target("avx2"), noinline)) void
-  table_forces(Entry *e, int vec, const double (*G)[4], double (*fe)[4]) const
+  __attribute__((target("avx2"), always_inline)) void
+  table_lanes(Entry *e, int vec, const simd::BlockGeometry &g, __m256d fe[3]) const
   {
     using namespace simd::detail;
     const PendularBridge::Params &p = *params;
@@ -81,8 +111,8 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     }
     const __m256d zero = _mm256_setzero_pd();
     const __m256d one  = _mm256_set1_pd(1.0);
-    const __m256d r1 = _mm256_load_pd(G[simd::g_r1]), r2 = _mm256_load_pd(G[simd::g_r2]);
-    const __m256d gap = _mm256_load_pd(G[simd::g_gap]);
+    const __m256d r1 = g.r1, r2 = g.r2;
+    const __m256d gap = g.gap;
     // rmin = r1 < r2 ? r1 : r2
     const __m256d rmin = select(_mm256_cmp_pd(r1, r2, _CMP_LT_OQ), r1, r2);
     // BridgeTable::force_on_curve(curve, D*_rupt, gap / rmin)
@@ -92,13 +122,13 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     const __m256d gp     = _mm256_and_pd(_mm256_cmp_pd(gs, zero, _CMP_GT_OQ), gs);
     const __m256d w      = mul(_mm256_sqrt_pd(sub(one, _mm256_div_pd(gp, R))),
                           _mm256_set1_pd(double(nw - 1)));
-    __m128i s            = _mm_sub_epi32(_mm256_cvttpd_epi32(w), _mm_set1_epi32(1));
-    s = _mm_min_epi32(_mm_max_epi32(s, _mm_setzero_si128()), _mm_set1_epi32(nw - 4));
-    const __m256d t = sub(w, _mm256_cvtepi32_pd(s));
+    __m128i si4          = _mm_sub_epi32(_mm256_cvttpd_epi32(w), _mm_set1_epi32(1));
+    si4 = _mm_min_epi32(_mm_max_epi32(si4, _mm_setzero_si128()), _mm_set1_epi32(nw - 4));
+    const __m256d t = sub(w, _mm256_cvtepi32_pd(si4));
     const __m256d a = sub(t, one), b = sub(t, _mm256_set1_pd(2.0)),
                   cc = sub(t, _mm256_set1_pd(3.0));
     alignas(16) int si[4];
-    _mm_store_si128(reinterpret_cast<__m128i *>(si), s);
+    _mm_store_si128(reinterpret_cast<__m128i *>(si), si4);
     __m256d v0, v1, v2, v3;
     {
       __m256d rows[4];
@@ -127,10 +157,7 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     const __m256d m = _mm256_castsi256_pd(_mm256_setr_epi64x(
         vec & 1 ? -1 : 0, vec & 2 ? -1 : 0, vec & 4 ? -1 : 0, vec & 8 ? -1 : 0));
     for (int k = 0; k < 3; ++k)
-    {
-      const __m256d f = sub(zero, mul(A, _mm256_load_pd(G[simd::g_normal + k])));
-      _mm256_store_pd(fe[k], select(m, f, _mm256_load_pd(fe[k])));
-    }
+      fe[k] = select(m, sub(zero, mul(A, g.normal[k])), fe[k]);
   }
 #endif
 };
