@@ -324,6 +324,29 @@ stiffness_row(const double (*A)[4], const double (*B)[4], int q, __m256d l)
   return mul(mul(c, l), l);
 }
 
+// All ones on lane q where bit q of `bits` (0..15) is set, else zero.
+__attribute__((target("avx2"), always_inline)) inline __m256d lane_mask(int bits)
+{
+  alignas(32) static constexpr std::int64_t table[16][4] = {{0, 0, 0, 0},
+                                                            {-1, 0, 0, 0},
+                                                            {0, -1, 0, 0},
+                                                            {-1, -1, 0, 0},
+                                                            {0, 0, -1, 0},
+                                                            {-1, 0, -1, 0},
+                                                            {0, -1, -1, 0},
+                                                            {-1, -1, -1, 0},
+                                                            {0, 0, 0, -1},
+                                                            {-1, 0, 0, -1},
+                                                            {0, -1, 0, -1},
+                                                            {-1, -1, 0, -1},
+                                                            {0, 0, -1, -1},
+                                                            {-1, 0, -1, -1},
+                                                            {0, -1, -1, -1},
+                                                            {-1, -1, -1, -1}};
+  return _mm256_castsi256_pd(
+      _mm256_load_si256(reinterpret_cast<const __m256i *>(table[bits & 15])));
+}
+
 // (v_0 + v_1) + v_2: the scalar x*x + y*y + z*z of squares in a row.
 __attribute__((target("avx2"), always_inline)) inline double sum3(__m256d v)
 {

@@ -68,9 +68,16 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     const int apart  = _mm256_movemask_pd(_mm256_cmp_pd(g.gap, zero, _CMP_GT_OQ));
     const int vec    = in & exists & holds;
     const int scalar = in & ~vec & ~(~exists & apart);
-    for (int q = 0; q < 4; ++q)
-      if (!((in >> q) & 1))
-        std::get<1>(e[q].state) = PendularBridge::State{};
+    // out of range: the state reset, a no-op without a bridge (a State
+    // without one is State{}), so only lanes with one branch (rare: a bridge
+    // breaks before its pair leaves the range)
+    const int reset = ~in & exists & 0xf;
+    if (reset != 0)
+      for (int q = 0; q < 4; ++q)
+        if ((reset >> q) & 1)
+          std::get<1>(e[q].state) = PendularBridge::State{};
+    for (int k = 0; k < 3; ++k)
+      fe[k] = zero;
     if (scalar != 0)
     {
       for (int k = 0; k < 3; ++k)
@@ -79,9 +86,9 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
       for (int q = 0; q < 4; ++q)
         if ((scalar >> q) & 1)
           lane(e[q], true, G, q, f);
+      for (int k = 0; k < 3; ++k)
+        fe[k] = _mm256_load_pd(f[k]);
     }
-    for (int k = 0; k < 3; ++k)
-      fe[k] = scalar != 0 ? _mm256_load_pd(f[k]) : zero;
     if (vec != 0) // after the scalar lanes: form() may grow the curve cache
       table_lanes(e, vec, g, fe);
   }
@@ -99,13 +106,11 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     const int nw                    = p.table->gap_nodes();
     const double *cv[4];
     alignas(32) double rupt[4];
-    int first = 0;
-    while (!((vec >> first) & 1))
-      ++first;
     for (int q = 0; q < 4; ++q)
     {
-      // lanes off the path read a valid curve and give unused numbers
-      const std::uint32_t k = std::get<1>(e[(vec >> q) & 1 ? q : first].state).curve;
+      // lanes off the path read a valid curve and give unused numbers: their
+      // state's own, or State{}'s 0 (the cache holds at least one curve)
+      const std::uint32_t k = std::get<1>(e[q].state).curve;
       cv[q]                 = c.curve(k);
       rupt[q]               = c.rupture_gap(k);
     }
@@ -154,8 +159,7 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
     const __m256d A =
         mul(mul(_mm256_set1_pd(6.283185307179586 * p.surface_tension), rmin), F);
     // force -= A n, from a zero force
-    const __m256d m = _mm256_castsi256_pd(_mm256_setr_epi64x(
-        vec & 1 ? -1 : 0, vec & 2 ? -1 : 0, vec & 4 ? -1 : 0, vec & 8 ? -1 : 0));
+    const __m256d m = lane_mask(vec);
     for (int k = 0; k < 3; ++k)
       fe[k] = select(m, sub(zero, mul(A, g.normal[k])), fe[k]);
   }

@@ -103,7 +103,9 @@ struct PendularBridge
   /// Per-pair history. `curve` and `solver` are process-local handles into
   /// the Params caches: to checkpoint a cell store `exists` only and call
   /// reattach() on each pair after loading (the rest follows from the radii
-  /// and the suction, which are constant over a bridge's life).
+  /// and the suction, which are constant over a bridge's life). Without a
+  /// bridge (exists false) a State is State{} (rupture, out of range and
+  /// load_state reset it whole; the vectorised kernel relies on it).
   struct State
   {
     bool exists                      = false; ///< a bridge holds the pair
