@@ -392,23 +392,20 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                                                       : mat.apparent_cohesion(ld.suction));
         res.analytic_cohesion = c;
         res.analytic          = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
-        res.analytic_name =
-            std::string(
-                "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; c = c' + "
-                "p_s tan(phi), phi = Material/Friction angle, q = "
-                "Loading/Surcharge") +
+        const std::string terms =
+            std::string("c = c' + p_s tan(phi), phi = Material/Friction angle, q = "
+                        "Loading/Surcharge") +
             (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "") +
             ") [Pa]";
+        res.analytic_name =
+            "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; " + terms;
         if (geostatic)
         {
           res.analytic += 0.5 * gamma * m.footing_width * vesic_ngamma(phi);
           res.analytic_name =
               "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
-              "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); c = "
-              "c' + p_s tan(phi), q = Loading/Surcharge" +
-              std::string(cells ? ", p_s = mean suction stress of the prepared DEM cells"
-                                : "") +
-              ") [Pa]";
+              "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); " +
+              terms;
         }
       }
     }

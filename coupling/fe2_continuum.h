@@ -62,8 +62,8 @@ struct Fe2Result
   bool band_to_surface        = false;
   double analytic             = 0.0; ///< analytic reference (see analytic_name), 0: none
   std::string analytic_name;
-  double analytic_cohesion =
-      0.0; ///< c = c' + p_s tan(phi) of the analytic footing value [Pa]
+  /// c = c' + p_s tan(phi) of the analytic footing value [Pa]
+  double analytic_cohesion = 0.0;
   unsigned int steps = 0, newton_iterations = 0;
   double wall_time = 0.0; ///< [s] (over all invocations of a restarted run)
   WallSplit split;        ///< rank 0's split of wall_time (DEM: max over ranks)

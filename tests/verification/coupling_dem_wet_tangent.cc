@@ -3,11 +3,11 @@
 // of the same cell, and the same for the dry cell.
 //
 // Cells: 160 spheres, D50 20 um, D_max/D_min 2, E = 10 MPa, ks/kn = 0.5,
-// mu = 0.5 (the footing cells of footing_fe2.prm before its dense 30 MPa cells), packed
-// at 10 kPa, prepared to an isotropic total stress of 20 kPa, then extended isotropically
-// by 1e-3 per axis and relaxed (p = 16.5 kPa, wet and dry). Wet: suction 50 kPa, table
-// model (a coarse table built here: radius ratio
-// <= 2.5, s* in [1, 100]; the tangent and the time stepping use the same
+// mu = 0.5 (the footing cells of footing_fe2.prm before its dense 30 MPa
+// cells), packed at 10 kPa, prepared to an isotropic total stress of 20 kPa,
+// then extended isotropically by 1e-3 per axis and relaxed (p = 16.5 kPa, wet
+// and dry). Wet: suction 50 kPa, table model (a coarse table built here:
+// radius ratio <= 2.5, s* in [1, 100]; the tangent and the time stepping use the same
 // table, so its accuracy does not enter); a second wet cell extended by
 // 4e-3 (p = 6.6 kPa) also holds bridges across gaps (F' != 0).
 // 6x6 matrices: C_ab = C_{ij kl}, a = (ij), b = (kl) in xx yy zz xy xz yz
