@@ -143,8 +143,15 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Calibration pressures",
                     "20e3, 40e3, 80e3",
                     List(Double(1.0), 2, 20),
-                    "continuum: confining pressures of the dry triaxial calibration "
-                    "tests [Pa].");
+                    "continuum: confining pressures of the dry calibration tests [Pa].");
+  prm.declare_entry("Calibration test",
+                    "auto",
+                    Selection("auto|triaxial|plane strain"),
+                    "continuum: the dry calibration test. triaxial: sigma_xx = "
+                    "sigma_zz held, fit of the peaks (p, q); plane strain: sigma_xx "
+                    "held, eps_zz = 0, fit of the in-plane peaks (s, t) (the state of a "
+                    "2D macro point); auto: plane strain for Dimension = 2, triaxial "
+                    "for 3.");
   prm.declare_entry("Calibration target strain",
                     "0.1",
                     Double(1e-4, 1.0),
@@ -179,6 +186,7 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
     calibration_pressures.push_back(dealii::Utilities::string_to_double(v));
   calibration_strain   = prm.get_double("Calibration target strain");
   calibration_inertial = prm.get_double("Calibration inertial number");
+  calibration_test     = prm.get("Calibration test");
   prm.leave_subsection();
   if (repartition_every > 0 && fidelity != Fidelity::full &&
       fidelity != Fidelity::adaptive)
@@ -866,8 +874,8 @@ class CalibratedDriver : public Fe2Driver<dim>
   }
   void summary(macro::Problem<dim> &, std::ostream &js) override
   {
-    js << std::setprecision(10)
-       << "  \"calibration\": {\"friction_angle_deg\": " << r_.friction_angle_deg
+    js << std::setprecision(10) << "  \"calibration\": {\"test\": \"" << r_.test
+       << "\", \"friction_angle_deg\": " << r_.friction_angle_deg
        << ", \"cohesion\": " << r_.cohesion << ", \"rms_residual\": " << r_.rms_residual
        << ", \"suction_stress_table\": \"";
     for (std::size_t k = 0; k < r_.suctions.size(); ++k)
@@ -908,18 +916,25 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
       suctions = {ld.suction_cap / 3.0, 2.0 * ld.suction_cap / 3.0, ld.suction_cap};
   }
   std::vector<double> ps(suctions.size(), 0.0);
+  const CalibrationTest test =
+      p.dem.calibration_test == "auto"
+          ? (p.macro.dimension == 2 ? CalibrationTest::plane_strain
+                                    : CalibrationTest::triaxial)
+          : calibration_test(p.dem.calibration_test);
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
     const micro::DryCell dry = make_dry_template(p.micro);
     std::fprintf(stderr,
-                 "[fe2] continuum: calibrating the dry friction angle (%zu triaxial "
+                 "[fe2] continuum: calibrating the dry friction angle (%zu %s "
                  "tests, %zu spheres)\n",
                  p.dem.calibration_pressures.size(),
+                 calibration_test_name(test).c_str(),
                  dry.size());
-    const MohrCoulombFit f = calibrate_triaxial(dry,
-                                                p.dem.calibration_pressures,
-                                                p.dem.calibration_inertial,
-                                                p.dem.calibration_strain);
+    const MohrCoulombFit f = calibrate_dry(dry,
+                                           p.dem.calibration_pressures,
+                                           p.dem.calibration_inertial,
+                                           p.dem.calibration_strain,
+                                           test);
     v                      = {f.friction_angle, f.cohesion, f.rms_residual, 0.0};
     if (!suctions.empty())
     {
@@ -954,6 +969,7 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   if (!table.empty())
     mat.suction_stress = macro::SuctionStress(table, "calibrated suction stress");
   mat.validate();
+  r.test               = calibration_test_name(test);
   r.friction_angle_deg = v[0];
   r.cohesion           = mat.cohesion;
   r.rms_residual       = v[2];

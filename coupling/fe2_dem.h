@@ -73,6 +73,7 @@ std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p,
 /// What the DEM calibration of the continuum surrogate found.
 struct CalibrationReport
 {
+  std::string test;                               ///< "triaxial" | "plane strain"
   double friction_angle_deg = 0;                  ///< dry fit (rve's calibration path)
   double cohesion           = 0;                  ///< dry fit [Pa]
   double rms_residual       = 0;                  ///< [Pa]
@@ -80,10 +81,10 @@ struct CalibrationReport
   double seconds = 0;                             ///< wall time [s]
 };
 
-/// Fidelity continuum: the dry friction angle (and cohesion) from triaxial
-/// tests on the template cell of subsection `Micro` at the Calibration
-/// pressures (rve's calibration code path), and p_s(s) at the suctions of
-/// the macro field (uniform: Loading/Suction; hydrostatic: 1/3, 2/3 and 1 of
+/// Fidelity continuum: the dry friction angle (and cohesion) from triaxial or
+/// plane-strain tests (Coupling/Calibration test) on the template cell of subsection
+/// `Micro` at the Calibration pressures (rve's calibration code path), and p_s(s) at the
+/// suctions of the macro field (uniform: Loading/Suction; hydrostatic: 1/3, 2/3 and 1 of
 /// the cap) from wet cells prepared to the Packing pressure; returns
 /// Material with friction angle, dilatancy angle (= friction angle, as the
 /// continuum examples), cohesion and suction stress table replaced. The

@@ -39,6 +39,8 @@ struct Fe2DemOptions
   std::vector<double> calibration_pressures = {20e3, 40e3, 80e3}; ///< [Pa]
   double calibration_strain                 = 0.1;  ///< triaxial target strain [-]
   double calibration_inertial               = 5e-4; ///< inertial number [-]
+  /// auto | triaxial | plane strain (auto: plane strain in 2D, triaxial in 3D)
+  std::string calibration_test = "auto";
 
   /// Declare the entries (in subsection `Coupling`).
   static void declare_parameters(dealii::ParameterHandler &prm);

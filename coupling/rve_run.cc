@@ -121,12 +121,13 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Loading");
   prm.declare_entry("Path",
                     "triaxial",
-                    Selection("isotropic|triaxial|simple shear|calibration"),
+                    Selection("isotropic|triaxial|plane strain|simple shear|calibration"),
                     "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
                     "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
-                    "imposed; simple shear: dv_x/dy imposed, sigma_yy = sigma_zz held, "
-                    "eps_xx = 0; calibration: triaxial at each 'Calibration pressures' "
-                    "and a Mohr-Coulomb fit.");
+                    "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
+                    "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
+                    "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
+                    "each 'Calibration pressures' and a Mohr-Coulomb fit.");
   prm.declare_entry(
       "Confining pressure",
       "100e3",
@@ -145,12 +146,18 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Target strain",
                     "0.15",
                     Double(1e-6, 10),
-                    "End of the path: eps_yy (triaxial), volumetric strain (isotropic), "
+                    "End of the path: eps_yy (triaxial, plane strain), volumetric strain "
+                    "(isotropic), "
                     "gamma (simple shear) [-].");
   prm.declare_entry("Calibration pressures",
                     "50e3, 100e3, 200e3",
                     List(Double(1e-3), 2, 20),
-                    "Confining pressures of the calibration triaxial tests [Pa].");
+                    "Confining pressures of the calibration tests [Pa].");
+  prm.declare_entry("Calibration test",
+                    "triaxial",
+                    Selection("triaxial|plane strain"),
+                    "calibration: triaxial compression (fit of the peaks (p, q)) or "
+                    "plane strain (fit of the in-plane peaks (s, t)).");
   prm.leave_subsection();
 
   prm.enter_subsection("Control");
@@ -263,6 +270,62 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
   return f;
 }
 
+MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
+                                      const std::vector<double> &t)
+{
+  const std::size_t n = s.size();
+  if (n < 2 || t.size() != n)
+    throw std::invalid_argument("Mohr-Coulomb fit: needs at least 2 (s, t) points");
+  double ms = 0, mt = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    ms += s[k] / n;
+    mt += t[k] / n;
+  }
+  double sss = 0, sst = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    sss += (s[k] - ms) * (s[k] - ms);
+    sst += (s[k] - ms) * (t[k] - mt);
+  }
+  if (!(sss > 0.0))
+    throw std::invalid_argument("Mohr-Coulomb fit: the pressures must differ");
+  MohrCoulombFit f;
+  f.slope     = sst / sss; // sin phi
+  f.intercept = mt - f.slope * ms;
+  if (!(f.slope >= 0.0 && f.slope < 1.0))
+    throw std::invalid_argument(
+        "Mohr-Coulomb fit: plane-strain slope sin(phi) = " + std::to_string(f.slope) +
+        " outside [0, 1) (did the tests reach their peak? a "
+        "larger target strain)");
+  const double phi = std::asin(f.slope);
+  f.friction_angle = phi * 180.0 / M_PI;
+  f.cohesion       = f.intercept / std::cos(phi);
+  double r2        = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const double r = t[k] - (f.intercept + f.slope * s[k]);
+    r2 += r * r;
+  }
+  f.rms_residual = std::sqrt(r2 / n);
+  return f;
+}
+
+CalibrationTest calibration_test(const std::string &name)
+{
+  if (name == "triaxial")
+    return CalibrationTest::triaxial;
+  if (name == "plane strain")
+    return CalibrationTest::plane_strain;
+  throw std::invalid_argument("calibration test '" + name +
+                              "': allowed are triaxial, plane strain");
+}
+
+std::string calibration_test_name(const CalibrationTest t)
+{
+  return t == CalibrationTest::triaxial ? "triaxial" : "plane strain";
+}
+
 namespace
 {
 /// Output files written under NAME.tmp and renamed together by commit();
@@ -328,6 +391,7 @@ struct Settings
   std::string path;
   double confining = 0, rate = 0, inertial = 0, target = 0;
   std::vector<double> calibration;
+  CalibrationTest calibration_test = CalibrationTest::triaxial;
   double gain = 0, max_rate = 0, tol = 0;
   unsigned servo_interval         = 1; ///< steps between servo updates
   micro::ServoStress servo_stress = micro::ServoStress::total; ///< what the servo holds
@@ -380,6 +444,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   for (const auto &v :
        dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
     s.calibration.push_back(dealii::Utilities::string_to_double(v));
+  s.calibration_test = calibration_test(prm.get("Calibration test"));
   prm.leave_subsection();
   prm.enter_subsection("Control");
   s.gain           = prm.get_double("Servo gain");
@@ -715,28 +780,31 @@ PathResult run_path(CellT &cell,
     w.gain            = s.gain;
     if (path == "isotropic")
       w.strain_rate = micro::Vec3::Constant(r.rate);
-    else // triaxial (simple shear is rejected with walls)
+    else // triaxial or plane strain (simple shear is rejected with walls)
     {
       w.strain_rate[1] = r.rate;
       for (int k : {0, 2})
-      {
-        w.stress_controlled[k] = true;
-        w.target_stress[k]     = confining;
-      }
+        if (k == 0 || path == "triaxial")
+        {
+          w.stress_controlled[k] = true;
+          w.target_stress[k]     = confining;
+        }
     }
     ref = w.lengths();
     c   = micro::BoundaryControl{};
   }
   else if (path == "isotropic")
     c.velocity_gradient = -r.rate * Mat3::Identity();
-  else if (path == "triaxial")
+  else if (path == "triaxial" || path == "plane strain")
   {
+    // plane strain: zz is neither stress controlled nor strained (eps_zz = 0)
     c.velocity_gradient(1, 1) = -r.rate;
     for (int k : {0, 2})
-    {
-      c.stress_controlled[k][k] = true;
-      c.target_stress(k, k)     = confining;
-    }
+      if (k == 0 || path == "triaxial")
+      {
+        c.stress_controlled[k][k] = true;
+        c.target_stress(k, k)     = confining;
+      }
   }
   else // simple shear
   {
@@ -762,7 +830,7 @@ PathResult run_path(CellT &cell,
   {
     if (path == "isotropic")
       return e.trace() / s.target;
-    if (path == "triaxial")
+    if (path == "triaxial" || path == "plane strain")
       return e(1, 1) / s.target;
     return -2.0 * e(0, 1) / s.target;
   };
@@ -816,20 +884,32 @@ PathResult run_path(CellT &cell,
   return r;
 }
 
+/// In-plane (x, y) Mohr circle of a stress: centre s and radius t.
+std::pair<double, double> inplane_circle(const Mat3 &sigma)
+{
+  const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
+  const double h = 0.5 * (sigma(0, 0) - sigma(1, 1));
+  return {c, std::sqrt(h * h + sigma(0, 1) * sigma(0, 1))};
+}
+
 struct PathSummary
 {
   Row peak, residual;
   double peak_phi = 0;
+  Row peak_plane; ///< the row of the largest in-plane radius t
 };
 
 PathSummary summarise(const std::vector<Row> &rows)
 {
   PathSummary s;
-  s.peak = rows.front();
+  s.peak       = rows.front();
+  s.peak_plane = rows.front();
   for (const Row &r : rows)
   {
     if (r.q > s.peak.q)
       s.peak = r;
+    if (inplane_circle(r.stress).second > inplane_circle(s.peak_plane.stress).second)
+      s.peak_plane = r;
     s.peak_phi = std::max(s.peak_phi, r.phi);
   }
   const std::size_t first = rows.size() - std::max<std::size_t>(1, rows.size() / 10);
@@ -858,9 +938,21 @@ std::string json_number(double v)
   return o.str();
 }
 
-void write_path_json(std::ostream &o, const PathSummary &ps, const std::string &indent)
+void write_path_json(std::ostream &o,
+                     const PathSummary &ps,
+                     const std::string &indent,
+                     const bool plane)
 {
   const Row &pk = ps.peak;
+  if (plane)
+  {
+    const auto [sp, tp] = inplane_circle(ps.peak_plane.stress);
+    o << indent << "\"peak_inplane_s\": " << json_number(sp) << ",\n"
+      << indent << "\"peak_inplane_t\": " << json_number(tp) << ",\n"
+      << indent << "\"peak_inplane_friction_angle_deg\": "
+      << json_number(sp > 0 ? std::asin(std::min(1.0, tp / sp)) * 180.0 / M_PI : 0.0)
+      << ",\n";
+  }
   o << indent << "\"peak_q\": " << json_number(pk.q) << ",\n"
     << indent << "\"p_at_peak\": " << json_number(pk.p) << ",\n"
     << indent << "\"q_over_p_at_peak\": " << json_number(pk.p > 0 ? pk.q / pk.p : 0)
@@ -902,10 +994,39 @@ void write_wet_json(std::ostream &o,
 }
 } // namespace
 
-MohrCoulombFit calibrate_triaxial(const micro::DryCell &base,
-                                  const std::vector<double> &pressures,
-                                  const double inertial,
-                                  const double target_strain)
+namespace
+{
+/// The fit of `test` through the peaks of its paths.
+MohrCoulombFit fit_peaks(const std::vector<PathSummary> &peaks, CalibrationTest test)
+{
+  std::vector<double> a, b;
+  for (const PathSummary &sm : peaks)
+    if (test == CalibrationTest::triaxial)
+    {
+      a.push_back(sm.peak.p);
+      b.push_back(sm.peak.q);
+    }
+    else
+    {
+      const auto [sp, tp] = inplane_circle(sm.peak_plane.stress);
+      a.push_back(sp);
+      b.push_back(tp);
+    }
+  return test == CalibrationTest::triaxial ? fit_mohr_coulomb(a, b)
+                                           : fit_mohr_coulomb_plane(a, b);
+}
+
+const char *path_of(CalibrationTest test)
+{
+  return test == CalibrationTest::triaxial ? "triaxial" : "plane strain";
+}
+} // namespace
+
+MohrCoulombFit calibrate_dry(const micro::DryCell &base,
+                             const std::vector<double> &pressures,
+                             const double inertial,
+                             const double target_strain,
+                             const CalibrationTest test)
 {
   Settings s;
   s.gain      = 0.05;
@@ -914,16 +1035,14 @@ MohrCoulombFit calibrate_triaxial(const micro::DryCell &base,
   s.inertial  = inertial;
   s.target    = target_strain;
   s.rows      = 200;
-  std::vector<double> ps, qs;
+  std::vector<PathSummary> peaks;
   for (const double pc : pressures)
   {
     micro::DryCell cell = base;
     consolidate(cell, pc, s, nullptr);
-    const PathSummary sm = summarise(run_path(cell, "triaxial", pc, s, nullptr).rows);
-    ps.push_back(sm.peak.p);
-    qs.push_back(sm.peak.q);
+    peaks.push_back(summarise(run_path(cell, path_of(test), pc, s, nullptr).rows));
   }
-  return fit_mohr_coulomb(ps, qs);
+  return fit_peaks(peaks, test);
 }
 
 void check_rve(const dealii::ParameterHandler &prm)
@@ -1027,15 +1146,17 @@ void run_rve(const dealii::ParameterHandler &prm)
            << ",\n  \"porosity_after_consolidation\": " << json_number(porosity0)
            << ",\n  \"steps\": " << r.steps << ",\n  \"remaps\": " << cell.remaps()
            << ",\n";
-      write_path_json(json, ps, "  ");
+      write_path_json(json, ps, "  ", s.path == "plane strain");
       write_wet_json(json, r.rows, s.bridges, "  ");
       if (!s.save_as.empty())
         packing = base.packing();
     }
     else
     {
-      std::vector<double> ps, qs;
-      json << ",\n  \"tests\": [";
+      std::vector<PathSummary> peaks;
+      const bool plane = s.calibration_test == CalibrationTest::plane_strain;
+      json << ",\n  \"calibration_test\": \"" << calibration_test_name(s.calibration_test)
+           << "\",\n  \"tests\": [";
       for (std::size_t k = 0; k < s.calibration.size(); ++k)
       {
         auto cell       = base;
@@ -1044,34 +1165,44 @@ void run_rve(const dealii::ParameterHandler &prm)
                     "rve: calibration " + std::to_string(k + 1) + "/" +
                         std::to_string(s.calibration.size()));
         particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
-        PathResult r = run_path(cell, "triaxial", pc, s, &pr);
+        PathResult r = run_path(cell, path_of(s.calibration_test), pc, s, &pr);
         pr.done();
         particle_steps += r.steps * cell.size();
         write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
         const PathSummary sm = summarise(r.rows);
-        ps.push_back(sm.peak.p);
-        qs.push_back(sm.peak.q);
+        peaks.push_back(sm);
         json << (k ? ",\n" : "\n")
              << "    {\n      \"confining_pressure\": " << json_number(pc)
              << ",\n      \"history\": \"history_" << k + 1 << ".csv\",\n";
-        write_path_json(json, sm, "      ");
+        write_path_json(json, sm, "      ", plane);
         write_wet_json(json, r.rows, s.bridges, "      ");
         json << "\n    }";
       }
       json << "\n  ]";
-      const MohrCoulombFit f = fit_mohr_coulomb(ps, qs);
+      const MohrCoulombFit f = fit_peaks(peaks, s.calibration_test);
       std::ostream &cj       = out.open("calibration.json");
-      cj << "{\n  \"model\": \"Mohr-Coulomb, q = M (p + c cot phi), triaxial "
-            "compression\",\n"
+      cj << "{\n  \"model\": \""
+         << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
+                   : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression")
+         << "\",\n"
          << "  \"friction_angle_deg\": " << json_number(f.friction_angle) << ",\n"
          << "  \"cohesion\": " << json_number(f.cohesion) << ",\n"
-         << "  \"slope_M\": " << json_number(f.slope) << ",\n"
-         << "  \"intercept_q\": " << json_number(f.intercept) << ",\n"
+         << (plane ? "  \"slope_sin_phi\": " : "  \"slope_M\": ") << json_number(f.slope)
+         << ",\n"
+         << (plane ? "  \"intercept_t\": " : "  \"intercept_q\": ")
+         << json_number(f.intercept) << ",\n"
          << "  \"rms_residual\": " << json_number(f.rms_residual) << ",\n"
          << "  \"limit_states\": [";
-      for (std::size_t k = 0; k < ps.size(); ++k)
-        cj << (k ? ", " : "") << "{\"p\": " << json_number(ps[k])
-           << ", \"q\": " << json_number(qs[k]) << "}";
+      for (std::size_t k = 0; k < peaks.size(); ++k)
+      {
+        const Row &pk       = peaks[k].peak;
+        const auto [sp, tp] = inplane_circle(peaks[k].peak_plane.stress);
+        cj << (k ? ", " : "") << "{\"p\": " << json_number(pk.p)
+           << ", \"q\": " << json_number(pk.q);
+        if (plane)
+          cj << ", \"s\": " << json_number(sp) << ", \"t\": " << json_number(tp);
+        cj << "}";
+      }
       cj << "]\n}\n";
       json << ",\n  \"mohr_coulomb\": {\"friction_angle_deg\": "
            << json_number(f.friction_angle)

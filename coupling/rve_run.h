@@ -27,31 +27,53 @@ void run_rve(const dealii::ParameterHandler &prm);
 /// InputError naming the entry on inconsistent input.
 void check_rve(const dealii::ParameterHandler &prm);
 
-/// A Mohr-Coulomb envelope q = M (p + c cot phi) fitted to limit states
-/// (p_k, q_k), triaxial compression: M = 6 sin phi / (3 - sin phi).
+/// A Mohr-Coulomb envelope fitted to limit states. Triaxial compression:
+/// q = M (p + c cot phi) through (p_k, q_k), M = 6 sin phi / (3 - sin phi).
+/// Plane strain (the in-plane Mohr circles): t = s sin phi + c cos phi through
+/// (s_k, t_k), s = (s1 + s3)/2, t = (s1 - s3)/2.
 struct MohrCoulombFit
 {
   double friction_angle = 0; ///< phi [deg]
   double cohesion       = 0; ///< c [Pa]
-  double slope          = 0; ///< M [-]
-  double intercept      = 0; ///< q at p = 0 [Pa]
-  double rms_residual   = 0; ///< root mean square of q - fit [Pa]
+  double slope          = 0; ///< M (triaxial) or sin phi (plane strain) [-]
+  double intercept      = 0; ///< q (triaxial) or t (plane strain) at p = s = 0 [Pa]
+  double rms_residual   = 0; ///< root mean square of q - fit or t - fit [Pa]
 };
+
+/// The test whose peaks a calibration fits.
+enum class CalibrationTest
+{
+  triaxial,    ///< sigma_xx = sigma_zz held, eps_yy imposed: (p, q) at the peak of q
+  plane_strain ///< sigma_xx held, eps_zz = 0, eps_yy imposed: (s, t) at the peak of t
+};
+
+/// "triaxial" | "plane strain" to the enum; throws std::invalid_argument.
+CalibrationTest calibration_test(const std::string &name);
+/// The enum's name as in the parameter files.
+std::string calibration_test_name(CalibrationTest t);
 
 /// Least-squares line through (p, q) mapped to phi and c (PHYSICS.md §1).
 /// Throws std::invalid_argument for fewer than 2 points or equal pressures.
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
                                 const std::vector<double> &q);
 
+/// Least-squares line t = s sin phi + c cos phi through the in-plane limit
+/// states (s_k, t_k) (plane strain). Throws std::invalid_argument for fewer
+/// than 2 points, equal s, or a slope outside [0, 1).
+MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
+                                      const std::vector<double> &t);
+
 /// rve's calibration path without files: for each confining pressure a copy
 /// of `cell` is consolidated isotropically (servo gain 0.05, tolerance 1 %)
-/// and sheared in triaxial compression to `target_strain` at the inertial
-/// number `inertial`; fit_mohr_coulomb of the peak (p, q). Throws
+/// and sheared (triaxial compression or plane strain, `test`) to
+/// `target_strain` at the inertial number `inertial`; fit_mohr_coulomb of the
+/// peaks (p, q) or fit_mohr_coulomb_plane of the peaks (s, t). Throws
 /// std::runtime_error when a test does not finish.
-MohrCoulombFit calibrate_triaxial(const micro::DryCell &cell,
-                                  const std::vector<double> &pressures,
-                                  double inertial,
-                                  double target_strain);
+MohrCoulombFit calibrate_dry(const micro::DryCell &cell,
+                             const std::vector<double> &pressures,
+                             double inertial,
+                             double target_strain,
+                             CalibrationTest test);
 
 /// Mobilised friction angle asin((s1 - s3)/(s1 + s3)) of a compression
 /// positive stress [deg] (0 if s1 + s3 <= 0).

@@ -9,7 +9,8 @@
 #   WET_SETTLEMENT (default 0.08 m) is the settlement ramp of the wet runs
 #   (their capacity is ~3x the dry one, so they need a longer ramp).
 # Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
-#   q_u = c N_c + q N_q with the calibrated friction angle phi and the
+#   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
+#   tests: Coupling/Calibration test = auto in 2D) and the
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
 #   (PHYSICS.md §4); taken from the continuum run's summary.json.
 # Cost: each DEM run is one footing_fe2 run (docs/fe2.md: ~6 min dry on 2
@@ -27,12 +28,15 @@ run() { # name, extra --set arguments
     > "$out/$name.log" 2>&1 || { echo "fe2 failed, see $out/$name.log" >&2; exit 1; }
 }
 run dry_full
-run dry_continuum --set "Coupling/Fidelity=continuum"
+# the continuum has no DEM noise: Newton to its own tolerance (no noise acceptance)
+cont=(--set "Coupling/Fidelity=continuum" --set "Macro/Newton noise tolerance=0"
+      --set "Macro/Max Newton iterations=30")
+run dry_continuum "${cont[@]}"
 for s in $suctions; do
   wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s"
        --set "Loading/Maximum settlement=${WET_SETTLEMENT:-0.08}")
   run "wet_${s}_full" "${wet[@]}"
-  run "wet_${s}_continuum" "${wet[@]}" --set "Coupling/Fidelity=continuum"
+  run "wet_${s}_continuum" "${wet[@]}" "${cont[@]}"
 done
 python3 - "$out" $suctions <<'PY'
 import json, math, sys

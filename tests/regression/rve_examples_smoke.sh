@@ -3,7 +3,11 @@
 # each run exits 0 and leaves history.csv (documented header, >= 3 rows),
 # summary.json (peak_q, wall_time, particle_steps_per_second) and used.prm,
 # and no *.tmp file. The calibration example also leaves calibration.json
-# with a friction angle. Reference: docs/rve.md (file formats).
+# with a friction angle. The plane-strain path (triaxial_dry.prm with
+# Loading/Path = plane strain) keeps eps_zz = 0 exactly and sigma_xx at the
+# confining pressure (servo, within 3 %), and summary.json gives the in-plane
+# peak; a plane-strain calibration says so in calibration.json.
+# Reference: docs/rve.md (file formats).
 # Usage: rve_examples_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -36,4 +40,31 @@ for ex in isotropic triaxial_dry simple_shear_dry calibration_dry; do
     { echo "FAIL $ex: calibration.json lacks friction_angle_deg"; fail=1; }; }
   echo "ok   $ex"
 done
+
+out="$work/plane_strain"
+if "$bin/rve" "$src/examples/rve/triaxial_dry.prm" --output "$out" "${small[@]}" \
+     --set "Loading/Path=plane strain" --set "Loading/Target strain=0.01" \
+     > plane_strain.log 2>&1; then
+  # columns: 11 eps_zz, 12 sig_xx (header above); rows after the first
+  awk -F, 'NR > 2 { if ($11 != 0) bad = "eps_zz " $11;
+                    if ($12 < 0.97e5 || $12 > 1.03e5) bad = "sig_xx " $12 }
+           END { if (bad != "") { print "FAIL plane strain: " bad; exit 1 } }' \
+      "$out/history.csv" || fail=1
+  grep -q '"peak_inplane_friction_angle_deg"' "$out/summary.json" ||
+    { echo "FAIL plane strain: summary lacks peak_inplane_friction_angle_deg"; fail=1; }
+  echo "ok   plane strain"
+else
+  echo "FAIL plane strain: rve failed"; cat plane_strain.log; fail=1
+fi
+out="$work/calibration_plane"
+if "$bin/rve" "$src/examples/rve/calibration_dry.prm" --output "$out" "${small[@]}" \
+     --set "Loading/Calibration test=plane strain" --set "Loading/Target strain=0.05" \
+     --set "Loading/Calibration pressures=50e3, 100e3" > calibration_plane.log 2>&1; then
+  grep -q '"model": "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"' \
+      "$out/calibration.json" && grep -q '"t":' "$out/calibration.json" ||
+    { echo "FAIL calibration plane strain: calibration.json"; cat "$out/calibration.json"; fail=1; }
+  echo "ok   calibration plane strain"
+else
+  echo "FAIL calibration plane strain: rve failed"; cat calibration_plane.log; fail=1
+fi
 exit $fail

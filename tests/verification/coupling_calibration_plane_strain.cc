@@ -1,0 +1,119 @@
+// The two Mohr-Coulomb calibrations of the continuum surrogate (rve's
+// calibration path, Coupling/Calibration test): triaxial, q = M (p + c cot phi)
+// through the peaks (p, q); plane strain, t = s sin phi + c cos phi through the
+// in-plane peaks (s, t).
+//
+// 1. Both fits recover phi and c of exact Mohr-Coulomb limit states to
+//    round-off (the envelope formulas of PHYSICS.md §1 and their inverses).
+// 2. The same triaxial limit states (sigma_2 = sigma_3) give the same phi and c
+//    through either fit: the in-plane circle of a triaxial state is its
+//    largest Mohr circle, so a Mohr-Coulomb material has one phi for both.
+// 3. A dense DEM cell is stronger in plane strain than in triaxial compression
+//    (laboratory sands: Lade & Duncan 1973, Cornforth 1964; DEM: Thornton
+//    2000, Geotechnique 50(1)): phi_ps - phi_tx from 1 to 12 degrees. A plane
+//    strain path that held sigma_zz instead of eps_zz = 0 is the triaxial test
+//    and gives exactly phi_tx (the cells are deterministic), so this fails.
+#include "unit/coupling_dem_fixture.h"
+
+#include <cmath>
+#include <coupling/rve_run.h>
+#include <gtest/gtest.h>
+#include <stdexcept>
+#include <vector>
+
+namespace
+{
+constexpr double deg = M_PI / 180.0;
+
+/// Triaxial compression limit state at confining sigma_3: q = M (p + c cot phi)
+/// with p = sigma_3 + q/3 solved for q.
+std::pair<double, double> triaxial_limit(double sigma3, double phi_deg, double c)
+{
+  const double sp = std::sin(phi_deg * deg);
+  const double M  = 6.0 * sp / (3.0 - sp);
+  const double a  = c / std::tan(phi_deg * deg);
+  const double q  = M * (sigma3 + a) / (1.0 - M / 3.0);
+  return {sigma3 + q / 3.0, q};
+}
+} // namespace
+
+TEST(CalibrationFit, PlaneStrainRecoversPhiAndCohesion)
+{
+  const double phi = 37.5, c = 2.5e3;
+  std::vector<double> s, t;
+  for (double sm : {10e3, 25e3, 60e3, 90e3})
+  {
+    s.push_back(sm);
+    t.push_back(sm * std::sin(phi * deg) + c * std::cos(phi * deg));
+  }
+  const coupling::MohrCoulombFit f = coupling::fit_mohr_coulomb_plane(s, t);
+  EXPECT_NEAR(f.friction_angle, phi, 1e-10);
+  EXPECT_NEAR(f.cohesion, c, 1e-7);
+  EXPECT_LT(f.rms_residual, 1e-8);
+}
+
+TEST(CalibrationFit, TriaxialRecoversPhiAndCohesion)
+{
+  const double phi = 31.0, c = 1.2e3;
+  std::vector<double> p, q;
+  for (double s3 : {20e3, 40e3, 80e3})
+  {
+    const auto [pk, qk] = triaxial_limit(s3, phi, c);
+    p.push_back(pk);
+    q.push_back(qk);
+  }
+  const coupling::MohrCoulombFit f = coupling::fit_mohr_coulomb(p, q);
+  EXPECT_NEAR(f.friction_angle, phi, 1e-10);
+  EXPECT_NEAR(f.cohesion, c, 1e-7);
+}
+
+TEST(CalibrationFit, BothFitsAgreeOnTriaxialStates)
+{
+  const double phi = 33.0, c = 800.0;
+  std::vector<double> p, q, s, t;
+  for (double s3 : {15e3, 45e3, 100e3})
+  {
+    const auto [pk, qk] = triaxial_limit(s3, phi, c);
+    p.push_back(pk);
+    q.push_back(qk);
+    const double s1 = s3 + qk; // sigma_1 = sigma_3 + q in triaxial compression
+    s.push_back(0.5 * (s1 + s3));
+    t.push_back(0.5 * (s1 - s3));
+  }
+  const auto ft = coupling::fit_mohr_coulomb(p, q);
+  const auto fp = coupling::fit_mohr_coulomb_plane(s, t);
+  EXPECT_NEAR(fp.friction_angle, ft.friction_angle, 1e-9);
+  EXPECT_NEAR(fp.cohesion, ft.cohesion, 1e-6);
+}
+
+TEST(CalibrationFit, PlaneStrainRejectsBadInput)
+{
+  EXPECT_THROW(coupling::fit_mohr_coulomb_plane({1e3}, {1e3}), std::invalid_argument);
+  EXPECT_THROW(coupling::fit_mohr_coulomb_plane({1e3, 1e3}, {5e2, 6e2}),
+               std::invalid_argument);
+  // t growing faster than s: sin(phi) > 1
+  EXPECT_THROW(coupling::fit_mohr_coulomb_plane({1e3, 2e3}, {0.0, 2e3}),
+               std::invalid_argument);
+  EXPECT_EQ(coupling::calibration_test("plane strain"),
+            coupling::CalibrationTest::plane_strain);
+  EXPECT_THROW(coupling::calibration_test("biaxial"), std::invalid_argument);
+}
+
+TEST(CalibrationDem, PlaneStrainIsStrongerThanTriaxial)
+{
+  const micro::DryCell cell = coupling_test::template_cell();
+  const std::vector<double> pressures{25e3, 50e3};
+  const double inertial = 5e-4, strain = 0.06;
+  const auto tx = coupling::calibrate_dry(
+      cell, pressures, inertial, strain, coupling::CalibrationTest::triaxial);
+  const auto ps = coupling::calibrate_dry(
+      cell, pressures, inertial, strain, coupling::CalibrationTest::plane_strain);
+  std::printf("phi triaxial %.3f deg (c %.1f Pa), plane strain %.3f deg (c %.1f Pa)\n",
+              tx.friction_angle,
+              tx.cohesion,
+              ps.friction_angle,
+              ps.cohesion);
+  EXPECT_GT(tx.friction_angle, 15.0);
+  EXPECT_GT(ps.friction_angle, tx.friction_angle + 1.0);
+  EXPECT_LT(ps.friction_angle, tx.friction_angle + 12.0);
+}
