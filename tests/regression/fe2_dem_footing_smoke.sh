@@ -3,7 +3,9 @@
 # every Gauss point a DEM cell) on 2 ranks, cut to 2 footing steps on 8 cells
 # (32 points): fe2 exits 0, curve.csv has the DEM columns of docs/fe2.md
 # with DEM trials > 0 and imbalance >= 1 in every step, summary.json has the
-# wall time split and the dem block, the fields carry the DEM fields.
+# wall time split and the dem block, the fields carry the DEM fields. The
+# same cut footing with Coupling/Fidelity = continuum calibrates from
+# plane-strain tests (Calibration test = auto in 2D) and says so.
 # Usage: fe2_dem_footing_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -36,5 +38,18 @@ for k in ["dem", "assembly_without_dem", "linear_solver", "output"]:
     assert k in j["wall_time_split_s"], k
 assert j["dem"]["trials"] > 0 and j["dem"]["preparations"] >= 1
 print("ok   %d rows, DEM %.3g s, imbalance max %.3g" % (len(rows), j["wall_time_split_s"]["dem"], j["dem"]["imbalance_max"]))
+PY
+mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_fe2.prm" --output cont \
+  --set "Coupling/Fidelity=continuum" --set "Coupling/Calibration pressures=10e3, 20e3" \
+  --set "Coupling/Calibration target strain=0.05" \
+  --set "Loading/Maximum settlement=0.001" --set "Loading/Initial step=0.5" --set "Loading/Maximum step=0.5" \
+  --set "Macro/Cells beside footing=2" --set "Macro/Cells in depth=2" > cont.txt 2>&1 \
+  || { echo "FAIL fe2 continuum exit $?"; tail -20 cont.txt; exit 1; }
+python3 - <<'PY' || fail=1
+import json
+c = json.load(open("cont/summary.json"))["calibration"]
+assert c["test"] == "plane strain", c
+assert 20.0 < c["friction_angle_deg"] < 60.0, c
+print("ok   continuum: plane-strain calibration, phi %.2f deg" % c["friction_angle_deg"])
 PY
 exit $fail
