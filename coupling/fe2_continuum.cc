@@ -469,14 +469,22 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
           ld.suction_distribution == "uniform")
       {
         const double phi = mat.friction_angle * M_PI / 180.0;
-        const double c   = mat.cohesion + mat.apparent_cohesion(ld.suction);
+        // DEM cells: their own suction stress, as for the footing
+        const double ps_cells = driver ? driver->cells_suction_stress()
+                                       : std::numeric_limits<double>::quiet_NaN();
+        const bool cells      = std::isfinite(ps_cells);
+        const double c        = mat.cohesion + (cells ? ps_cells * std::tan(phi)
+                                                      : mat.apparent_cohesion(ld.suction));
+        res.analytic_cohesion = c;
         if (ld.type == "gravity increase")
         {
           res.analytic =
               macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
           res.analytic_name =
-              "critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the log-spiral "
-              "upper bound (Chen 1975; 6.687 at phi = 30 deg), c = c' + p_s tan(phi)";
+              std::string("critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
+                          "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
+                          "c' + p_s tan(phi), phi = Material/Friction angle") +
+              (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "");
         }
         else
         {
