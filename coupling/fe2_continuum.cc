@@ -481,9 +481,10 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
           res.analytic =
               macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
           res.analytic_name =
-              std::string("critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
-                          "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
-                          "c' + p_s tan(phi), phi = Material/Friction angle") +
+              std::string(
+                  "critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
+                  "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
+                  "c' + p_s tan(phi), phi = Material/Friction angle") +
               (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "");
         }
         else
