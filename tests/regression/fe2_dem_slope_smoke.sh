@@ -31,7 +31,8 @@ assert abs(j["limit_gravity_factor"] - 0.5) < 1e-12, j["limit_gravity_factor"]
 assert j["analytic"] > 0.5 and "DEM cells" in j["analytic_name"], (j["analytic"], j["analytic_name"])
 print("ok   %d gravity steps, DEM %.3g s" % (len(rows), j["wall_time_split_s"]["dem"]))
 PY
-python3 - <<'PY' || fail=1
+# histories.h5 with h5py of Debian's python3-h5py (as regression/fe2_restart.sh)
+/usr/bin/python3 - <<'PY' || fail=1
 import h5py, numpy as np
 f = h5py.File("out/histories.h5", "r")
 ps = f["state/suction_stress"][-1, :]
