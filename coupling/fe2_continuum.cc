@@ -369,7 +369,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       st.gravity     = [geostatic](double) { return geostatic ? 1.0 : 0.0; };
       const double d = ld.max_settlement;
       st.settlement  = [d](double l) { return d * l; };
-      st.limit       = macro::LimitMode::peak_load;
+      st.limit       = ld.stop_at_peak ? macro::LimitMode::peak_load
+                                       : macro::LimitMode::non_convergence;
       st.control     = ctl;
       stage_end      = 1.0;
       const auto r   = run_stage(geostatic ? 1 : 0, st);

@@ -228,7 +228,13 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
       "0.005",
       Double(0.0, 1.0),
       "Peak load: stop when the load rate falls below this share of the initial "
-      "rate in two consecutive steps.");
+      "rate in two consecutive steps (footing, with Stop at peak).");
+  prm.declare_entry("Stop at peak",
+                    "true",
+                    Bool(),
+                    "Footing: stop at the peak load (Plateau ratio); false: go on "
+                    "to the Maximum settlement or to the first step without "
+                    "equilibrium at the Minimum step.");
   prm.declare_entry(
       "Maximum steps", "400", Integer(1, 100000), "Steps per stage at most.");
   prm.leave_subsection();
@@ -257,6 +263,7 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   fast_iterations       = prm.get_integer("Fast Newton iterations");
   max_new_failure_share = prm.get_double("Max new failure share");
   plateau_ratio         = prm.get_double("Plateau ratio");
+  stop_at_peak          = prm.get_bool("Stop at peak");
   max_steps             = prm.get_integer("Maximum steps");
   prm.leave_subsection();
   if (!(fs_low < fs_high))
