@@ -2,7 +2,9 @@
 # Smoke test of examples/footing/footing_continuum.prm on 2 ranks with a short
 # settlement ramp: fe2 exits 0 and writes curve.csv (header of docs/fe2.md,
 # settlement and pressure rising), summary.json (keys of docs/fe2.md),
-# fields.pvd with .pvtu/.vtu pieces of both ranks, used.prm.
+# fields.pvd with .pvtu/.vtu pieces of both ranks, used.prm. Loading/Stop at
+# peak: with Plateau ratio 0.9 the ramp stops early at a "peak load"; with
+# Stop at peak = false the same run goes on to the end of its ramp.
 # Usage: fe2_footing_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -30,5 +32,18 @@ for k in ["type", "cells", "dofs", "mpi_ranks", "limit_detected", "limit_pressur
     assert k in j, k
 assert j["mpi_ranks"] == 2 and j["steps"] == len(rows)
 print("ok   curve.csv (%d rows), summary.json, fields" % len(rows))
+PY
+for stop in true false; do
+  mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_continuum.prm" --output "peak_$stop" \
+    --set "Loading/Maximum settlement=0.006" --set "Loading/Plateau ratio=0.9" \
+    --set "Loading/Stop at peak=$stop" > "peak_$stop.txt" 2>&1 \
+    || { echo "FAIL fe2 (Stop at peak = $stop) exit $?"; tail -20 "peak_$stop.txt"; fail=1; }
+done
+python3 - <<'PY' || fail=1
+import json
+a = json.load(open("peak_true/summary.json")); b = json.load(open("peak_false/summary.json"))
+assert a["message"].startswith("peak load") and a["settlement_at_end_m"] < 0.006 - 1e-9, a["message"]
+assert b["message"] == "end of stage reached" and abs(b["settlement_at_end_m"] - 0.006) < 1e-12, b["message"]
+print("ok   Stop at peak: stops at %.4g m; false: reaches %.4g m" % (a["settlement_at_end_m"], b["settlement_at_end_m"]))
 PY
 exit $fail
