@@ -171,7 +171,18 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   macro::Problem<dim> problem(comm, s);
   make_mesh<dim>(m, problem.triangulation());
 
-  const bool mc        = mat.model == macro::MaterialParameters::Model::mohr_coulomb;
+  const bool mc = mat.model == macro::MaterialParameters::Model::mohr_coulomb;
+  // c = c' + p_s tan(phi) of the analytic estimates: p_s of the prepared DEM cells
+  // (their mean) in a DEM run, else Material's suction stress; second: from cells
+  auto analytic_cohesion = [&](const double phi) -> std::pair<double, bool>
+  {
+    const double ps_cells = driver ? driver->cells_suction_stress()
+                                   : std::numeric_limits<double>::quiet_NaN();
+    const bool cells      = std::isfinite(ps_cells);
+    return {mat.cohesion +
+                (cells ? ps_cells * std::tan(phi) : mat.apparent_cohesion(ld.suction)),
+            cells};
+  };
   const double k0      = 1.0 - std::sin(mat.friction_angle * M_PI / 180.0);
   const bool geostatic = footing && weight;
   Fe2Context<dim> context;
@@ -384,13 +395,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       res.band_to_surface   = last.band_to_surface;
       if (mc && ld.suction_distribution == "uniform")
       {
-        const double phi = mat.friction_angle * M_PI / 180.0;
-        // DEM cells: their own suction stress (mean of the prepared cells)
-        const double ps_cells = driver ? driver->cells_suction_stress()
-                                       : std::numeric_limits<double>::quiet_NaN();
-        const bool cells      = std::isfinite(ps_cells);
-        const double c        = mat.cohesion + (cells ? ps_cells * std::tan(phi)
-                                                      : mat.apparent_cohesion(ld.suction));
+        const double phi      = mat.friction_angle * M_PI / 180.0;
+        const auto [c, cells] = analytic_cohesion(phi);
         res.analytic_cohesion = c;
         res.analytic          = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
         const std::string terms =
@@ -469,13 +475,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       if (m.geometry == "slope" && m.slope_angle >= 90.0 &&
           ld.suction_distribution == "uniform")
       {
-        const double phi = mat.friction_angle * M_PI / 180.0;
-        // DEM cells: their own suction stress, as for the footing
-        const double ps_cells = driver ? driver->cells_suction_stress()
-                                       : std::numeric_limits<double>::quiet_NaN();
-        const bool cells      = std::isfinite(ps_cells);
-        const double c        = mat.cohesion + (cells ? ps_cells * std::tan(phi)
-                                                      : mat.apparent_cohesion(ld.suction));
+        const double phi      = mat.friction_angle * M_PI / 180.0;
+        const auto [c, cells] = analytic_cohesion(phi);
         res.analytic_cohesion = c;
         if (ld.type == "gravity increase")
         {

@@ -231,68 +231,63 @@ double mobilised_friction_angle(const Mat3 &sigma)
   return std::asin(std::clamp((s1 - s3) / (s1 + s3), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
+namespace
+{
+/// Least-squares line y = slope x + intercept with its rms residual (the
+/// other fields of the result are left 0). `pair` names the points in the
+/// error messages, e.g. "(p, q)".
+MohrCoulombFit
+fit_line(const std::vector<double> &x, const std::vector<double> &y, const char *pair)
+{
+  const std::size_t n = x.size();
+  if (n < 2 || y.size() != n)
+    throw std::invalid_argument(std::string("Mohr-Coulomb fit: needs at least 2 ") +
+                                pair + " points");
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    mx += x[k] / n;
+    my += y[k] / n;
+  }
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  if (!(sxx > 0.0))
+    throw std::invalid_argument("Mohr-Coulomb fit: the pressures must differ");
+  MohrCoulombFit f;
+  f.slope     = sxy / sxx;
+  f.intercept = my - f.slope * mx;
+  double r2   = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const double r = y[k] - (f.intercept + f.slope * x[k]);
+    r2 += r * r;
+  }
+  f.rms_residual = std::sqrt(r2 / n);
+  return f;
+}
+} // namespace
+
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
                                 const std::vector<double> &q)
 {
-  const std::size_t n = p.size();
-  if (n < 2 || q.size() != n)
-    throw std::invalid_argument("Mohr-Coulomb fit: needs at least 2 (p, q) points");
-  double mp = 0, mq = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    mp += p[k] / n;
-    mq += q[k] / n;
-  }
-  double spp = 0, spq = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    spp += (p[k] - mp) * (p[k] - mp);
-    spq += (p[k] - mp) * (q[k] - mq);
-  }
-  if (!(spp > 0.0))
-    throw std::invalid_argument("Mohr-Coulomb fit: the pressures must differ");
-  MohrCoulombFit f;
-  f.slope          = spq / spp;
-  f.intercept      = mq - f.slope * mp;
+  MohrCoulombFit f = fit_line(p, q, "(p, q)");
   const double M   = f.slope;
   const double sp  = 3.0 * M / (6.0 + M); // from M = 6 sin phi / (3 - sin phi)
   f.friction_angle = std::asin(std::clamp(sp, -1.0, 1.0)) * 180.0 / M_PI;
   // intercept = M c cot(phi)  ->  c = intercept tan(phi) / M
   f.cohesion =
       M > 0 ? f.intercept * std::tan(std::asin(std::clamp(sp, -1.0, 1.0))) / M : 0;
-  double r2 = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    const double r = q[k] - (f.intercept + f.slope * p[k]);
-    r2 += r * r;
-  }
-  f.rms_residual = std::sqrt(r2 / n);
   return f;
 }
 
 MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
                                       const std::vector<double> &t)
 {
-  const std::size_t n = s.size();
-  if (n < 2 || t.size() != n)
-    throw std::invalid_argument("Mohr-Coulomb fit: needs at least 2 (s, t) points");
-  double ms = 0, mt = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    ms += s[k] / n;
-    mt += t[k] / n;
-  }
-  double sss = 0, sst = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    sss += (s[k] - ms) * (s[k] - ms);
-    sst += (s[k] - ms) * (t[k] - mt);
-  }
-  if (!(sss > 0.0))
-    throw std::invalid_argument("Mohr-Coulomb fit: the pressures must differ");
-  MohrCoulombFit f;
-  f.slope     = sst / sss; // sin phi
-  f.intercept = mt - f.slope * ms;
+  MohrCoulombFit f = fit_line(s, t, "(s, t)"); // slope sin phi, intercept c cos phi
   if (!(f.slope >= 0.0 && f.slope < 1.0))
     throw std::invalid_argument(
         "Mohr-Coulomb fit: plane-strain slope sin(phi) = " + std::to_string(f.slope) +
@@ -301,13 +296,6 @@ MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
   const double phi = std::asin(f.slope);
   f.friction_angle = phi * 180.0 / M_PI;
   f.cohesion       = f.intercept / std::cos(phi);
-  double r2        = 0;
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    const double r = t[k] - (f.intercept + f.slope * s[k]);
-    r2 += r * r;
-  }
-  f.rms_residual = std::sqrt(r2 / n);
   return f;
 }
 
@@ -1015,11 +1003,6 @@ MohrCoulombFit fit_peaks(const std::vector<PathSummary> &peaks, CalibrationTest 
   return test == CalibrationTest::triaxial ? fit_mohr_coulomb(a, b)
                                            : fit_mohr_coulomb_plane(a, b);
 }
-
-const char *path_of(CalibrationTest test)
-{
-  return test == CalibrationTest::triaxial ? "triaxial" : "plane strain";
-}
 } // namespace
 
 MohrCoulombFit calibrate_dry(const micro::DryCell &base,
@@ -1040,7 +1023,8 @@ MohrCoulombFit calibrate_dry(const micro::DryCell &base,
   {
     micro::DryCell cell = base;
     consolidate(cell, pc, s, nullptr);
-    peaks.push_back(summarise(run_path(cell, path_of(test), pc, s, nullptr).rows));
+    peaks.push_back(
+        summarise(run_path(cell, calibration_test_name(test), pc, s, nullptr).rows));
   }
   return fit_peaks(peaks, test);
 }
@@ -1165,7 +1149,8 @@ void run_rve(const dealii::ParameterHandler &prm)
                     "rve: calibration " + std::to_string(k + 1) + "/" +
                         std::to_string(s.calibration.size()));
         particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
-        PathResult r = run_path(cell, path_of(s.calibration_test), pc, s, &pr);
+        PathResult r =
+            run_path(cell, calibration_test_name(s.calibration_test), pc, s, &pr);
         pr.done();
         particle_steps += r.steps * cell.size();
         write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
