@@ -131,6 +131,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   s.solver.newton_tolerance        = m.newton_tolerance;
   s.solver.newton_noise_tolerance  = m.newton_noise_tolerance;
   s.solver.newton_stagnation_ratio = m.newton_stagnation_ratio;
+  s.solver.newton_patience         = m.newton_patience;
   s.solver.max_newton_iterations   = m.max_newton_iterations;
   s.solver.line_search             = m.line_search;
   s.solver.verbose                 = p.dem.print_newton;
@@ -251,7 +252,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
              "time_s\n";
   else
     curve << "step,stage,load_factor,gravity_factor,settlement_m,reaction,pressure_Pa,"
-             "newton_iterations,newton_at_floor,cuts,failed_share,new_failed_share,"
+             "newton_iterations,newton_at_floor,residual_ratio,cuts,failed_share,new_"
+             "failed_share,"
              "max_utilisation,"
              "band_to_surface,wall_time_s"
           << (driver ? driver->curve_columns() : std::string()) << "\n";
@@ -306,10 +308,10 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     last = i;
     curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
           << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
-          << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ',' << i.cuts
-          << ',' << i.failed_share << ',' << i.new_failed_share << ','
-          << i.max_utilisation << ',' << (i.band_to_surface ? 1 : 0) << ','
-          << i.wall_time;
+          << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ','
+          << i.residual_ratio << ',' << i.cuts << ',' << i.failed_share << ','
+          << i.new_failed_share << ',' << i.max_utilisation << ','
+          << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time;
     std::string extra;
     if (driver)
       driver->after_step(problem, i, curve, extra);

@@ -104,6 +104,16 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 1.0),
                     "Newton noise tolerance: the residual stagnates when it fell by "
                     "less than this factor in the last iteration [-].");
+  prm.declare_entry(
+      "Newton patience",
+      "0",
+      Integer(0, 200),
+      "Iterations in a row without a new smallest residual after which Newton "
+      "gives up on a step (0: only Max Newton iterations). With Newton noise "
+      "tolerance > 0 a step that ends so, or at Max Newton iterations, is "
+      "accepted at its best iterate (smallest residual from the first iteration "
+      "on) when that lies below the noise tolerance; curve.csv residual_ratio "
+      "gives the residual of every accepted step.");
   prm.declare_entry("Max Newton iterations",
                     "15",
                     Integer(1, 200),
@@ -142,6 +152,7 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   newton_tolerance        = prm.get_double("Newton tolerance");
   newton_noise_tolerance  = prm.get_double("Newton noise tolerance");
   newton_stagnation_ratio = prm.get_double("Newton stagnation ratio");
+  newton_patience         = prm.get_integer("Newton patience");
   max_newton_iterations   = prm.get_integer("Max Newton iterations");
   line_search             = prm.get_bool("Line search");
   prm.leave_subsection();

@@ -37,6 +37,7 @@ struct MacroParameters
   double newton_tolerance        = 1e-8;
   double newton_noise_tolerance  = 0.0; ///< accept a stagnating |r| below this (0: off)
   double newton_stagnation_ratio = 0.5; ///< stagnating: |r_k| > this |r_{k-1}|
+  unsigned int newton_patience   = 0;   ///< see SolverSettings::newton_patience
   unsigned int max_newton_iterations = 15;
   bool line_search                   = true;
 

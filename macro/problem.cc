@@ -472,7 +472,8 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
                               const double lambda_old,
                               const double lambda_new,
                               unsigned int &iterations,
-                              bool &at_noise_floor)
+                              bool &at_noise_floor,
+                              double &residual_ratio)
 {
   at_noise_floor = false;
   make_constraints(step_constraints_, &stage, lambda_old, lambda_new);
@@ -480,8 +481,14 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
   const auto &s        = settings_.solver;
   LA::MPI::Vector du(owned_, comm_);
   double previous = -1.0;
+  // The best admissible iterate (from iteration 1 on, where the step's
+  // constraints hold): the state kept when Newton ends at the noise floor.
+  LA::MPI::Vector best(owned_, comm_);
+  double best_residual = -1.0, best_scale = 0.0;
+  unsigned int best_it = 0, since_best = 0, done = 0;
   for (unsigned int it = 0; it <= s.max_newton_iterations; ++it)
   {
+    done          = it;
     const auto &c = it == 0 ? step_constraints_ : zero_constraints_;
     Norms n       = assemble_system(true, c, gravity);
     if (!n.points_ok || !std::isfinite(n.residual))
@@ -504,20 +511,32 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
           if (!n.points_ok || !std::isfinite(n.residual))
             return false;
         }
+        if (s.verbose)
+          pcout_ << "    line search (step x " << alpha << ")  |r| " << n.residual
+                 << "  scale " << n.scale << "\n";
       }
+      residual_ratio = n.residual / std::max(n.scale, 1e-300);
       if (n.residual <= std::max(s.newton_tolerance * n.scale, s.newton_abs_tolerance))
       {
         iterations = it;
         return true;
       }
-      if (s.newton_noise_tolerance > 0.0 && it >= 2 && previous > 0.0 &&
-          n.residual <= s.newton_noise_tolerance * n.scale &&
-          n.residual > s.newton_stagnation_ratio * previous)
+      const bool stagnating = s.newton_noise_tolerance > 0.0 && it >= 2 &&
+                              previous > 0.0 &&
+                              n.residual <= s.newton_noise_tolerance * n.scale &&
+                              n.residual > s.newton_stagnation_ratio * previous;
+      if (best_residual < 0.0 || n.residual < best_residual)
       {
-        iterations     = it;
-        at_noise_floor = true;
-        return true;
+        best_residual = n.residual;
+        best_scale    = n.scale;
+        best          = owned_solution_;
+        best_it       = it;
+        since_best    = 0;
       }
+      else
+        ++since_best;
+      if (stagnating || (s.newton_patience > 0 && since_best >= s.newton_patience))
+        break; // to the best iterate below
       previous = n.residual;
     }
     if (it == s.max_newton_iterations)
@@ -534,6 +553,30 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
     }
     owned_solution_.add(1.0, du);
     solution_ = owned_solution_;
+  }
+  if (s.newton_noise_tolerance > 0.0 && best_residual >= 0.0 &&
+      best_residual <= s.newton_noise_tolerance * best_scale)
+  {
+    Norms n{best_residual, best_scale, true};
+    if (best_it != done)
+    {
+      // Back to the best iterate; the points are re-evaluated there, so that
+      // their trial states (committed next) belong to the accepted solution.
+      owned_solution_ = best;
+      solution_       = owned_solution_;
+      n               = assemble_system(false, zero_constraints_, gravity);
+      if (s.verbose)
+        pcout_ << "    back to iteration " << best_it << "  |r| " << n.residual
+               << "  scale " << n.scale << "\n";
+    }
+    if (n.points_ok && std::isfinite(n.residual) &&
+        n.residual <= s.newton_noise_tolerance * n.scale)
+    {
+      iterations     = done;
+      at_noise_floor = true;
+      residual_ratio = n.residual / std::max(n.scale, 1e-300);
+      return true;
+    }
   }
   return false;
 }
@@ -865,7 +908,8 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     const double lnew    = lambda + step;
     unsigned int its     = 0;
     bool at_floor        = false;
-    const bool converged = solve_step(stage, lambda, lnew, its, at_floor);
+    double ratio         = 0.0;
+    const bool converged = solve_step(stage, lambda, lnew, its, at_floor, ratio);
     if (!converged)
     {
       revert_points();
@@ -906,6 +950,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     info.pressure          = footing_area_ > 0.0 ? reaction_ / footing_area_ : 0.0;
     info.newton_iterations = its;
     info.at_noise_floor    = at_floor;
+    info.residual_ratio    = ratio;
     info.cuts              = cuts;
     info.band_to_surface   = failed_band_reaches_surface();
     info.wall_time         = wall_.wall_time();

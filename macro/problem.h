@@ -76,6 +76,13 @@ struct SolverSettings
   /// reports it (StepInfo::at_noise_floor). 0: off.
   double newton_noise_tolerance  = 0.0;
   double newton_stagnation_ratio = 0.5;
+  /// Iterations in a row without a new smallest residual after which Newton
+  /// gives up on the step (0: only max_newton_iterations). A step that ends
+  /// so, or at max_newton_iterations, is still accepted at the noise floor
+  /// when its best iterate (the smallest |r| from the first iteration on) lies
+  /// below noise_tolerance (|f_int| + |f_ext|): the solution goes back to that
+  /// iterate and the points are re-evaluated there.
+  unsigned int newton_patience = 0;
   bool line_search = true;  ///< backtracking when an iteration raises the residual
   bool verbose     = false; ///< print the residual of every Newton iteration
 };
@@ -133,7 +140,10 @@ struct StepInfo
   unsigned int newton_iterations = 0;
   /// Accepted at the noise floor (SolverSettings::newton_noise_tolerance),
   /// not at the Newton tolerance.
-  bool at_noise_floor     = false;
+  bool at_noise_floor = false;
+  /// |r| / (|f_int| + |f_ext|) of the accepted iterate (the equilibrium error
+  /// the step leaves; it is carried into the next step's residual).
+  double residual_ratio   = 0.0;
   unsigned int cuts       = 0;     ///< step cuts before this step converged
   double failed_share     = 0.0;   ///< share of quadrature points on the envelope
   double new_failed_share = 0.0;   ///< share that reached it in this step
@@ -352,7 +362,8 @@ class Problem
                   double lambda_old,
                   double lambda_new,
                   unsigned int &iterations,
-                  bool &at_noise_floor);
+                  bool &at_noise_floor,
+                  double &residual_ratio);
   void commit_points(double &failed_share, double &new_share, double &max_util);
   void revert_points();
   double compute_reaction() const;

@@ -81,6 +81,10 @@ for a, b in zip(got, ref):
     for k in a:
         if k == "stage": assert a[k] == b[k]; continue
         if k == "dem_trials" or k == "dem_steps": continue  # Newton iterations may differ
+        # the residual left at the accepted iterate is a difference of nearly equal
+        # forces: its relative round-off between rank counts is not bounded by the
+        # solution's (it is compared exactly on the same rank count above)
+        if k == "residual_ratio": continue
         x, y = float(a[k]), float(b[k])
         worst = max(worst, abs(x - y) / abs(y) if y else abs(x))
 print("     2-rank checkpoint continued on 1 rank: max relative difference %.2g" % worst)

@@ -21,11 +21,15 @@ python3 - <<'PY' || fail=1
 import csv, json, sys
 rows = list(csv.DictReader(open("out/curve.csv")))
 need = ["step", "stage", "load_factor", "gravity_factor", "settlement_m", "reaction", "pressure_Pa",
-        "newton_iterations", "newton_at_floor", "cuts", "failed_share", "new_failed_share", "max_utilisation",
+        "newton_iterations", "newton_at_floor", "residual_ratio", "cuts", "failed_share", "new_failed_share", "max_utilisation",
         "band_to_surface", "wall_time_s"]
 assert list(rows[0].keys()) == need, rows[0].keys()
 s = [float(r["settlement_m"]) for r in rows]; q = [float(r["pressure_Pa"]) for r in rows]
 assert abs(s[-1] - 0.006) < 1e-12 and all(b > a for a, b in zip(q, q[1:])) and q[0] > 0, (s, q)
+# a step not accepted at the noise floor met the Newton tolerance (1e-8 by default:
+# footing_continuum.prm does not set it)
+r = [(float(x["residual_ratio"]), x["newton_at_floor"]) for x in rows]
+assert all(v <= 1e-8 for v, fl in r if fl == "0") and all(v >= 0 for v, _ in r), r
 j = json.load(open("out/summary.json"))
 for k in ["type", "cells", "dofs", "mpi_ranks", "limit_detected", "limit_pressure_Pa", "analytic",
           "relative_error", "steps", "newton_iterations", "wall_time_s"]:

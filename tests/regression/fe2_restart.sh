@@ -51,6 +51,9 @@ worst = 0.0
 for a, b in zip(c, ref):
     for k in a:
         if k == "stage": assert a[k] == b[k]; continue
+        # the residual left at a converged step (~1e-9 of the scale) is round-off:
+        # compared exactly on the same rank count above, not across rank counts
+        if k == "residual_ratio": continue
         x, y = float(a[k]), float(b[k])
         worst = max(worst, abs(x - y) / max(abs(y), 1e-300) if y else abs(x))
 for k in ["limit_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]:
