@@ -482,8 +482,59 @@ macro::Tangent3 DemMaterialPoint<S>::tangent_of(const Cell &c,
     }
     case TangentType::secant:
       return control_.tangent_scale * secant_n_ * micromechanical_tangent(c);
+    case TangentType::algorithmic:
+    {
+      // without an increment to replay (a cell's own tangent, Tangent update
+      // = step): the forward numerical tangent, its zero-increment limit
+      DemControl t = control_;
+      t.scheme     = PerturbationScheme::forward;
+      if (control_.tangent_tolerance > 0.0)
+        t.unbalanced_tolerance = control_.tangent_tolerance;
+      return numerical_tangent(c, t, info);
+    }
   }
   return floor_;
+}
+
+template <typename S>
+macro::Tangent3 DemMaterialPoint<S>::algorithmic_tangent(const macro::Strain3 &d,
+                                                         const macro::Stress3 &stress,
+                                                         TrialInfo *info) const
+{
+  if (trial_.measure().contacts == 0)
+    return floor_;
+  const double h =
+      std::max(control_.perturbation, control_.algorithmic_perturbation * frobenius(d));
+  const double rate = bounded_strain_rate(committed_, control_);
+  // out-of-plane shears of a plane-strain point never change: their columns
+  // stay the scaled micromechanical ones (unused by a 2D macro problem)
+  macro::Tangent3 C   = control_.plane_strain
+                            ? control_.tangent_scale * micromechanical_tangent(trial_)
+                            : macro::Tangent3();
+  std::uint64_t steps = 0;
+  bool converged      = true;
+  for (const auto &v : voigt)
+  {
+    const unsigned int a = v[0], b = v[1];
+    if (control_.plane_strain && a != b && (a == 2 || b == 2))
+      continue;
+    macro::Strain3 e = d;
+    e[a][b] += (a == b ? h : 0.5 * h);
+    Cell plus          = committed_;
+    const RunReport rp = impose_and_relax(plus, e, rate, control_);
+    steps += rp.strain_steps + rp.relaxation_steps;
+    converged               = converged && rp.converged;
+    const macro::Stress3 ds = (to_macro_stress(plus.measure().stress) - stress) / h;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = i; j < 3; ++j)
+        C[i][j][a][b] = ds[i][j];
+  }
+  if (info)
+  {
+    info->tangent_steps += steps;
+    info->tangent_converged = info->tangent_converged && converged;
+  }
+  return C;
 }
 
 template <typename S>
@@ -502,7 +553,9 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
     out.stress     = to_macro_stress(trial_.measure().stress);
     info_.contacts = trial_.measure().contacts;
     const auto t1  = Clock::now();
-    if (control_.tangent_update == TangentUpdate::step)
+    if (control_.tangent == TangentType::algorithmic)
+      out.tangent = algorithmic_tangent(strain - strain_n_, out.stress, &info_);
+    else if (control_.tangent_update == TangentUpdate::step)
     {
       // once per load step, at the committed (relaxed) cell; reused by every
       // later trial until commit (a revert keeps the committed cell)

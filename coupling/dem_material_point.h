@@ -232,6 +232,12 @@ class DemMaterialPoint : public macro::MaterialPoint
   /// A tangent of the given type at `c` (Coupling/Tangent scale and Tangent
   /// tolerance applied).
   macro::Tangent3 tangent_of(const Cell &c, TangentType type, TrialInfo *info) const;
+  /// TangentType::algorithmic of the current trial: forward differences of
+  /// the increment `d` replayed from the committed cell; `stress` is the
+  /// trial's stress at `d`.
+  macro::Tangent3 algorithmic_tangent(const macro::Strain3 &d,
+                                      const macro::Stress3 &stress,
+                                      TrialInfo *info) const;
   const DemControl &control() const { return control_; }
   void set_tangent_type(TangentType t) { control_.tangent = t; }
   /// Trials that ended with a warning since construction [-].

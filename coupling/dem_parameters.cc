@@ -46,6 +46,10 @@ void DemControl::validate() const
         "Coupling/Perturbation",
         "(0, 1e-2]",
         perturbation);
+  check(algorithmic_perturbation > 0.0 && algorithmic_perturbation <= 1.0,
+        "Coupling/Algorithmic perturbation",
+        "(0, 1]",
+        algorithmic_perturbation);
   check(tangent_tolerance >= 0.0 && tangent_tolerance < 1.0,
         "Coupling/Tangent tolerance",
         "[0, 1)",
@@ -114,8 +118,10 @@ TangentType tangent_type(const std::string &n)
     return TangentType::numerical;
   if (n == "secant")
     return TangentType::secant;
+  if (n == "algorithmic")
+    return TangentType::algorithmic;
   throw std::invalid_argument("tangent type '" + n +
-                              "' unknown: micromechanical|numerical|secant");
+                              "' unknown: micromechanical|numerical|secant|algorithmic");
 }
 
 TangentUpdate tangent_update(const std::string &n)
@@ -137,6 +143,8 @@ std::string to_string(const TangentType t)
       return "numerical";
     case TangentType::secant:
       return "secant";
+    case TangentType::algorithmic:
+      return "algorithmic";
   }
   return "?";
 }
@@ -202,11 +210,14 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "false: its stress is used and a warning is counted.");
   prm.declare_entry("Tangent",
                     "micromechanical",
-                    Selection("micromechanical|numerical|secant"),
+                    Selection("micromechanical|numerical|secant|algorithmic"),
                     "Tangent of the DEM point: micromechanical (affine contact "
                     "stiffness, an upper bound), numerical (strain perturbations of the "
                     "cell), secant (micromechanical scaled by the secant ratio of the "
-                    "last committed increment).");
+                    "last committed increment), algorithmic (forward differences of the "
+                    "step's strain increment replayed from the committed cell: the "
+                    "Jacobian of the trial itself, what Newton needs; 6 extra trials per "
+                    "trial, 4 in plane strain; always per iteration).");
   prm.declare_entry("Perturbation scheme",
                     "central",
                     Selection("forward|central"),
@@ -216,6 +227,13 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "1e-5",
                     Double(0.0, 1e-2),
                     "Strain perturbation h of the numerical tangent [-].");
+  prm.declare_entry("Algorithmic perturbation",
+                    "1e-2",
+                    Double(0.0, 1.0),
+                    "Algorithmic tangent: perturbation h = max(Perturbation, this x "
+                    "|d_eps|) of the trial's increment d_eps since the commit [-] (the "
+                    "DEM response is rough below ~1e-3 |d_eps|: benchmarks/"
+                    "trial_roughness.cc).");
   prm.declare_entry("Tangent update",
                     "iteration",
                     Selection("iteration|step"),
@@ -266,24 +284,25 @@ DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
 {
   DemControl c;
   prm.enter_subsection("Coupling");
-  c.max_inertial_number   = prm.get_double("Max inertial number");
-  c.max_strain_rate       = prm.get_double("Max strain rate");
-  c.reference_pressure    = prm.get_double("Reference pressure");
-  c.unbalanced_tolerance  = prm.get_double("Unbalanced force tolerance");
-  c.max_relaxation_steps  = prm.get_integer("Max relaxation steps");
-  c.check_interval        = prm.get_integer("Check interval");
-  c.require_equilibrium   = prm.get_bool("Require equilibrium");
-  c.tangent               = tangent_type(prm.get("Tangent"));
-  c.scheme                = perturbation_scheme(prm.get("Perturbation scheme"));
-  c.perturbation          = prm.get_double("Perturbation");
-  c.tangent_update        = tangent_update(prm.get("Tangent update"));
-  c.tangent_tolerance     = prm.get_double("Tangent tolerance");
-  c.tangent_scale         = prm.get_double("Tangent scale");
-  c.friction_angle        = prm.get_double("Friction angle") * deg;
-  c.cohesion              = prm.get_double("Cohesion");
-  c.tangent_floor         = prm.get_double("Tangent floor");
-  c.stress_tolerance      = prm.get_double("Initial stress tolerance");
-  c.max_preparation_steps = prm.get_integer("Max preparation steps");
+  c.max_inertial_number      = prm.get_double("Max inertial number");
+  c.max_strain_rate          = prm.get_double("Max strain rate");
+  c.reference_pressure       = prm.get_double("Reference pressure");
+  c.unbalanced_tolerance     = prm.get_double("Unbalanced force tolerance");
+  c.max_relaxation_steps     = prm.get_integer("Max relaxation steps");
+  c.check_interval           = prm.get_integer("Check interval");
+  c.require_equilibrium      = prm.get_bool("Require equilibrium");
+  c.tangent                  = tangent_type(prm.get("Tangent"));
+  c.scheme                   = perturbation_scheme(prm.get("Perturbation scheme"));
+  c.perturbation             = prm.get_double("Perturbation");
+  c.algorithmic_perturbation = prm.get_double("Algorithmic perturbation");
+  c.tangent_update           = tangent_update(prm.get("Tangent update"));
+  c.tangent_tolerance        = prm.get_double("Tangent tolerance");
+  c.tangent_scale            = prm.get_double("Tangent scale");
+  c.friction_angle           = prm.get_double("Friction angle") * deg;
+  c.cohesion                 = prm.get_double("Cohesion");
+  c.tangent_floor            = prm.get_double("Tangent floor");
+  c.stress_tolerance         = prm.get_double("Initial stress tolerance");
+  c.max_preparation_steps    = prm.get_integer("Max preparation steps");
   prm.leave_subsection();
   c.validate();
   return c;

@@ -25,7 +25,9 @@ enum class TangentType
 {
   micromechanical, ///< affine (Voigt) contact stiffness: an upper bound
   numerical,       ///< 6 (forward) or 12 (central) strain perturbations of the trial cell
-  secant           ///< micromechanical scaled by the secant ratio of the committed step
+  secant,          ///< micromechanical scaled by the secant ratio of the committed step
+  algorithmic      ///< forward differences of the step's increment replayed from the
+                   ///< committed cell: the Jacobian of the trial itself
 };
 
 /// Where and how often the tangent is evaluated (docs/coupling.md §Tangents).
@@ -63,6 +65,13 @@ struct DemControl
   TangentType tangent       = TangentType::micromechanical;
   PerturbationScheme scheme = PerturbationScheme::central;
   double perturbation = 1e-5; ///< strain perturbation h of the numerical tangent [-]
+  /// Algorithmic tangent: h = max(perturbation, this |d_eps|) [-] (|d_eps|:
+  /// Frobenius norm of the trial's increment since the commit).
+  double algorithmic_perturbation = 1e-2;
+  /// Set by a 2D (plane-strain) driver: the algorithmic tangent perturbs
+  /// only xx, yy, zz, xy (the out-of-plane shears never change); xz, yz
+  /// columns are the scaled micromechanical ones. Not a .prm entry.
+  bool plane_strain            = false;
   TangentUpdate tangent_update = TangentUpdate::iteration;
   /// Unbalanced force tolerance of the numerical tangent's perturbed runs
   /// [-]; 0: unbalanced_tolerance.

@@ -1002,8 +1002,10 @@ Fe2Result run_dim(const Fe2Parameters &p, MPI_Comm comm, const std::string &used
     case Fidelity::full:
     default:
     {
-      auto d = make_fe2_dem_driver<dim>(p, comm);
-      return run_fe2_with<dim>(p, comm, used, d.get());
+      Fe2Parameters q        = p;
+      q.control.plane_strain = dim == 2; // the macro points are plane-strain states
+      auto d                 = make_fe2_dem_driver<dim>(q, comm);
+      return run_fe2_with<dim>(q, comm, used, d.get());
     }
   }
 }

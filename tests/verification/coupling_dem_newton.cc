@@ -16,7 +16,10 @@
 // setting) and the numerical tangent of the committed cell computed once per
 // step (Tangent update = step) must each converge in <= 2 iterations per
 // step (observed 1 1 1 for both; the numerical one costs ~3x the DEM steps)
-// and in fewer iterations in total than the affine one. Every step's
+// and in fewer iterations in total than the affine one. So must the
+// algorithmic tangent (Coupling/Tangent = algorithmic: forward differences of
+// the increment replayed from the committed cell, the Jacobian of this
+// scalar problem itself; 6 extra trials per iteration). Every step's
 // iterations and DEM steps are printed (docs/fe2.md quotes them).
 #include "unit/coupling_dem_fixture.h"
 
@@ -95,6 +98,9 @@ TEST(DemNewton, SofterTangentsConvergeFasterThanTheAffineOne)
   num.scheme         = PerturbationScheme::forward;
   num.tangent_update = TangentUpdate::step;
   cases.push_back({"numerical forward, once per step", num});
+  DemControl alg = mm;
+  alg.tangent    = TangentType::algorithmic;
+  cases.push_back({"algorithmic, every iteration", alg});
 
   std::vector<NewtonRun> runs;
   for (const auto &c : cases)
@@ -109,7 +115,7 @@ TEST(DemNewton, SofterTangentsConvergeFasterThanTheAffineOne)
                 static_cast<unsigned long long>(r.dem_steps),
                 r.converged ? "" : "  (NOT converged)");
   }
-  for (const std::size_t k : {std::size_t(1), std::size_t(2)})
+  for (const std::size_t k : {std::size_t(1), std::size_t(2), std::size_t(3)})
   {
     EXPECT_TRUE(runs[k].converged) << cases[k].name;
     for (const unsigned int i : runs[k].iterations)
