@@ -6,15 +6,17 @@
 #   bash examples/footing/suction_study.sh [BIN_DIR] [RANKS] [SUCTIONS...]
 #   (defaults: build/bin, 2, 20e3 100e3; as root export
 #    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
-#   WET_SETTLEMENT (default 0.08 m) is the settlement ramp of the wet runs
-#   (their capacity is ~3x the dry one, so they need a longer ramp).
+#   RAMP (default 0.25 m) is the settlement ramp of the FE² runs; they run the
+#   long-ramp protocol of docs/fe2.md ("Why the FE² footing stalls, and long
+#   ramps"): steps accepted at their best iterate up to 6 % of the residual
+#   scale (Newton patience 3, stagnation ratio 0.98), no peak stop.
 # Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
 #   (PHYSICS.md §4); taken from the continuum run's summary.json.
-# Cost: each DEM run is one footing_fe2 run (docs/fe2.md: ~6 min dry on 2
-#   ranks), a wet one ~2-3x that.
+# Cost (Dec 18, 2 ranks, quiet): FE² dry 6 min, wet 4-6 min (they stall
+#   earlier); the continuum runs ~1 min each.
 set -eu
 bin=${1:-build/bin}; np=${2:-2}; shift $(( $# > 2 ? 2 : $# )) || true
 suctions=${*:-"20e3 100e3"}
@@ -27,21 +29,34 @@ run() { # name, extra --set arguments
   mpiexec -n "$np" --oversubscribe "$bin/fe2" "$prm" --output "$out/$name" "$@" \
     > "$out/$name.log" 2>&1 || { echo "fe2 failed, see $out/$name.log" >&2; exit 1; }
 }
-run dry_full
+full=(--set "Loading/Maximum settlement=${RAMP:-0.25}" --set "Loading/Initial step=0.006"
+      --set "Loading/Maximum step=0.02" --set "Loading/Minimum step=1.2e-3"
+      --set "Macro/Newton noise tolerance=6e-2" --set "Macro/Newton stagnation ratio=0.98"
+      --set "Macro/Newton patience=3" --set "Loading/Stop at peak=false")
+run dry_full "${full[@]}"
 # the continuum has no DEM noise: Newton to its own tolerance (no noise acceptance)
 cont=(--set "Coupling/Fidelity=continuum" --set "Macro/Newton noise tolerance=0"
       --set "Macro/Max Newton iterations=30")
 run dry_continuum "${cont[@]}"
 for s in $suctions; do
-  wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s"
-       --set "Loading/Maximum settlement=${WET_SETTLEMENT:-0.08}")
-  run "wet_${s}_full" "${wet[@]}"
-  run "wet_${s}_continuum" "${wet[@]}" "${cont[@]}"
+  wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s")
+  run "wet_${s}_full" "${wet[@]}" "${full[@]}"
+  run "wet_${s}_continuum" "${wet[@]}" --set "Loading/Maximum settlement=0.08" "${cont[@]}"
 done
 python3 - "$out" $suctions <<'PY'
-import json, math, sys
+import csv, json, math, sys
 out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
-rows = ["suction_Pa,q_full_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
+def tail(name, span=0.03):
+    # FE² curve over its last `span` of settlement: mean pressure and the slope
+    # of a least-squares line, as a share of that mean per cm
+    r = [(float(x["settlement_m"]), float(x["pressure_Pa"]))
+         for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))]
+    t = [p for p in r if p[0] >= r[-1][0] - span]
+    n = len(t); ms = sum(p[0] for p in t) / n; mq = sum(p[1] for p in t) / n
+    sxx = sum((p[0] - ms) ** 2 for p in t)
+    slope = sum((p[0] - ms) * (p[1] - mq) for p in t) / sxx if sxx > 0 else float("inf")
+    return mq, slope * 0.01 / mq
+rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
@@ -51,10 +66,12 @@ for s in suctions:
     if s != "0":
         ps = float(cal["suction_stress_table"].split(",")[-1].split(":")[1])
     capp = ps * math.tan(phi) + cal["cohesion"]
-    # full_plateau 1: the FE² curve levelled off (a capacity); 0: q_full is the last
-    # converged pressure (end of the ramp or Newton stalled), a lower bound
-    plateau = 1 if f["message"].startswith("peak load") else 0
-    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
+    # full_plateau 1: the FE² curve levelled off over its last 3 cm (the fitted
+    # line rises by less than 2 % of its mean per cm: a capacity, read
+    # q_full_tail_mean_Pa); 0: still rising, q_full_Pa is a lower bound
+    tmean, trate = tail(f"{tag}_full")
+    plateau = 1 if trate < 0.02 else 0
+    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{tmean:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
                 f"{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
