@@ -28,6 +28,8 @@
 #include <cmath>
 #include <coupling/dem_material_point.h>
 #include <coupling/dem_parameters.h>
+#include <coupling/rve_run.h>
+#include <coupling/tensor_convert.h>
 #include <cstdio>
 #include <cstdlib>
 #include <deal.II/base/parameter_handler.h>
@@ -43,14 +45,6 @@ double norm(const macro::Stress3 &s)
   return std::sqrt(s * s);
 }
 
-// In-plane principal stresses (compression positive) of a tension-positive
-// macro stress: (s1, s3) with s1 >= s3.
-std::pair<double, double> in_plane_principal(const macro::Stress3 &s)
-{
-  const double a = -s[0][0], b = -s[1][1], c = -s[0][1];
-  const double m = 0.5 * (a + b), r = std::sqrt(0.25 * (a - b) * (a - b) + c * c);
-  return {m + r, m - r};
-}
 } // namespace
 
 int main(int argc, char **argv)
@@ -188,13 +182,14 @@ int main(int argc, char **argv)
                         std::sqrt(size)};
       point.trial(trial); // the state committed is the base trial
       point.commit();
-      eps                 = trial;
-      d_exx               = d_eps[0][0];
-      const auto [s1, s3] = in_plane_principal(base);
+      eps   = trial;
+      d_exx = d_eps[0][0];
+      const auto [centre, radius] =
+          coupling::inplane_circle(coupling::to_micro_stress(base));
       std::printf("%u %.4e %.4f %.4e %llu",
                   s + 1,
                   -eps[1][1],
-                  (s1 - s3) / (s1 + s3),
+                  radius / centre,
                   ds / pressure,
                   static_cast<unsigned long long>(n_steps));
       for (const double x : rough)

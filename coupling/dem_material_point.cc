@@ -205,6 +205,30 @@ macro::Tangent3 micromechanical_tangent(const micro::Cell<Scene> &cell,
   return to_macro_tangent(C);
 }
 
+/// Stress of `cell` after the increment `d` with component (a, b) perturbed
+/// by h (`eps_aa += h`, or `eps_ab = eps_ba += h/2`: engineering shear h),
+/// imposed and relaxed as a trial; its DEM steps and convergence are added to
+/// `steps` and `converged`. Shared by the numerical and algorithmic tangents.
+template <typename Scene>
+macro::Stress3 perturbed_stress(const micro::Cell<Scene> &cell,
+                                const macro::Strain3 &d,
+                                const unsigned int a,
+                                const unsigned int b,
+                                const double h,
+                                const double rate,
+                                const DemControl &c,
+                                std::uint64_t &steps,
+                                bool &converged)
+{
+  macro::Strain3 e = d;
+  e[a][b] += (a == b ? h : 0.5 * h);
+  micro::Cell<Scene> run = cell;
+  const RunReport r      = impose_and_relax(run, e, rate, c);
+  steps += r.strain_steps + r.relaxation_steps;
+  converged = converged && r.converged;
+  return to_macro_stress(run.measure().stress);
+}
+
 template <typename Scene>
 macro::Tangent3
 numerical_tangent(const micro::Cell<Scene> &cell, const DemControl &c, TrialInfo *info)
@@ -212,31 +236,20 @@ numerical_tangent(const micro::Cell<Scene> &cell, const DemControl &c, TrialInfo
   const double h          = c.perturbation;
   const double rate       = bounded_strain_rate(cell, c);
   const macro::Stress3 s0 = to_macro_stress(cell.measure().stress);
+  const macro::Strain3 zero;
   Stiffness81 C{};
   std::uint64_t steps = 0;
   bool converged      = true;
   for (const auto &v : voigt)
   {
     const unsigned int a = v[0], b = v[1];
-    macro::Strain3 e;
-    e[a][b]                 = (a == b ? h : 0.5 * h);
-    micro::Cell<Scene> plus = cell;
-    const RunReport rp      = impose_and_relax(plus, e, rate, c);
-    steps += rp.strain_steps + rp.relaxation_steps;
-    converged = converged && rp.converged;
-    macro::Stress3 ds;
-    if (c.scheme == PerturbationScheme::central)
-    {
-      micro::Cell<Scene> minus = cell;
-      const RunReport rm       = impose_and_relax(minus, -e, rate, c);
-      steps += rm.strain_steps + rm.relaxation_steps;
-      converged = converged && rm.converged;
-      ds        = (to_macro_stress(plus.measure().stress) -
-            to_macro_stress(minus.measure().stress)) /
-           (2.0 * h);
-    }
-    else
-      ds = (to_macro_stress(plus.measure().stress) - s0) / h;
+    const macro::Stress3 sp =
+        perturbed_stress(cell, zero, a, b, h, rate, c, steps, converged);
+    const macro::Stress3 ds =
+        c.scheme == PerturbationScheme::central
+            ? (sp - perturbed_stress(cell, zero, a, b, -h, rate, c, steps, converged)) /
+                  (2.0 * h)
+            : (sp - s0) / h;
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int j = 0; j < 3; ++j)
       {
@@ -474,24 +487,20 @@ macro::Tangent3 DemMaterialPoint<S>::tangent_of(const Cell &c,
     case TangentType::micromechanical:
       return control_.tangent_scale * micromechanical_tangent(c);
     case TangentType::numerical:
+    case TangentType::algorithmic:
     {
+      // algorithmic without an increment to replay (a cell's own tangent,
+      // Tangent update = step): the forward numerical tangent, its
+      // zero-increment limit
       DemControl t = control_;
+      if (type == TangentType::algorithmic)
+        t.scheme = PerturbationScheme::forward;
       if (control_.tangent_tolerance > 0.0)
         t.unbalanced_tolerance = control_.tangent_tolerance;
       return numerical_tangent(c, t, info);
     }
     case TangentType::secant:
       return control_.tangent_scale * secant_n_ * micromechanical_tangent(c);
-    case TangentType::algorithmic:
-    {
-      // without an increment to replay (a cell's own tangent, Tangent update
-      // = step): the forward numerical tangent, its zero-increment limit
-      DemControl t = control_;
-      t.scheme     = PerturbationScheme::forward;
-      if (control_.tangent_tolerance > 0.0)
-        t.unbalanced_tolerance = control_.tangent_tolerance;
-      return numerical_tangent(c, t, info);
-    }
   }
   return floor_;
 }
@@ -518,13 +527,10 @@ macro::Tangent3 DemMaterialPoint<S>::algorithmic_tangent(const macro::Strain3 &d
     const unsigned int a = v[0], b = v[1];
     if (control_.plane_strain && a != b && (a == 2 || b == 2))
       continue;
-    macro::Strain3 e = d;
-    e[a][b] += (a == b ? h : 0.5 * h);
-    Cell plus          = committed_;
-    const RunReport rp = impose_and_relax(plus, e, rate, control_);
-    steps += rp.strain_steps + rp.relaxation_steps;
-    converged               = converged && rp.converged;
-    const macro::Stress3 ds = (to_macro_stress(plus.measure().stress) - stress) / h;
+    const macro::Stress3 ds =
+        (perturbed_stress(committed_, d, a, b, h, rate, control_, steps, converged) -
+         stress) /
+        h;
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int j = i; j < 3; ++j)
         C[i][j][a][b] = ds[i][j];

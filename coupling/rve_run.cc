@@ -231,6 +231,13 @@ double mobilised_friction_angle(const Mat3 &sigma)
   return std::asin(std::clamp((s1 - s3) / (s1 + s3), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
+std::pair<double, double> inplane_circle(const Mat3 &sigma)
+{
+  const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
+  const double h = 0.5 * (sigma(0, 0) - sigma(1, 1));
+  return {c, std::sqrt(h * h + sigma(0, 1) * sigma(0, 1))};
+}
+
 namespace
 {
 /// Least-squares line y = slope x + intercept with its rms residual (the
@@ -870,14 +877,6 @@ PathResult run_path(CellT &cell,
   }
   r.steps = cell.steps() - n0;
   return r;
-}
-
-/// In-plane (x, y) Mohr circle of a stress: centre s and radius t.
-std::pair<double, double> inplane_circle(const Mat3 &sigma)
-{
-  const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
-  const double h = 0.5 * (sigma(0, 0) - sigma(1, 1));
-  return {c, std::sqrt(h * h + sigma(0, 1) * sigma(0, 1))};
 }
 
 struct PathSummary

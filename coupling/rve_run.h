@@ -8,6 +8,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace coupling
@@ -78,5 +79,9 @@ MohrCoulombFit calibrate_dry(const micro::DryCell &cell,
 /// Mobilised friction angle asin((s1 - s3)/(s1 + s3)) of a compression
 /// positive stress [deg] (0 if s1 + s3 <= 0).
 double mobilised_friction_angle(const micro::Mat3 &sigma);
+
+/// In-plane (x, y) Mohr circle of a stress: centre s and radius t (compression
+/// positive: t / s is the mobilised in-plane sin(phi)).
+std::pair<double, double> inplane_circle(const micro::Mat3 &sigma);
 
 } // namespace coupling
