@@ -36,6 +36,7 @@ void visit_scalars(State &s, F &&f)
   f("previous_reaction", ss.previous_reaction);
   f("first_rate", ss.first_rate);
   f("plateau", ss.plateau);
+  f("peak_settlement", ss.peak_settlement);
   f("finished", ss.finished);
   f("reached_end", r.reached_end);
   f("limit_detected", r.limit_detected);

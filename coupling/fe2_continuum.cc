@@ -222,6 +222,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   ctl.fast_iterations       = ld.fast_iterations;
   ctl.max_new_failure_share = ld.max_new_failure_share;
   ctl.plateau_ratio         = ld.plateau_ratio;
+  ctl.peak_window           = ld.peak_window;
   ctl.max_steps             = ld.max_steps;
 
   Fe2Result res;

@@ -240,6 +240,13 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
       Double(0.0, 1.0),
       "Peak load: stop when the load rate falls below this share of the initial "
       "rate in two consecutive steps (footing, with Stop at peak).");
+  prm.declare_entry(
+      "Peak window",
+      "0",
+      Double(0.0, 100.0),
+      "Peak load over a settlement window [m] (with Stop at peak): stop once the "
+      "settlement has grown by this much since the largest pressure so far "
+      "without a larger one; 0: the Plateau ratio test of consecutive steps.");
   prm.declare_entry("Stop at peak",
                     "true",
                     Bool(),
@@ -274,6 +281,7 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   fast_iterations       = prm.get_integer("Fast Newton iterations");
   max_new_failure_share = prm.get_double("Max new failure share");
   plateau_ratio         = prm.get_double("Plateau ratio");
+  peak_window           = prm.get_double("Peak window");
   stop_at_peak          = prm.get_bool("Stop at peak");
   max_steps             = prm.get_integer("Maximum steps");
   prm.leave_subsection();

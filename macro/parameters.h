@@ -63,6 +63,7 @@ struct LoadingParameters
   unsigned int fast_iterations = 6;
   double max_new_failure_share = 0.05;
   double plateau_ratio         = 0.005;
+  double peak_window           = 0.0;  ///< see StepControl::peak_window [m]
   bool stop_at_peak            = true; ///< footing: stop at the peak load
   unsigned int max_steps       = 400;
 

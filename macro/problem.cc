@@ -957,13 +957,16 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     cuts                   = 0;
     if (reaction_ > res.peak_reaction)
     {
-      res.peak_reaction = reaction_;
-      res.peak_pressure = info.pressure;
+      res.peak_reaction  = reaction_;
+      res.peak_pressure  = info.pressure;
+      ss.peak_settlement = info.settlement;
     }
     // Controller update before the callback, so that stage_state() there is
     // the state a resumed loop continues from.
     bool peak = false;
-    if (stage.limit == LimitMode::peak_load)
+    if (stage.limit == LimitMode::peak_load && ctl.peak_window > 0.0)
+      peak = info.settlement - ss.peak_settlement >= ctl.peak_window;
+    else if (stage.limit == LimitMode::peak_load)
     {
       const double rate = (reaction_ - prev_reaction) / step;
       if (first_rate < 0.0)
@@ -985,8 +988,12 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     {
       res.limit_detected = true;
       std::ostringstream os;
-      os << "peak load: the reaction rose by less than " << ctl.plateau_ratio
-         << " of the initial rate in two consecutive steps";
+      if (ctl.peak_window > 0.0)
+        os << "peak load: no larger reaction over " << ctl.peak_window
+           << " m of settlement since its peak at " << ss.peak_settlement << " m";
+      else
+        os << "peak load: the reaction rose by less than " << ctl.plateau_ratio
+           << " of the initial rate in two consecutive steps";
       res.message = os.str();
       break;
     }

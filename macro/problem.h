@@ -101,7 +101,13 @@ struct StepControl
   double max_new_failure_share = 0.05;
   /// Peak-load detection: the stage stops when the load rise per load-factor
   /// step falls below this share of the initial (first-step) rate, twice.
-  double plateau_ratio   = 0.01;
+  double plateau_ratio = 0.01;
+  /// Peak-load detection over a settlement window [m] (settlement stages):
+  /// when > 0 the stage stops once the settlement has grown by this much
+  /// since the largest reaction so far without exceeding it, instead of the
+  /// consecutive-step rate test (which a noisy curve, e.g. of DEM points
+  /// accepted at their noise floor, trips at its first two drops).
+  double peak_window     = 0.0;
   unsigned int max_steps = 500;
 };
 
@@ -175,6 +181,7 @@ struct StageState
   double previous_reaction = 0.0;   ///< reaction of the last step (peak detection)
   double first_rate        = -1.0;  ///< initial reaction rate (< 0: not yet known)
   unsigned int plateau     = 0;     ///< consecutive plateau steps
+  double peak_settlement   = 0.0;   ///< settlement of the largest reaction so far [m]
   bool finished            = false; ///< the stage ended; `result` is final
   StageResult result;               ///< so far
 };

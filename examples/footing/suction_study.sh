@@ -10,6 +10,10 @@
 #   long-ramp protocol of docs/fe2.md ("Why the FE² footing stalls, and long
 #   ramps"): steps accepted at their best iterate up to 6 % of the residual
 #   scale (Newton patience 3, stagnation ratio 0.98), no peak stop.
+#   Every curve is also read at a settlement of 10 % of the footing width
+#   (the s/B = 10 % criterion of a footing without a clear peak); the
+#   continuum runs go to SB (default 0.10 m = 10 % of the 1 m footing) without
+#   a peak stop, so that they reach it.
 # Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
@@ -36,12 +40,13 @@ full=(--set "Loading/Maximum settlement=${RAMP:-0.25}" --set "Loading/Initial st
 run dry_full "${full[@]}"
 # the continuum has no DEM noise: Newton to its own tolerance (no noise acceptance)
 cont=(--set "Coupling/Fidelity=continuum" --set "Macro/Newton noise tolerance=0"
-      --set "Macro/Max Newton iterations=30")
+      --set "Macro/Max Newton iterations=30" --set "Loading/Maximum settlement=${SB:-0.10}"
+      --set "Loading/Stop at peak=false")
 run dry_continuum "${cont[@]}"
 for s in $suctions; do
   wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s")
   run "wet_${s}_full" "${wet[@]}" "${full[@]}"
-  run "wet_${s}_continuum" "${wet[@]}" --set "Loading/Maximum settlement=0.08" "${cont[@]}"
+  run "wet_${s}_continuum" "${wet[@]}" "${cont[@]}"
 done
 python3 - "$out" $suctions <<'PY'
 import csv, json, math, sys
@@ -56,7 +61,23 @@ def tail(name, span=0.03):
     sxx = sum((p[0] - ms) ** 2 for p in t)
     slope = sum((p[0] - ms) * (p[1] - mq) for p in t) / sxx if sxx > 0 else float("inf")
     return mq, slope * 0.01 / mq
-rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s"]
+def footing_width(name):
+    for line in open(f"{out}/{name}/used.prm"):
+        w = line.split("#")[0].split()
+        if w[:3] == ["set", "Footing", "width"]:
+            return float(w[4])
+    raise SystemExit(f"no Footing width in {out}/{name}/used.prm")
+def at(name, s_read):
+    # pressure at the settlement s_read, linear between the two steps around
+    # it; nan when the run ended before it
+    r = [(0.0, 0.0)] + [(float(x["settlement_m"]), float(x["pressure_Pa"]))
+                        for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))
+                        if x["stage"] == "footing"]
+    for (s0, q0), (s1, q1) in zip(r, r[1:]):
+        if s0 <= s_read <= s1 and s1 > s0:
+            return q0 + (q1 - q0) * (s_read - s0) / (s1 - s0)
+    return float("nan")
+rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s,q_full_10pctB_Pa,q_continuum_10pctB_Pa"]
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
@@ -70,10 +91,12 @@ for s in suctions:
     # line rises by less than 2 % of its mean per cm: a capacity, read
     # q_full_tail_mean_Pa); 0: still rising, q_full_Pa is a lower bound
     tmean, trate = tail(f"{tag}_full")
+    s_b = 0.1 * footing_width(f"{tag}_full")
     plateau = 1 if trate < 0.02 else 0
     rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{tmean:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
                 f"{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
-                f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g}")
+                f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g},"
+                f"{at(tag + '_full', s_b):.6g},{at(tag + '_continuum', s_b):.6g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY
