@@ -51,11 +51,15 @@ done
 python3 - "$out" $suctions <<'PY'
 import csv, json, math, sys
 out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
+def curve(name):
+    # (settlement, pressure) of the footing stage's steps
+    return [(float(x["settlement_m"]), float(x["pressure_Pa"]))
+            for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))
+            if x["stage"] == "footing"]
 def tail(name, span=0.03):
     # FE² curve over its last `span` of settlement: mean pressure and the slope
     # of a least-squares line, as a share of that mean per cm
-    r = [(float(x["settlement_m"]), float(x["pressure_Pa"]))
-         for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))]
+    r = curve(name)
     t = [p for p in r if p[0] >= r[-1][0] - span]
     n = len(t); ms = sum(p[0] for p in t) / n; mq = sum(p[1] for p in t) / n
     sxx = sum((p[0] - ms) ** 2 for p in t)
@@ -70,9 +74,7 @@ def footing_width(name):
 def at(name, s_read):
     # pressure at the settlement s_read, linear between the two steps around
     # it; nan when the run ended before it
-    r = [(0.0, 0.0)] + [(float(x["settlement_m"]), float(x["pressure_Pa"]))
-                        for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))
-                        if x["stage"] == "footing"]
+    r = [(0.0, 0.0)] + curve(name)
     for (s0, q0), (s1, q1) in zip(r, r[1:]):
         if s0 <= s_read <= s1 and s1 > s0:
             return q0 + (q1 - q0) * (s_read - s0) / (s1 - s0)

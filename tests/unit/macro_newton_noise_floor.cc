@@ -21,11 +21,12 @@
 // lies below the noise tolerance, and is below the last iterate's residual in
 // at least one step (so the solution did go back); with the noise tolerance
 // below the floor the stage still fails.
+#include "unit/macro_modified_elastic.h"
+
 #include <algorithm>
 #include <cmath>
 #include <deal.II/base/function.h>
 #include <gtest/gtest.h>
-#include <macro/materials/linear_elastic.h>
 #include <macro/mesh.h>
 #include <macro/problem.h>
 #include <sstream>
@@ -36,34 +37,15 @@ namespace
 {
 using namespace dealii;
 
-class Noisy : public macro::MaterialPoint
+/// sigma + amplitude sin(1e7 eps_xx) I with the elastic tangent.
+std::unique_ptr<macro::MaterialPoint> noisy(const double amplitude)
 {
- public:
-  explicit Noisy(const double amplitude)
-      : elastic_(10e6, 0.3)
-      , amplitude_(amplitude)
-  {
-  }
-  macro::MaterialResponse trial(const macro::Strain3 &e) override
-  {
-    macro::MaterialResponse r = elastic_.trial(e);
-    r.stress += amplitude_ * std::sin(1e7 * e[0][0]) * unit_symmetric_tensor<3>();
-    return r;
-  }
-  void commit() override { elastic_.commit(); }
-  void revert() override { elastic_.revert(); }
-  macro::MaterialState state() const override { return elastic_.state(); }
-  void save(std::vector<double> &d) const override { elastic_.save(d); }
-  void load(const std::vector<double> &d) override { elastic_.load(d); }
-  std::unique_ptr<macro::MaterialPoint> clone() const override
-  {
-    return std::make_unique<Noisy>(*this);
-  }
-
- private:
-  macro::LinearElastic elastic_;
-  double amplitude_;
-};
+  return std::make_unique<macro_test::ModifiedElastic>(
+      10e6,
+      0.3,
+      [amplitude](const macro::Strain3 &e, macro::MaterialResponse &r)
+      { r.stress += amplitude * std::sin(1e7 * e[0][0]) * unit_symmetric_tensor<3>(); });
+}
 
 class Push : public Function<2>
 {
@@ -107,8 +89,7 @@ Outcome run(const double amplitude,
       {3, ComponentMask(std::vector<bool>{false, true}), std::make_shared<Push>()});
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
-  problem.setup([&](const Point<2> &, double)
-                { return std::make_unique<Noisy>(amplitude); });
+  problem.setup([&](const Point<2> &, double) { return noisy(amplitude); });
   macro::LoadStage stage;
   stage.dirichlet            = [](double l) { return l; };
   stage.control.initial_step = 0.5;

@@ -17,10 +17,11 @@
 //   crest (e - e_p < 2 w): it is fooled by the noise;
 // - rising curve (r = +10 /m: +10 % over a 1 cm window, twice the noise
 //   amplitude): no stop, the stage reaches its end (6 cm).
+#include "unit/macro_modified_elastic.h"
+
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
-#include <macro/materials/linear_elastic.h>
 #include <macro/mesh.h>
 #include <macro/problem.h>
 #include <vector>
@@ -33,39 +34,21 @@ constexpr double E = 10e6, e_p = 0.01, sigma_p = E * e_p, a = 0.05, w = 3.7e-3;
 
 /// sigma_yy (compression positive) a closed-form function of the vertical
 /// compression e = -eps_yy; a small elastic stiffness elsewhere.
-class Curve : public macro::MaterialPoint
+std::unique_ptr<macro::MaterialPoint> curve(const double rate)
 {
- public:
-  explicit Curve(const double rate)
-      : elastic_(1e3, 0.0)
-      , rate_(rate)
-  {
-  }
-  macro::MaterialResponse trial(const macro::Strain3 &eps) override
-  {
-    macro::MaterialResponse r = elastic_.trial(eps);
-    const double e            = -eps[1][1];
-    const double s            = e <= e_p ? E * e
-                                         : sigma_p * (1.0 + rate_ * (e - e_p)) *
-                                    (1.0 + a * std::sin(2.0 * M_PI * (e - e_p) / w));
-    r.stress[1][1]            = -s;
-    r.tangent[1][1][1][1]     = E;
-    return r;
-  }
-  void commit() override { elastic_.commit(); }
-  void revert() override { elastic_.revert(); }
-  macro::MaterialState state() const override { return elastic_.state(); }
-  void save(std::vector<double> &d) const override { elastic_.save(d); }
-  void load(const std::vector<double> &d) override { elastic_.load(d); }
-  std::unique_ptr<macro::MaterialPoint> clone() const override
-  {
-    return std::make_unique<Curve>(*this);
-  }
-
- private:
-  macro::LinearElastic elastic_;
-  double rate_;
-};
+  return std::make_unique<macro_test::ModifiedElastic>(
+      1e3,
+      0.0,
+      [rate](const macro::Strain3 &eps, macro::MaterialResponse &r)
+      {
+        const double e        = -eps[1][1];
+        const double s        = e <= e_p ? E * e
+                                         : sigma_p * (1.0 + rate * (e - e_p)) *
+                                        (1.0 + a * std::sin(2.0 * M_PI * (e - e_p) / w));
+        r.stress[1][1]        = -s;
+        r.tangent[1][1][1][1] = E;
+      });
+}
 
 struct Outcome
 {
@@ -95,7 +78,7 @@ Outcome run(const double rate, const double window)
   s.dirichlet.push_back({2, ComponentMask(), nullptr}); // base fixed
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
-  problem.setup([&](const Point<2> &, double) { return std::make_unique<Curve>(rate); });
+  problem.setup([&](const Point<2> &, double) { return curve(rate); });
   macro::LoadStage stage;
   stage.name                  = "footing";
   stage.settlement            = [](double l) { return 0.06 * l; }; // to 6 cm

@@ -1,0 +1,45 @@
+// A synthetic material point for the macro Newton/stage tests: linear
+// elasticity whose trial response (stress and tangent) a test function then
+// changes, e.g. to add deterministic noise or to impose a closed-form load
+// curve. State, commit/revert and save/load are the elastic point's.
+#pragma once
+
+#include <functional>
+#include <macro/materials/linear_elastic.h>
+#include <memory>
+#include <vector>
+
+namespace macro_test
+{
+class ModifiedElastic : public macro::MaterialPoint
+{
+ public:
+  /// `modify(strain, response)` edits the elastic response of a trial.
+  using Modify = std::function<void(const macro::Strain3 &, macro::MaterialResponse &)>;
+
+  ModifiedElastic(const double youngs_modulus, const double poisson_ratio, Modify modify)
+      : elastic_(youngs_modulus, poisson_ratio)
+      , modify_(std::move(modify))
+  {
+  }
+  macro::MaterialResponse trial(const macro::Strain3 &e) override
+  {
+    macro::MaterialResponse r = elastic_.trial(e);
+    modify_(e, r);
+    return r;
+  }
+  void commit() override { elastic_.commit(); }
+  void revert() override { elastic_.revert(); }
+  macro::MaterialState state() const override { return elastic_.state(); }
+  void save(std::vector<double> &d) const override { elastic_.save(d); }
+  void load(const std::vector<double> &d) override { elastic_.load(d); }
+  std::unique_ptr<macro::MaterialPoint> clone() const override
+  {
+    return std::make_unique<ModifiedElastic>(*this);
+  }
+
+ private:
+  macro::LinearElastic elastic_;
+  Modify modify_;
+};
+} // namespace macro_test
