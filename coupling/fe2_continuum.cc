@@ -401,7 +401,19 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
         const double phi      = mat.friction_angle * M_PI / 180.0;
         const auto [c, cells] = analytic_cohesion(phi);
         res.analytic_cohesion = c;
-        res.analytic          = c * prandtl_nc(phi) + q0 * prandtl_nq(phi);
+        auto capacity         = [&](const double angle, const double cohesion)
+        {
+          double q = cohesion * prandtl_nc(angle) + q0 * prandtl_nq(angle);
+          if (geostatic)
+            q += 0.5 * gamma * m.footing_width * vesic_ngamma(angle);
+          return q;
+        };
+        res.analytic = capacity(phi, c);
+        if (mat.softening_plastic_strain > 0.0)
+        {
+          const double phi_r    = mat.residual_friction_angle * M_PI / 180.0;
+          res.analytic_residual = capacity(phi_r, analytic_cohesion(phi_r).first);
+        }
         const std::string terms =
             std::string("c = c' + p_s tan(phi), phi = Material/Friction angle, q = "
                         "Loading/Surcharge") +
@@ -410,13 +422,10 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
         res.analytic_name =
             "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; " + terms;
         if (geostatic)
-        {
-          res.analytic += 0.5 * gamma * m.footing_width * vesic_ngamma(phi);
           res.analytic_name =
               "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
               "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); " +
               terms;
-        }
       }
     }
     else
@@ -569,6 +578,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
        << "  \"analytic\": " << res.analytic << ",\n"
        << "  \"analytic_name\": \"" << json_escape(res.analytic_name) << "\",\n"
        << "  \"analytic_cohesion_Pa\": " << res.analytic_cohesion << ",\n"
+       << "  \"analytic_residual\": " << res.analytic_residual << ",\n"
        << "  \"relative_error\": "
        << (res.analytic > 0.0 ? measured / res.analytic - 1.0 : 0.0) << ",\n"
        << "  \"steps\": " << res.steps << ",\n"

@@ -64,6 +64,9 @@ struct Fe2Result
   std::string analytic_name;
   /// c = c' + p_s tan(phi) of the analytic footing value [Pa]
   double analytic_cohesion = 0.0;
+  /// the footing's analytic value at the residual friction angle of a
+  /// softening Mohr-Coulomb material [Pa], 0: no softening
+  double analytic_residual = 0.0;
   unsigned int steps = 0, newton_iterations = 0;
   double wall_time = 0.0; ///< [s] (over all invocations of a restarted run)
   WallSplit split;        ///< rank 0's split of wall_time (DEM: max over ranks)

@@ -156,6 +156,15 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     "0.1",
                     Double(1e-4, 1.0),
                     "continuum: axial strain of each calibration test [-].");
+  prm.declare_entry(
+      "Calibration softening plastic strain",
+      "0",
+      Double(0.0),
+      "continuum: 0: perfectly plastic at the peak envelope of the calibration "
+      "tests; > 0: Mohr-Coulomb softening from the peak friction angle to the "
+      "residual one (the fit through the mean state of each test's last 10 % of "
+      "rows), reached at this accumulated plastic strain [-] "
+      "(Material/Softening plastic strain).");
   prm.declare_entry("Calibration inertial number",
                     "5e-4",
                     Double(1e-7, 0.1),
@@ -184,9 +193,10 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   for (const auto &v :
        dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
     calibration_pressures.push_back(dealii::Utilities::string_to_double(v));
-  calibration_strain   = prm.get_double("Calibration target strain");
-  calibration_inertial = prm.get_double("Calibration inertial number");
-  calibration_test     = prm.get("Calibration test");
+  calibration_strain    = prm.get_double("Calibration target strain");
+  calibration_inertial  = prm.get_double("Calibration inertial number");
+  calibration_test      = prm.get("Calibration test");
+  calibration_softening = prm.get_double("Calibration softening plastic strain");
   prm.leave_subsection();
   if (repartition_every > 0 && fidelity != Fidelity::full &&
       fidelity != Fidelity::adaptive)
@@ -877,6 +887,9 @@ class CalibratedDriver : public Fe2Driver<dim>
     js << std::setprecision(10) << "  \"calibration\": {\"test\": \"" << r_.test
        << "\", \"friction_angle_deg\": " << r_.friction_angle_deg
        << ", \"cohesion\": " << r_.cohesion << ", \"rms_residual\": " << r_.rms_residual
+       << ", \"residual_friction_angle_deg\": " << r_.residual_friction_angle_deg
+       << ", \"residual_cohesion\": " << r_.residual_cohesion
+       << ", \"softening_plastic_strain\": " << r_.softening_plastic_strain
        << ", \"suction_stress_table\": \"";
     for (std::size_t k = 0; k < r_.suctions.size(); ++k)
       js << (k ? ", " : "") << r_.suctions[k] << ':' << r_.suction_stresses[k];
@@ -905,7 +918,7 @@ macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
   const auto t0 = Clock::now();
-  std::vector<double> v(4, 0.0);
+  std::vector<double> v(5, 0.0); // phi, c, rms of the peak fit; phi, c of the residual
   std::vector<double> suctions;
   const auto &ld = p.loading;
   if (p.bridges.enabled)
@@ -930,12 +943,16 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
                  p.dem.calibration_pressures.size(),
                  calibration_test_name(test).c_str(),
                  dry.size());
-    const MohrCoulombFit f = calibrate_dry(dry,
+    const DryCalibration f = calibrate_dry(dry,
                                            p.dem.calibration_pressures,
                                            p.dem.calibration_inertial,
                                            p.dem.calibration_strain,
                                            test);
-    v                      = {f.friction_angle, f.cohesion, f.rms_residual, 0.0};
+    v                      = {f.peak.friction_angle,
+                              f.peak.cohesion,
+                              f.peak.rms_residual,
+                              f.residual.friction_angle,
+                              f.residual.cohesion};
     if (!suctions.empty())
     {
       const auto [r_min, r_max] = radius_range(dry.packing());
@@ -962,6 +979,15 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   mat.friction_angle            = v[0];
   mat.dilatancy_angle           = v[0];
   mat.cohesion                  = std::max(0.0, v[1]);
+  mat.residual_friction_angle   = 0.0;
+  mat.softening_plastic_strain  = 0.0;
+  if (p.dem.calibration_softening > 0.0)
+  {
+    // the cohesion stays the peak fit's; a residual fit above the peak (a
+    // loose packing that hardens) softens nothing
+    mat.residual_friction_angle  = std::min(v[3], v[0]);
+    mat.softening_plastic_strain = p.dem.calibration_softening;
+  }
   macro::SuctionStress::Table table;
   for (std::size_t k = 0; k < suctions.size(); ++k)
     if (suctions[k] > 0.0)
@@ -969,13 +995,16 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   if (!table.empty())
     mat.suction_stress = macro::SuctionStress(table, "calibrated suction stress");
   mat.validate();
-  r.test               = calibration_test_name(test);
-  r.friction_angle_deg = v[0];
-  r.cohesion           = mat.cohesion;
-  r.rms_residual       = v[2];
-  r.suctions           = suctions;
-  r.suction_stresses   = ps;
-  r.seconds            = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.test                        = calibration_test_name(test);
+  r.friction_angle_deg          = v[0];
+  r.cohesion                    = mat.cohesion;
+  r.rms_residual                = v[2];
+  r.residual_friction_angle_deg = v[3];
+  r.residual_cohesion           = v[4];
+  r.softening_plastic_strain    = mat.softening_plastic_strain;
+  r.suctions                    = suctions;
+  r.suction_stresses            = ps;
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return mat;
 }
 

@@ -73,10 +73,13 @@ std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p,
 /// What the DEM calibration of the continuum surrogate found.
 struct CalibrationReport
 {
-  std::string test;                               ///< "triaxial" | "plane strain"
-  double friction_angle_deg = 0;                  ///< dry fit (rve's calibration path)
-  double cohesion           = 0;                  ///< dry fit [Pa]
-  double rms_residual       = 0;                  ///< [Pa]
+  std::string test;              ///< "triaxial" | "plane strain"
+  double friction_angle_deg = 0; ///< dry fit (rve's calibration path)
+  double cohesion           = 0; ///< dry fit [Pa]
+  double rms_residual       = 0; ///< [Pa]
+  /// fit through the residual states (last 10 % of each test) [deg], [Pa]
+  double residual_friction_angle_deg = 0, residual_cohesion = 0;
+  double softening_plastic_strain = 0;            ///< used by the continuum; 0: none
   std::vector<double> suctions, suction_stresses; ///< wet cells [Pa]
   double seconds = 0;                             ///< wall time [s]
 };
@@ -87,7 +90,10 @@ struct CalibrationReport
 /// suctions of the macro field (uniform: Loading/Suction; hydrostatic: 1/3, 2/3 and 1 of
 /// the cap) from wet cells prepared to the Packing pressure; returns
 /// Material with friction angle, dilatancy angle (= friction angle, as the
-/// continuum examples), cohesion and suction stress table replaced. The
+/// continuum examples), cohesion and suction stress table replaced; with
+/// Calibration softening plastic strain > 0 also the residual friction angle
+/// (fit through the residual states, at most the peak one) and the softening
+/// plastic strain. The
 /// same on every rank (rank 0 computes, the values are broadcast).
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &report);

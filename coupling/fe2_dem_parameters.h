@@ -41,6 +41,9 @@ struct Fe2DemOptions
   double calibration_inertial               = 5e-4; ///< inertial number [-]
   /// auto | triaxial | plane strain (auto: plane strain in 2D, triaxial in 3D)
   std::string calibration_test = "auto";
+  /// continuum: kappa_r of the softening from the peak to the residual
+  /// envelope (Material/Softening plastic strain); 0: peak envelope only
+  double calibration_softening = 0.0;
 
   /// Declare the entries (in subsection `Coupling`).
   static void declare_parameters(dealii::ParameterHandler &prm);

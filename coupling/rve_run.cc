@@ -906,6 +906,7 @@ PathSummary summarise(const std::vector<Row> &rows)
   const double n = rows.size() - first;
   for (std::size_t k = first; k < rows.size(); ++k)
   {
+    m.stress += rows[k].stress / n;
     m.p += rows[k].p / n;
     m.q += rows[k].q / n;
     m.phi += rows[k].phi / n;
@@ -983,19 +984,25 @@ void write_wet_json(std::ostream &o,
 
 namespace
 {
-/// The fit of `test` through the peaks of its paths.
-MohrCoulombFit fit_peaks(const std::vector<PathSummary> &peaks, CalibrationTest test)
+/// The fit of `test` through one state of each of its paths: the peak (the
+/// largest q, triaxial; the largest in-plane radius t, plane strain) or, with
+/// `residual`, the mean of the path's last rows.
+MohrCoulombFit fit_states(const std::vector<PathSummary> &paths,
+                          const CalibrationTest test,
+                          const bool residual = false)
 {
   std::vector<double> a, b;
-  for (const PathSummary &sm : peaks)
+  for (const PathSummary &sm : paths)
     if (test == CalibrationTest::triaxial)
     {
-      a.push_back(sm.peak.p);
-      b.push_back(sm.peak.q);
+      const Row &r = residual ? sm.residual : sm.peak;
+      a.push_back(r.p);
+      b.push_back(r.q);
     }
     else
     {
-      const auto [sp, tp] = inplane_circle(sm.peak_plane.stress);
+      const auto [sp, tp] =
+          inplane_circle(residual ? sm.residual.stress : sm.peak_plane.stress);
       a.push_back(sp);
       b.push_back(tp);
     }
@@ -1004,7 +1011,7 @@ MohrCoulombFit fit_peaks(const std::vector<PathSummary> &peaks, CalibrationTest 
 }
 } // namespace
 
-MohrCoulombFit calibrate_dry(const micro::DryCell &base,
+DryCalibration calibrate_dry(const micro::DryCell &base,
                              const std::vector<double> &pressures,
                              const double inertial,
                              const double target_strain,
@@ -1025,7 +1032,7 @@ MohrCoulombFit calibrate_dry(const micro::DryCell &base,
     peaks.push_back(
         summarise(run_path(cell, calibration_test_name(test), pc, s, nullptr).rows));
   }
-  return fit_peaks(peaks, test);
+  return {fit_states(peaks, test), fit_states(peaks, test, true)};
 }
 
 void check_rve(const dealii::ParameterHandler &prm)
@@ -1163,7 +1170,7 @@ void run_rve(const dealii::ParameterHandler &prm)
         json << "\n    }";
       }
       json << "\n  ]";
-      const MohrCoulombFit f = fit_peaks(peaks, s.calibration_test);
+      const MohrCoulombFit f = fit_states(peaks, s.calibration_test);
       std::ostream &cj       = out.open("calibration.json");
       cj << "{\n  \"model\": \""
          << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"

@@ -64,13 +64,21 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
 MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
                                       const std::vector<double> &t);
 
+/// The two envelopes of a dry calibration.
+struct DryCalibration
+{
+  MohrCoulombFit peak;     ///< through the peak state of each test
+  MohrCoulombFit residual; ///< through the mean state of each test's last 10 % of rows
+};
+
 /// rve's calibration path without files: for each confining pressure a copy
 /// of `cell` is consolidated isotropically (servo gain 0.05, tolerance 1 %)
 /// and sheared (triaxial compression or plane strain, `test`) to
 /// `target_strain` at the inertial number `inertial`; fit_mohr_coulomb of the
-/// peaks (p, q) or fit_mohr_coulomb_plane of the peaks (s, t). Throws
+/// (p, q) or fit_mohr_coulomb_plane of the (s, t) of the peaks and of the
+/// residual states (the rows' mean over the last 10 % of each path). Throws
 /// std::runtime_error when a test does not finish.
-MohrCoulombFit calibrate_dry(const micro::DryCell &cell,
+DryCalibration calibrate_dry(const micro::DryCell &cell,
                              const std::vector<double> &pressures,
                              double inertial,
                              double target_strain,

@@ -13,14 +13,16 @@
 #   Every curve is also read at a settlement of 10 % of the footing width
 #   (the s/B = 10 % criterion of a footing without a clear peak); the
 #   continuum runs go to SB (default 0.10 m = 10 % of the 1 m footing) without
-#   a peak stop, so that they reach it.
+#   a peak stop, so that they reach it. Each suction also runs the continuum
+#   that softens from the cells' peak to their residual friction angle
+#   (Coupling/Calibration softening plastic strain = KR, default 0.03).
 # Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
 #   (PHYSICS.md §4); taken from the continuum run's summary.json.
 # Cost (Dec 18, 2 ranks, quiet): FE² dry 6 min, wet 4-6 min (they stall
-#   earlier); the continuum runs ~1 min each.
+#   earlier); the continuum runs ~1 min each (most of it the calibration).
 set -eu
 bin=${1:-build/bin}; np=${2:-2}; shift $(( $# > 2 ? 2 : $# )) || true
 suctions=${*:-"20e3 100e3"}
@@ -43,10 +45,13 @@ cont=(--set "Coupling/Fidelity=continuum" --set "Macro/Newton noise tolerance=0"
       --set "Macro/Max Newton iterations=30" --set "Loading/Maximum settlement=${SB:-0.10}"
       --set "Loading/Stop at peak=false")
 run dry_continuum "${cont[@]}"
+soft=(--set "Coupling/Calibration softening plastic strain=${KR:-0.03}")
+run dry_softening "${cont[@]}" "${soft[@]}"
 for s in $suctions; do
   wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s")
   run "wet_${s}_full" "${wet[@]}" "${full[@]}"
   run "wet_${s}_continuum" "${wet[@]}" "${cont[@]}"
+  run "wet_${s}_softening" "${wet[@]}" "${cont[@]}" "${soft[@]}"
 done
 python3 - "$out" $suctions <<'PY'
 import csv, json, math, sys
@@ -79,11 +84,12 @@ def at(name, s_read):
         if s0 <= s_read <= s1 and s1 > s0:
             return q0 + (q1 - q0) * (s_read - s0) / (s1 - s0)
     return float("nan")
-rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s,q_full_10pctB_Pa,q_continuum_10pctB_Pa"]
+rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s,q_full_10pctB_Pa,q_continuum_10pctB_Pa,q_softening_Pa,q_softening_10pctB_Pa,q_analytic_residual_Pa,phi_residual_deg"]
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
     c = json.load(open(f"{out}/{tag}_continuum/summary.json"))
+    r = json.load(open(f"{out}/{tag}_softening/summary.json"))
     cal = c["calibration"]; phi = math.radians(cal["friction_angle_deg"])
     ps = 0.0
     if s != "0":
@@ -98,7 +104,9 @@ for s in suctions:
     rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{tmean:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
                 f"{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g},"
-                f"{at(tag + '_full', s_b):.6g},{at(tag + '_continuum', s_b):.6g}")
+                f"{at(tag + '_full', s_b):.6g},{at(tag + '_continuum', s_b):.6g},"
+                f"{r['limit_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
+                f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY

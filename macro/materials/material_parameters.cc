@@ -23,7 +23,8 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
       Selection("linear elastic|mohr coulomb"),
       "Constitutive model of the soil skeleton: 'linear elastic' (Hooke) or "
       "'mohr coulomb' (elastic perfectly plastic on effective stress, "
-      "non-associated with the dilatancy angle).");
+      "non-associated with the dilatancy angle; optional friction softening: "
+      "Softening plastic strain).");
   prm.declare_entry("Young modulus",
                     "20e6",
                     Double(0.0),
@@ -46,6 +47,19 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 90.0),
                     "Dilatancy angle psi [deg], 0 <= psi <= phi' (psi = phi': associated "
                     "flow).");
+  prm.declare_entry("Residual friction angle",
+                    "0",
+                    Double(0.0, 90.0),
+                    "Friction angle phi_r' reached at Softening plastic strain [deg], "
+                    "0 < phi_r' <= phi' with softening; 0: no softening (mohr coulomb).");
+  prm.declare_entry(
+      "Softening plastic strain",
+      "0",
+      Double(0.0),
+      "Accumulated plastic strain kappa_r (sum of the Frobenius norms of the plastic "
+      "strain increments) at which tan(phi') has fallen linearly to tan(phi_r'), "
+      "with psi <= phi' on the way [-]; 0: no softening. Each load step uses the "
+      "strength of its committed kappa (explicit: first order in the step size).");
   prm.declare_entry(
       "Suction stress table",
       "",
@@ -76,16 +90,18 @@ void MaterialParameters::parse_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Material");
   model =
       prm.get("Model") == "linear elastic" ? Model::linear_elastic : Model::mohr_coulomb;
-  youngs_modulus       = prm.get_double("Young modulus");
-  poisson_ratio        = prm.get_double("Poisson ratio");
-  friction_angle       = prm.get_double("Friction angle");
-  cohesion             = prm.get_double("Cohesion");
-  dilatancy_angle      = prm.get_double("Dilatancy angle");
-  const std::string t  = prm.get("Suction stress table");
-  solid_density        = prm.get_double("Solid density");
-  porosity             = prm.get_double("Porosity");
-  degree_of_saturation = prm.get_double("Degree of saturation");
-  water_density        = prm.get_double("Water density");
+  youngs_modulus           = prm.get_double("Young modulus");
+  poisson_ratio            = prm.get_double("Poisson ratio");
+  friction_angle           = prm.get_double("Friction angle");
+  cohesion                 = prm.get_double("Cohesion");
+  dilatancy_angle          = prm.get_double("Dilatancy angle");
+  residual_friction_angle  = prm.get_double("Residual friction angle");
+  softening_plastic_strain = prm.get_double("Softening plastic strain");
+  const std::string t      = prm.get("Suction stress table");
+  solid_density            = prm.get_double("Solid density");
+  porosity                 = prm.get_double("Porosity");
+  degree_of_saturation     = prm.get_double("Degree of saturation");
+  water_density            = prm.get_double("Water density");
   prm.leave_subsection();
   suction_stress = SuctionStress::parse(t, "Material/Suction stress table");
   validate();
@@ -123,17 +139,31 @@ void MaterialParameters::validate() const
       r << "0 <= psi <= Friction angle = " << friction_angle << " deg";
       fail("Dilatancy angle", dilatancy_angle, r.str());
     }
+    if (softening_plastic_strain > 0.0 &&
+        !(residual_friction_angle > 0.0 && residual_friction_angle <= friction_angle))
+    {
+      std::ostringstream r;
+      r << "0 < phi_r <= Friction angle = " << friction_angle
+        << " deg when Softening plastic strain > 0";
+      fail("Residual friction angle", residual_friction_angle, r.str());
+    }
+    if (residual_friction_angle > 0.0 && !(softening_plastic_strain > 0.0))
+      fail("Softening plastic strain",
+           softening_plastic_strain,
+           "kappa_r > 0 when Residual friction angle is set");
   }
 }
 
 MohrCoulombParameters MaterialParameters::mohr_coulomb() const
 {
   MohrCoulombParameters p;
-  p.youngs_modulus  = youngs_modulus;
-  p.poisson_ratio   = poisson_ratio;
-  p.friction_angle  = friction_angle * pi / 180.0;
-  p.cohesion        = cohesion;
-  p.dilatancy_angle = dilatancy_angle * pi / 180.0;
+  p.youngs_modulus           = youngs_modulus;
+  p.poisson_ratio            = poisson_ratio;
+  p.friction_angle           = friction_angle * pi / 180.0;
+  p.cohesion                 = cohesion;
+  p.dilatancy_angle          = dilatancy_angle * pi / 180.0;
+  p.residual_friction_angle  = residual_friction_angle * pi / 180.0;
+  p.softening_plastic_strain = softening_plastic_strain;
   return p;
 }
 

@@ -24,16 +24,19 @@ struct MaterialParameters
   };
 
   Model model            = Model::mohr_coulomb;
-  double youngs_modulus  = 20e6;        ///< E [Pa]
-  double poisson_ratio   = 0.3;         ///< nu [-]
-  double friction_angle  = 30.0;        ///< phi' [deg]
-  double cohesion        = 0.0;         ///< c' [Pa]
-  double dilatancy_angle = 0.0;         ///< psi [deg]
-  SuctionStress suction_stress;         ///< p_s(s) = s chi(s) [Pa]
-  double solid_density        = 2650.0; ///< rho_s [kg/m^3]
-  double porosity             = 0.4;    ///< n [-]
-  double degree_of_saturation = 0.0;    ///< S_r [-]
-  double water_density        = 1000.0; ///< rho_w [kg/m^3]
+  double youngs_modulus  = 20e6; ///< E [Pa]
+  double poisson_ratio   = 0.3;  ///< nu [-]
+  double friction_angle  = 30.0; ///< phi' [deg]
+  double cohesion        = 0.0;  ///< c' [Pa]
+  double dilatancy_angle = 0.0;  ///< psi [deg]
+  /// Friction softening (macro/materials/mohr_coulomb.h); both 0: none.
+  double residual_friction_angle  = 0.0; ///< phi_r [deg]
+  double softening_plastic_strain = 0.0; ///< kappa_r [-]
+  SuctionStress suction_stress;          ///< p_s(s) = s chi(s) [Pa]
+  double solid_density        = 2650.0;  ///< rho_s [kg/m^3]
+  double porosity             = 0.4;     ///< n [-]
+  double degree_of_saturation = 0.0;     ///< S_r [-]
+  double water_density        = 1000.0;  ///< rho_w [kg/m^3]
 
   /// Declare the entries of subsection `Material` with defaults, ranges and
   /// documentation.

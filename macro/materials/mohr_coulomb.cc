@@ -219,9 +219,35 @@ void MohrCoulombParameters::validate() const
   if (!(dilatancy_angle >= 0.0 && dilatancy_angle <= friction_angle * (1.0 + 1e-12)))
     msg << "Mohr-Coulomb: dilatancy angle psi = " << deg(dilatancy_angle)
         << " deg is not allowed (0 <= psi <= phi = " << deg(friction_angle) << " deg). ";
+  if (softening_plastic_strain != 0.0 || residual_friction_angle != 0.0)
+  {
+    if (!(softening_plastic_strain > 0.0) || !std::isfinite(softening_plastic_strain))
+      msg << "Mohr-Coulomb: softening plastic strain kappa_r = "
+          << softening_plastic_strain
+          << " is not allowed (kappa_r > 0 with a residual friction angle). ";
+    if (!(residual_friction_angle > 0.0 &&
+          residual_friction_angle <= friction_angle * (1.0 + 1e-12)))
+      msg << "Mohr-Coulomb: residual friction angle phi_r = "
+          << deg(residual_friction_angle)
+          << " deg is not allowed (0 < phi_r <= phi = " << deg(friction_angle)
+          << " deg with softening). ";
+  }
   const std::string m = msg.str();
   if (!m.empty())
     throw std::invalid_argument(m.substr(0, m.size() - 1));
+}
+
+MohrCoulombParameters MohrCoulombParameters::softened(const double kappa) const
+{
+  if (!softens())
+    return *this;
+  const double w = std::max(0.0, 1.0 - kappa / softening_plastic_strain);
+  const double t = std::tan(residual_friction_angle) +
+                   w * (std::tan(friction_angle) - std::tan(residual_friction_angle));
+  MohrCoulombParameters s = *this;
+  s.friction_angle        = std::atan(t);
+  s.dilatancy_angle       = std::min(dilatancy_angle, s.friction_angle);
+  return s;
 }
 
 double MohrCoulombParameters::shear_modulus() const
@@ -380,6 +406,8 @@ MohrCoulombPoint::MohrCoulombPoint(const MohrCoulombParameters &parameters,
 
 void MohrCoulombPoint::set_initial_stress(const Stress3 &total_stress, const bool project)
 {
+  plastic_n = 0.0; // no plastic history: the unsoftened surface
+  update_parameters();
   Stress3 eff    = total_stress - p_s * dealii::unit_symmetric_tensor<3>();
   const double f = mohr_coulomb_yield(eff, params);
   const auto ev  = principal_values(eff);
@@ -400,7 +428,6 @@ void MohrCoulombPoint::set_initial_stress(const Stress3 &total_stress, const boo
   }
   strain_n     = Strain3();
   stress_eff_n = eff;
-  plastic_n    = 0.0;
   failure_n    = false;
   has_trial    = false;
 }
@@ -410,11 +437,19 @@ void MohrCoulombPoint::set_strength_reduction(const double factor)
   if (!(factor > 0.0) || !std::isfinite(factor))
     throw std::invalid_argument("Mohr-Coulomb point: strength reduction factor " +
                                 std::to_string(factor) + " is not allowed (F > 0)");
-  reduction_factor       = factor;
-  params                 = original;
-  params.friction_angle  = std::atan(std::tan(original.friction_angle) / factor);
-  params.cohesion        = original.cohesion / factor;
-  params.dilatancy_angle = std::min(original.dilatancy_angle, params.friction_angle);
+  reduction_factor = factor;
+  update_parameters();
+}
+
+void MohrCoulombPoint::update_parameters()
+{
+  params                 = original.softened(plastic_n);
+  params.friction_angle  = std::atan(std::tan(params.friction_angle) / reduction_factor);
+  params.cohesion        = params.cohesion / reduction_factor;
+  params.dilatancy_angle = std::min(params.dilatancy_angle, params.friction_angle);
+  // params is the surface of the next step; the softening law stays in `original`
+  params.residual_friction_angle  = 0.0;
+  params.softening_plastic_strain = 0.0;
   params.validate();
 }
 
@@ -447,6 +482,8 @@ void MohrCoulombPoint::commit()
   plastic_n    = plastic_t;
   failure_n    = failure_t;
   has_trial    = false;
+  if (original.softens())
+    update_parameters();
 }
 
 void MohrCoulombPoint::revert()
@@ -509,7 +546,7 @@ void MohrCoulombPoint::load(const std::vector<double> &data)
   failure_n     = data[k++] != 0.0;
   suction_value = data[k++];
   p_s           = data[k++];
-  set_strength_reduction(data[k++]);
+  set_strength_reduction(data[k++]); // also softens to plastic_n
   has_trial = false;
 }
 

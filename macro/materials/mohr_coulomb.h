@@ -37,6 +37,15 @@ struct MohrCoulombParameters
   double friction_angle  = 0.0; ///< phi [rad], 0 < phi < pi/2
   double cohesion        = 0.0; ///< c [Pa], >= 0
   double dilatancy_angle = 0.0; ///< psi [rad], 0 <= psi <= phi (psi = phi: associated)
+  /// Friction softening (see the header comment); both 0: none.
+  double residual_friction_angle  = 0.0; ///< phi_r [rad], 0 < phi_r <= phi
+  double softening_plastic_strain = 0.0; ///< kappa_r [-], > 0 with phi_r
+
+  /// Whether friction softening is on (softening_plastic_strain > 0).
+  bool softens() const { return softening_plastic_strain > 0.0; }
+  /// The parameters at the accumulated plastic strain `kappa` >= 0: phi,
+  /// psi softened as in the header comment; *this when softens() is false.
+  MohrCoulombParameters softened(double kappa) const;
 
   /// Throws std::invalid_argument naming the offending parameter and the
   /// allowed range (angles reported in degrees).
@@ -118,7 +127,8 @@ class MohrCoulombPoint : public MaterialPoint
 
   /// Reduce the strength by the factor F > 0 for strength-reduction
   /// analyses: tan(phi_F) = tan(phi)/F, c_F = c/F, psi_F = min(psi, phi_F),
-  /// always from the original parameters. Affects subsequent trials only.
+  /// always from the original parameters (softened to the committed plastic
+  /// strain first). Affects subsequent trials only.
   void set_strength_reduction(double factor);
 
   MaterialResponse trial(const Strain3 &strain) override;
@@ -129,7 +139,8 @@ class MohrCoulombPoint : public MaterialPoint
   void load(const std::vector<double> &data) override;
   std::unique_ptr<MaterialPoint> clone() const override;
 
-  /// Parameters in use (after strength reduction).
+  /// Parameters in use (softened to the committed plastic strain, after
+  /// strength reduction).
   const MohrCoulombParameters &parameters() const { return params; }
   /// Region of the last trial.
   MohrCoulombRegion last_region() const { return trial_region; }
@@ -138,7 +149,7 @@ class MohrCoulombPoint : public MaterialPoint
 
  private:
   MohrCoulombParameters original; // as given (strength reduction 1)
-  MohrCoulombParameters params;   // in use
+  MohrCoulombParameters params;   // in use: softened to plastic_n, reduced
   double reduction_factor = 1.0;  // F [-]
   double suction_value    = 0.0;  // s [Pa]
   double p_s              = 0.0;  // suction stress [Pa]
@@ -157,6 +168,9 @@ class MohrCoulombPoint : public MaterialPoint
   double plastic_t               = 0.0;
   bool failure_t                 = false;
   MohrCoulombRegion trial_region = MohrCoulombRegion::elastic;
+
+  // params from original, the committed plastic strain and reduction_factor
+  void update_parameters();
 };
 
 } // namespace macro

@@ -5,7 +5,11 @@
 # with DEM trials > 0 and imbalance >= 1 in every step, summary.json has the
 # wall time split and the dem block, the fields carry the DEM fields. The
 # same cut footing with Coupling/Fidelity = continuum calibrates from
-# plane-strain tests (Calibration test = auto in 2D) and says so.
+# plane-strain tests (Calibration test = auto in 2D) and says so; asked to
+# soften (Calibration softening plastic strain), it reports the residual
+# envelope of the example's dense cells below the peak one (they soften
+# from 38 deg at 1.5 % to 34 deg at 3 % axial strain, docs/fe2.md) and the
+# analytic value at the residual angle below the one at the peak.
 # Usage: fe2_dem_footing_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -41,7 +45,7 @@ print("ok   %d rows, DEM %.3g s, imbalance max %.3g" % (len(rows), j["wall_time_
 PY
 mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_fe2.prm" --output cont \
   --set "Coupling/Fidelity=continuum" --set "Coupling/Calibration pressures=10e3, 20e3" \
-  --set "Coupling/Calibration target strain=0.05" \
+  --set "Coupling/Calibration target strain=0.05" --set "Coupling/Calibration softening plastic strain=0.03" \
   --set "Loading/Maximum settlement=0.001" --set "Loading/Initial step=0.5" --set "Loading/Maximum step=0.5" \
   --set "Macro/Cells beside footing=2" --set "Macro/Cells in depth=2" > cont.txt 2>&1 \
   || { echo "FAIL fe2 continuum exit $?"; tail -20 cont.txt; exit 1; }
@@ -50,6 +54,11 @@ import json
 c = json.load(open("cont/summary.json"))["calibration"]
 assert c["test"] == "plane strain", c
 assert 20.0 < c["friction_angle_deg"] < 60.0, c
-print("ok   continuum: plane-strain calibration, phi %.2f deg" % c["friction_angle_deg"])
+assert c["softening_plastic_strain"] == 0.03, c
+assert 15.0 < c["residual_friction_angle_deg"] < c["friction_angle_deg"], c
+s = json.load(open("cont/summary.json"))
+assert 0.0 < s["analytic_residual"] < s["analytic"], s
+print("ok   continuum: plane-strain calibration, phi %.2f deg, residual %.2f deg"
+      % (c["friction_angle_deg"], c["residual_friction_angle_deg"]))
 PY
 exit $fail

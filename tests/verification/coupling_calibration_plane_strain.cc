@@ -13,6 +13,8 @@
 //    2000, Geotechnique 50(1)): phi_ps - phi_tx from 1 to 12 degrees. A plane
 //    strain path that held sigma_zz instead of eps_zz = 0 is the triaxial test
 //    and gives exactly phi_tx (the cells are deterministic), so this fails.
+//    The residual envelope (the mean state of the last 10 % of each path) is
+//    frictional too (phi_r > 15 deg in both tests).
 #include "unit/coupling_dem_fixture.h"
 
 #include <cmath>
@@ -108,12 +110,19 @@ TEST(CalibrationDem, PlaneStrainIsStrongerThanTriaxial)
       cell, pressures, inertial, strain, coupling::CalibrationTest::triaxial);
   const auto ps = coupling::calibrate_dry(
       cell, pressures, inertial, strain, coupling::CalibrationTest::plane_strain);
-  std::printf("phi triaxial %.3f deg (c %.1f Pa), plane strain %.3f deg (c %.1f Pa)\n",
-              tx.friction_angle,
-              tx.cohesion,
-              ps.friction_angle,
-              ps.cohesion);
-  EXPECT_GT(tx.friction_angle, 15.0);
-  EXPECT_GT(ps.friction_angle, tx.friction_angle + 1.0);
-  EXPECT_LT(ps.friction_angle, tx.friction_angle + 12.0);
+  std::printf("peak phi triaxial %.3f deg (c %.1f Pa), plane strain %.3f deg (c %.1f "
+              "Pa); residual (last 10 %% of the path) %.3f / %.3f deg\n",
+              tx.peak.friction_angle,
+              tx.peak.cohesion,
+              ps.peak.friction_angle,
+              ps.peak.cohesion,
+              tx.residual.friction_angle,
+              ps.residual.friction_angle);
+  EXPECT_GT(tx.peak.friction_angle, 15.0);
+  EXPECT_GT(ps.peak.friction_angle, tx.peak.friction_angle + 1.0);
+  EXPECT_LT(ps.peak.friction_angle, tx.peak.friction_angle + 12.0);
+  // the residual envelope is a frictional one (this fast, not dense test cell
+  // barely softens: its two-point fits may put it above the peak fit)
+  EXPECT_GT(ps.residual.friction_angle, 15.0);
+  EXPECT_GT(tx.residual.friction_angle, 15.0);
 }
