@@ -4,6 +4,7 @@
 #include "coupling/rve_run.h"
 #include "macro/materials/mohr_coulomb.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -165,6 +166,14 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
       "residual one (the fit through the mean state of each test's last 10 % of "
       "rows), reached at this accumulated plastic strain [-] "
       "(Material/Softening plastic strain).");
+  prm.declare_entry(
+      "Calibration stiffness",
+      "false",
+      Bool(),
+      "continuum: false: Material/Young modulus and Poisson ratio; true: E and nu "
+      "from the secant of each calibration test at half its peak deviator "
+      "(E_50, nu_50 of isotropic elasticity), averaged over the Calibration "
+      "pressures (nu clamped to [0, 0.49]).");
   prm.declare_entry("Calibration inertial number",
                     "5e-4",
                     Double(1e-7, 0.1),
@@ -197,6 +206,7 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   calibration_inertial  = prm.get_double("Calibration inertial number");
   calibration_test      = prm.get("Calibration test");
   calibration_softening = prm.get_double("Calibration softening plastic strain");
+  calibration_stiffness = prm.get_bool("Calibration stiffness");
   prm.leave_subsection();
   if (repartition_every > 0 && fidelity != Fidelity::full &&
       fidelity != Fidelity::adaptive)
@@ -890,6 +900,14 @@ class CalibratedDriver : public Fe2Driver<dim>
        << ", \"residual_friction_angle_deg\": " << r_.residual_friction_angle_deg
        << ", \"residual_cohesion\": " << r_.residual_cohesion
        << ", \"softening_plastic_strain\": " << r_.softening_plastic_strain
+       << ", \"stiffness_calibrated\": " << (r_.stiffness_calibrated ? "true" : "false")
+       << ", \"youngs_modulus\": " << r_.youngs_modulus
+       << ", \"poisson_ratio\": " << r_.poisson_ratio << ", \"secant_50\": [";
+    for (std::size_t k = 0; k < r_.secant_youngs_modulus.size(); ++k)
+      js << (k ? ", " : "") << "{\"pressure\": " << r_.pressures[k]
+         << ", \"youngs_modulus\": " << r_.secant_youngs_modulus[k]
+         << ", \"poisson_ratio\": " << r_.secant_poisson_ratio[k] << "}";
+    js << "]"
        << ", \"suction_stress_table\": \"";
     for (std::size_t k = 0; k < r_.suctions.size(); ++k)
       js << (k ? ", " : "") << r_.suctions[k] << ':' << r_.suction_stresses[k];
@@ -953,6 +971,11 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
                               f.peak.rms_residual,
                               f.residual.friction_angle,
                               f.residual.cohesion};
+    for (const SecantStiffness &e : f.stiffness) // v[5 + 2k], v[6 + 2k]
+    {
+      v.push_back(e.youngs_modulus);
+      v.push_back(e.poisson_ratio);
+    }
     if (!suctions.empty())
     {
       const auto [r_min, r_max] = radius_range(dry.packing());
@@ -979,8 +1002,30 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   mat.friction_angle            = v[0];
   mat.dilatancy_angle           = v[0];
   mat.cohesion                  = std::max(0.0, v[1]);
-  mat.residual_friction_angle   = 0.0;
-  mat.softening_plastic_strain  = 0.0;
+  r.secant_youngs_modulus.clear();
+  r.secant_poisson_ratio.clear();
+  for (std::size_t k = 5; k + 1 < v.size(); k += 2)
+  {
+    r.secant_youngs_modulus.push_back(v[k]);
+    r.secant_poisson_ratio.push_back(v[k + 1]);
+  }
+  if (p.dem.calibration_stiffness)
+  {
+    double e = 0.0, nu = 0.0;
+    for (std::size_t k = 0; k < r.secant_youngs_modulus.size(); ++k)
+    {
+      e += r.secant_youngs_modulus[k] / r.secant_youngs_modulus.size();
+      nu += r.secant_poisson_ratio[k] / r.secant_poisson_ratio.size();
+    }
+    if (!(e > 0.0) || !std::isfinite(e))
+      throw std::runtime_error("fe2: continuum: the calibration tests give no positive "
+                               "secant Young modulus (" +
+                               std::to_string(e) + " Pa)");
+    mat.youngs_modulus = e;
+    mat.poisson_ratio  = std::clamp(nu, 0.0, 0.49);
+  }
+  mat.residual_friction_angle  = 0.0;
+  mat.softening_plastic_strain = 0.0;
   if (p.dem.calibration_softening > 0.0)
   {
     // the cohesion stays the peak fit's; a residual fit above the peak (a
@@ -1002,6 +1047,10 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   r.residual_friction_angle_deg = v[3];
   r.residual_cohesion           = v[4];
   r.softening_plastic_strain    = mat.softening_plastic_strain;
+  r.pressures                   = p.dem.calibration_pressures;
+  r.youngs_modulus              = mat.youngs_modulus;
+  r.poisson_ratio               = mat.poisson_ratio;
+  r.stiffness_calibrated        = p.dem.calibration_stiffness;
   r.suctions                    = suctions;
   r.suction_stresses            = ps;
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -79,7 +79,12 @@ struct CalibrationReport
   double rms_residual       = 0; ///< [Pa]
   /// fit through the residual states (last 10 % of each test) [deg], [Pa]
   double residual_friction_angle_deg = 0, residual_cohesion = 0;
-  double softening_plastic_strain = 0;            ///< used by the continuum; 0: none
+  double softening_plastic_strain = 0; ///< used by the continuum; 0: none
+  std::vector<double> pressures;       ///< of the dry tests [Pa]
+  /// secant E_50 [Pa] and nu_50 [-] of each dry test
+  std::vector<double> secant_youngs_modulus, secant_poisson_ratio;
+  double youngs_modulus = 0, poisson_ratio = 0; ///< used by the continuum
+  bool stiffness_calibrated = false; ///< they are the secant means (else Material's)
   std::vector<double> suctions, suction_stresses; ///< wet cells [Pa]
   double seconds = 0;                             ///< wall time [s]
 };
@@ -93,7 +98,8 @@ struct CalibrationReport
 /// continuum examples), cohesion and suction stress table replaced; with
 /// Calibration softening plastic strain > 0 also the residual friction angle
 /// (fit through the residual states, at most the peak one) and the softening
-/// plastic strain. The
+/// plastic strain; with Calibration stiffness the Young modulus and Poisson
+/// ratio (means of the tests' secant values at half their peak). The
 /// same on every rank (rank 0 computes, the values are broadcast).
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &report);

@@ -44,6 +44,9 @@ struct Fe2DemOptions
   /// continuum: kappa_r of the softening from the peak to the residual
   /// envelope (Material/Softening plastic strain); 0: peak envelope only
   double calibration_softening = 0.0;
+  /// continuum: E and nu from the tests' secant stiffness at half the peak
+  /// (mean over the Calibration pressures) instead of Material's
+  bool calibration_stiffness = false;
 
   /// Declare the entries (in subsection `Coupling`).
   static void declare_parameters(dealii::ParameterHandler &prm);

@@ -64,11 +64,33 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
 MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
                                       const std::vector<double> &t);
 
-/// The two envelopes of a dry calibration.
+/// Secant elastic constants of one calibration test at half its peak.
+struct SecantStiffness
+{
+  double youngs_modulus = 0; ///< E_50 [Pa]
+  double poisson_ratio  = 0; ///< nu_50 [-]
+};
+
+/// E_50 and nu_50 of one strain-controlled test along y, from its rows of
+/// strain (since the start of shearing) and stress, both compression
+/// positive, the first row at the start: read where the deviator
+/// sigma_yy - sigma_xx first reaches half its largest rise over the path
+/// (linear between the two rows around it), as isotropic linear elasticity
+/// would give them. Triaxial (sigma_xx = sigma_zz held): E = d sigma_yy /
+/// eps_yy, nu = -eps_xx / eps_yy. Plane strain (sigma_xx held, eps_zz = 0):
+/// nu = d sigma_zz / d sigma_yy, E = (1 - nu^2) d sigma_yy / eps_yy. Throws
+/// std::invalid_argument when the rows are fewer than 2, of different counts,
+/// or the deviator never rises.
+SecantStiffness secant_stiffness(const std::vector<micro::Mat3> &strain,
+                                 const std::vector<micro::Mat3> &stress,
+                                 CalibrationTest test);
+
+/// The two envelopes of a dry calibration, and the tests' secant stiffness.
 struct DryCalibration
 {
   MohrCoulombFit peak;     ///< through the peak state of each test
   MohrCoulombFit residual; ///< through the mean state of each test's last 10 % of rows
+  std::vector<SecantStiffness> stiffness; ///< per confining pressure, in order
 };
 
 /// rve's calibration path without files: for each confining pressure a copy

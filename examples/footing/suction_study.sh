@@ -14,8 +14,10 @@
 #   (the s/B = 10 % criterion of a footing without a clear peak); the
 #   continuum runs go to SB (default 0.10 m = 10 % of the 1 m footing) without
 #   a peak stop, so that they reach it. Each suction also runs the continuum
-#   that softens from the cells' peak to their residual friction angle
-#   (Coupling/Calibration softening plastic strain = KR, default 0.03).
+#   calibrated further: softening from the cells' peak to their residual
+#   friction angle (Coupling/Calibration softening plastic strain = KR,
+#   default 0.03), E and nu from the tests' secant at half the peak
+#   (Coupling/Calibration stiffness = true).
 # Analytic value (weightless soil under the surcharge q, Prandtl-Reissner):
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
@@ -45,7 +47,8 @@ cont=(--set "Coupling/Fidelity=continuum" --set "Macro/Newton noise tolerance=0"
       --set "Macro/Max Newton iterations=30" --set "Loading/Maximum settlement=${SB:-0.10}"
       --set "Loading/Stop at peak=false")
 run dry_continuum "${cont[@]}"
-soft=(--set "Coupling/Calibration softening plastic strain=${KR:-0.03}")
+soft=(--set "Coupling/Calibration softening plastic strain=${KR:-0.03}"
+      --set "Coupling/Calibration stiffness=true")
 run dry_softening "${cont[@]}" "${soft[@]}"
 for s in $suctions; do
   wet=(--set "Capillary bridges/Enabled=true" --set "Loading/Suction=$s")
@@ -84,7 +87,7 @@ def at(name, s_read):
         if s0 <= s_read <= s1 and s1 > s0:
             return q0 + (q1 - q0) * (s_read - s0) / (s1 - s0)
     return float("nan")
-rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s,q_full_10pctB_Pa,q_continuum_10pctB_Pa,q_softening_Pa,q_softening_10pctB_Pa,q_analytic_residual_Pa,phi_residual_deg"]
+rows = ["suction_Pa,q_full_Pa,q_full_tail_mean_Pa,full_settlement_m,full_plateau,q_continuum_Pa,q_analytic_Pa,phi_deg,p_s_Pa,c_app_Pa,full_wall_s,continuum_wall_s,q_full_10pctB_Pa,q_continuum_10pctB_Pa,q_softening_Pa,q_softening_10pctB_Pa,q_analytic_residual_Pa,phi_residual_deg,E_secant_Pa"]
 for s in suctions:
     tag = "dry" if s == "0" else "wet_" + s
     f = json.load(open(f"{out}/{tag}_full/summary.json"))
@@ -106,7 +109,8 @@ for s in suctions:
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g},"
                 f"{at(tag + '_full', s_b):.6g},{at(tag + '_continuum', s_b):.6g},"
                 f"{r['limit_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
-                f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g}")
+                f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g},"
+                f"{r['calibration']['youngs_modulus']:.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY

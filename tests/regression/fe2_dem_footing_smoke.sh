@@ -9,7 +9,9 @@
 # soften (Calibration softening plastic strain), it reports the residual
 # envelope of the example's dense cells below the peak one (they soften
 # from 38 deg at 1.5 % to 34 deg at 3 % axial strain, docs/fe2.md) and the
-# analytic value at the residual angle below the one at the peak.
+# analytic value at the residual angle below the one at the peak; asked to
+# calibrate the stiffness, it uses the mean of the tests' secant E_50 and
+# nu_50 (nu within [0, 0.49]).
 # Usage: fe2_dem_footing_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
@@ -46,6 +48,7 @@ PY
 mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_fe2.prm" --output cont \
   --set "Coupling/Fidelity=continuum" --set "Coupling/Calibration pressures=10e3, 20e3" \
   --set "Coupling/Calibration target strain=0.05" --set "Coupling/Calibration softening plastic strain=0.03" \
+  --set "Coupling/Calibration stiffness=true" \
   --set "Loading/Maximum settlement=0.001" --set "Loading/Initial step=0.5" --set "Loading/Maximum step=0.5" \
   --set "Macro/Cells beside footing=2" --set "Macro/Cells in depth=2" > cont.txt 2>&1 \
   || { echo "FAIL fe2 continuum exit $?"; tail -20 cont.txt; exit 1; }
@@ -58,7 +61,14 @@ assert c["softening_plastic_strain"] == 0.03, c
 assert 15.0 < c["residual_friction_angle_deg"] < c["friction_angle_deg"], c
 s = json.load(open("cont/summary.json"))
 assert 0.0 < s["analytic_residual"] < s["analytic"], s
-print("ok   continuum: plane-strain calibration, phi %.2f deg, residual %.2f deg"
-      % (c["friction_angle_deg"], c["residual_friction_angle_deg"]))
+sec = c["secant_50"]
+assert c["stiffness_calibrated"] and len(sec) == 2, c
+e = sum(x["youngs_modulus"] for x in sec) / len(sec)
+nu = sum(x["poisson_ratio"] for x in sec) / len(sec)
+assert e > 0 and abs(c["youngs_modulus"] / e - 1) < 1e-8, c
+assert abs(c["poisson_ratio"] - min(max(nu, 0.0), 0.49)) < 1e-8, c
+print("ok   continuum: plane-strain calibration, phi %.2f deg, residual %.2f deg, E %.3g MPa, nu %.3f"
+      % (c["friction_angle_deg"], c["residual_friction_angle_deg"], c["youngs_modulus"] / 1e6,
+         c["poisson_ratio"]))
 PY
 exit $fail

@@ -14,9 +14,13 @@
 //    strain path that held sigma_zz instead of eps_zz = 0 is the triaxial test
 //    and gives exactly phi_tx (the cells are deterministic), so this fails.
 //    The residual envelope (the mean state of the last 10 % of each path) is
-//    frictional too (phi_r > 15 deg in both tests).
+//    frictional too (phi_r > 15 deg in both tests), and each test has a
+//    secant stiffness with E > 0 and -1 < nu < 0.5.
+// 4. secant_stiffness recovers E and nu of exact elastic-perfectly plastic
+//    rows of both tests (Hooke's law, to round-off).
 #include "unit/coupling_dem_fixture.h"
 
+#include <algorithm>
 #include <cmath>
 #include <coupling/rve_run.h>
 #include <gtest/gtest.h>
@@ -88,6 +92,63 @@ TEST(CalibrationFit, BothFitsAgreeOnTriaxialStates)
   EXPECT_NEAR(fp.cohesion, ft.cohesion, 1e-6);
 }
 
+// Rows of an isotropic linear elastic, perfectly plastic test along y from
+// the isotropic state sigma0 (compression positive): elastic until the
+// deviator sigma_yy - sigma_xx reaches `cap`, then flat. Plane strain
+// (sigma_xx held, eps_zz = 0): d sigma_yy = E/(1 - nu^2) eps_yy, d sigma_zz =
+// nu d sigma_yy; triaxial (sigma_xx = sigma_zz held): d sigma_yy = E eps_yy,
+// eps_xx = eps_zz = -nu eps_yy (Hooke's law).
+static void elastic_plastic_rows(const coupling::CalibrationTest test,
+                                 const double E,
+                                 const double nu,
+                                 std::vector<micro::Mat3> &strain,
+                                 std::vector<micro::Mat3> &stress)
+{
+  const double sigma0 = 40e3, cap = 60e3;
+  const bool plane   = test == coupling::CalibrationTest::plane_strain;
+  const double slope = plane ? E / (1.0 - nu * nu) : E;
+  for (int k = 0; k <= 200; ++k)
+  {
+    const double ey = 1e-4 * k;
+    const double ee = std::min(ey, cap / slope); // elastic part of eps_yy
+    micro::Mat3 e = micro::Mat3::Zero(), s = sigma0 * micro::Mat3::Identity();
+    e(1, 1) = ey;
+    e(0, 0) = -nu / (plane ? 1.0 - nu : 1.0) * ee; // elastic part only
+    s(1, 1) += slope * ee;
+    if (plane)
+      s(2, 2) += nu * slope * ee;
+    else
+      e(2, 2) = e(0, 0);
+    strain.push_back(e);
+    stress.push_back(s);
+  }
+}
+
+// secant_stiffness returns E and nu of exact elastic-perfectly plastic rows
+// (half the peak lies in the elastic range): to round-off in both tests; and
+// refuses rows whose deviator never rises.
+TEST(CalibrationFit, SecantStiffnessOfElasticRows)
+{
+  for (const auto test :
+       {coupling::CalibrationTest::plane_strain, coupling::CalibrationTest::triaxial})
+  {
+    std::vector<micro::Mat3> strain, stress;
+    elastic_plastic_rows(test, 30e6, 0.25, strain, stress);
+    const coupling::SecantStiffness e = coupling::secant_stiffness(strain, stress, test);
+    EXPECT_NEAR(e.youngs_modulus, 30e6, 1e-6) << coupling::calibration_test_name(test);
+    EXPECT_NEAR(e.poisson_ratio, 0.25, 1e-12) << coupling::calibration_test_name(test);
+  }
+  std::vector<micro::Mat3> strain(3, micro::Mat3::Zero()),
+      stress(3, 1e4 * micro::Mat3::Identity());
+  EXPECT_THROW(
+      coupling::secant_stiffness(strain, stress, coupling::CalibrationTest::plane_strain),
+      std::invalid_argument);
+  strain.pop_back();
+  EXPECT_THROW(
+      coupling::secant_stiffness(strain, stress, coupling::CalibrationTest::triaxial),
+      std::invalid_argument);
+}
+
 TEST(CalibrationFit, PlaneStrainRejectsBadInput)
 {
   EXPECT_THROW(coupling::fit_mohr_coulomb_plane({1e3}, {1e3}), std::invalid_argument);
@@ -125,4 +186,16 @@ TEST(CalibrationDem, PlaneStrainIsStrongerThanTriaxial)
   // barely softens: its two-point fits may put it above the peak fit)
   EXPECT_GT(ps.residual.friction_angle, 15.0);
   EXPECT_GT(tx.residual.friction_angle, 15.0);
+  // one secant stiffness per test, in the range of elasticity
+  for (const auto *c : {&tx, &ps})
+  {
+    ASSERT_EQ(c->stiffness.size(), pressures.size());
+    for (const coupling::SecantStiffness &e : c->stiffness)
+    {
+      std::printf("E_50 %.4g MPa, nu_50 %.3f\n", e.youngs_modulus / 1e6, e.poisson_ratio);
+      EXPECT_GT(e.youngs_modulus, 0.0);
+      EXPECT_GT(e.poisson_ratio, -1.0);
+      EXPECT_LT(e.poisson_ratio, 0.5);
+    }
+  }
 }
