@@ -1009,6 +1009,18 @@ MohrCoulombFit fit_states(const std::vector<PathSummary> &paths,
   return test == CalibrationTest::triaxial ? fit_mohr_coulomb(a, b)
                                            : fit_mohr_coulomb_plane(a, b);
 }
+
+/// secant_stiffness of a path's rows.
+SecantStiffness secant_of(const std::vector<Row> &rows, const CalibrationTest test)
+{
+  std::vector<Mat3> strain, stress;
+  for (const Row &r : rows)
+  {
+    strain.push_back(r.strain);
+    stress.push_back(r.stress);
+  }
+  return secant_stiffness(strain, stress, test);
+}
 } // namespace
 
 DryCalibration calibrate_dry(const micro::DryCell &base,
@@ -1033,13 +1045,7 @@ DryCalibration calibrate_dry(const micro::DryCell &base,
     const std::vector<Row> rows =
         run_path(cell, calibration_test_name(test), pc, s, nullptr).rows;
     peaks.push_back(summarise(rows));
-    std::vector<Mat3> strain, stress;
-    for (const Row &r : rows)
-    {
-      strain.push_back(r.strain);
-      stress.push_back(r.stress);
-    }
-    stiffness.push_back(secant_stiffness(strain, stress, test));
+    stiffness.push_back(secant_of(rows, test));
   }
   return {fit_states(peaks, test), fit_states(peaks, test, true), stiffness};
 }
@@ -1189,6 +1195,7 @@ void run_rve(const dealii::ParameterHandler &prm)
     else
     {
       std::vector<PathSummary> peaks;
+      std::vector<SecantStiffness> secants;
       const bool plane = s.calibration_test == CalibrationTest::plane_strain;
       json << ",\n  \"calibration_test\": \"" << calibration_test_name(s.calibration_test)
            << "\",\n  \"tests\": [";
@@ -1207,16 +1214,28 @@ void run_rve(const dealii::ParameterHandler &prm)
         write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
         const PathSummary sm = summarise(r.rows);
         peaks.push_back(sm);
+        secants.push_back(secant_of(r.rows, s.calibration_test));
         json << (k ? ",\n" : "\n")
              << "    {\n      \"confining_pressure\": " << json_number(pc)
-             << ",\n      \"history\": \"history_" << k + 1 << ".csv\",\n";
+             << ",\n      \"history\": \"history_" << k + 1 << ".csv\",\n"
+             << "      \"secant_youngs_modulus\": "
+             << json_number(secants.back().youngs_modulus)
+             << ",\n      \"secant_poisson_ratio\": "
+             << json_number(secants.back().poisson_ratio) << ",\n";
         write_path_json(json, sm, "      ", plane);
         write_wet_json(json, r.rows, s.bridges, "      ");
         json << "\n    }";
       }
       json << "\n  ]";
-      const MohrCoulombFit f = fit_states(peaks, s.calibration_test);
-      std::ostream &cj       = out.open("calibration.json");
+      const MohrCoulombFit f  = fit_states(peaks, s.calibration_test);
+      const MohrCoulombFit fr = fit_states(peaks, s.calibration_test, true);
+      double e_mean = 0.0, nu_mean = 0.0;
+      for (const SecantStiffness &e : secants)
+      {
+        e_mean += e.youngs_modulus / secants.size();
+        nu_mean += e.poisson_ratio / secants.size();
+      }
+      std::ostream &cj = out.open("calibration.json");
       cj << "{\n  \"model\": \""
          << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
                    : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression")
@@ -1228,6 +1247,12 @@ void run_rve(const dealii::ParameterHandler &prm)
          << (plane ? "  \"intercept_t\": " : "  \"intercept_q\": ")
          << json_number(f.intercept) << ",\n"
          << "  \"rms_residual\": " << json_number(f.rms_residual) << ",\n"
+         << "  \"residual_friction_angle_deg\": " << json_number(fr.friction_angle)
+         << ",\n"
+         << "  \"residual_cohesion\": " << json_number(fr.cohesion) << ",\n"
+         << "  \"residual_rms_residual\": " << json_number(fr.rms_residual) << ",\n"
+         << "  \"secant_youngs_modulus\": " << json_number(e_mean) << ",\n"
+         << "  \"secant_poisson_ratio\": " << json_number(nu_mean) << ",\n"
          << "  \"limit_states\": [";
       for (std::size_t k = 0; k < peaks.size(); ++k)
       {

@@ -24,7 +24,8 @@
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
 #   (PHYSICS.md §4); taken from the continuum run's summary.json.
 # Cost (Dec 18, 2 ranks, quiet): FE² dry 6 min, wet 4-6 min (they stall
-#   earlier); the continuum runs ~1 min each (most of it the calibration).
+#   earlier); the continuum runs 5-10 s each (most of it the calibration);
+#   16 min in all.
 set -eu
 bin=${1:-build/bin}; np=${2:-2}; shift $(( $# > 2 ? 2 : $# )) || true
 suctions=${*:-"20e3 100e3"}

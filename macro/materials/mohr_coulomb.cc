@@ -443,10 +443,13 @@ void MohrCoulombPoint::set_strength_reduction(const double factor)
 
 void MohrCoulombPoint::update_parameters()
 {
-  params                 = original.softened(plastic_n);
-  params.friction_angle  = std::atan(std::tan(params.friction_angle) / reduction_factor);
-  params.cohesion        = params.cohesion / reduction_factor;
-  params.dilatancy_angle = std::min(params.dilatancy_angle, params.friction_angle);
+  params = original.softened(plastic_n);
+  if (reduction_factor != 1.0) // F = 1 keeps the angles bit for bit
+  {
+    params.friction_angle = std::atan(std::tan(params.friction_angle) / reduction_factor);
+    params.cohesion       = params.cohesion / reduction_factor;
+    params.dilatancy_angle = std::min(params.dilatancy_angle, params.friction_angle);
+  }
   // params is the surface of the next step; the softening law stays in `original`
   params.residual_friction_angle  = 0.0;
   params.softening_plastic_strain = 0.0;

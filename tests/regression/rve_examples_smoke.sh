@@ -3,7 +3,8 @@
 # each run exits 0 and leaves history.csv (documented header, >= 3 rows),
 # summary.json (peak_q, wall_time, particle_steps_per_second) and used.prm,
 # and no *.tmp file. The calibration example also leaves calibration.json
-# with a friction angle. The plane-strain path (triaxial_dry.prm with
+# with a friction angle, the residual envelope's angle and a positive secant
+# Young modulus with -1 < nu < 0.5. The plane-strain path (triaxial_dry.prm with
 # Loading/Path = plane strain) keeps eps_zz = 0 exactly and sigma_xx at the
 # confining pressure (servo, within 3 %), and summary.json gives the in-plane
 # peak; a plane-strain calibration says so in calibration.json.
@@ -36,8 +37,13 @@ for ex in isotropic triaxial_dry simple_shear_dry calibration_dry; do
     grep -q "\"$key\"" "$out/summary.json" || { echo "FAIL $ex: summary lacks $key"; fail=1; }
   done
   if ls "$out"/*.tmp > /dev/null 2>&1; then echo "FAIL $ex: temporary files left"; fail=1; fi
-  [ "$ex" = calibration_dry ] && { grep -q '"friction_angle_deg"' "$out/calibration.json" ||
-    { echo "FAIL $ex: calibration.json lacks friction_angle_deg"; fail=1; }; }
+  [ "$ex" = calibration_dry ] && { python3 - "$out/calibration.json" <<'PY' || fail=1; }
+import json, sys
+c = json.load(open(sys.argv[1]))
+for k in ["friction_angle_deg", "residual_friction_angle_deg"]:
+    assert k in c, "calibration.json lacks " + k
+assert c["secant_youngs_modulus"] > 0 and -1 < c["secant_poisson_ratio"] < 0.5, c
+PY
   echo "ok   $ex"
 done
 
