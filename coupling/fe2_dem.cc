@@ -903,10 +903,10 @@ class CalibratedDriver : public Fe2Driver<dim>
        << ", \"stiffness_calibrated\": " << (r_.stiffness_calibrated ? "true" : "false")
        << ", \"youngs_modulus\": " << r_.youngs_modulus
        << ", \"poisson_ratio\": " << r_.poisson_ratio << ", \"secant_50\": [";
-    for (std::size_t k = 0; k < r_.secant_youngs_modulus.size(); ++k)
+    for (std::size_t k = 0; k < r_.secants.size(); ++k)
       js << (k ? ", " : "") << "{\"pressure\": " << r_.pressures[k]
-         << ", \"youngs_modulus\": " << r_.secant_youngs_modulus[k]
-         << ", \"poisson_ratio\": " << r_.secant_poisson_ratio[k] << "}";
+         << ", \"youngs_modulus\": " << r_.secants[k].youngs_modulus
+         << ", \"poisson_ratio\": " << r_.secants[k].poisson_ratio << "}";
     js << "]"
        << ", \"suction_stress_table\": \"";
     for (std::size_t k = 0; k < r_.suctions.size(); ++k)
@@ -1002,27 +1002,18 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   mat.friction_angle            = v[0];
   mat.dilatancy_angle           = v[0];
   mat.cohesion                  = std::max(0.0, v[1]);
-  r.secant_youngs_modulus.clear();
-  r.secant_poisson_ratio.clear();
+  r.secants.clear();
   for (std::size_t k = 5; k + 1 < v.size(); k += 2)
-  {
-    r.secant_youngs_modulus.push_back(v[k]);
-    r.secant_poisson_ratio.push_back(v[k + 1]);
-  }
+    r.secants.push_back({v[k], v[k + 1]});
   if (p.dem.calibration_stiffness)
   {
-    double e = 0.0, nu = 0.0;
-    for (std::size_t k = 0; k < r.secant_youngs_modulus.size(); ++k)
-    {
-      e += r.secant_youngs_modulus[k] / r.secant_youngs_modulus.size();
-      nu += r.secant_poisson_ratio[k] / r.secant_poisson_ratio.size();
-    }
-    if (!(e > 0.0) || !std::isfinite(e))
+    const SecantStiffness m = mean_secant(r.secants);
+    if (!(m.youngs_modulus > 0.0) || !std::isfinite(m.youngs_modulus))
       throw std::runtime_error("fe2: continuum: the calibration tests give no positive "
                                "secant Young modulus (" +
-                               std::to_string(e) + " Pa)");
-    mat.youngs_modulus = e;
-    mat.poisson_ratio  = std::clamp(nu, 0.0, 0.49);
+                               std::to_string(m.youngs_modulus) + " Pa)");
+    mat.youngs_modulus = m.youngs_modulus;
+    mat.poisson_ratio  = std::clamp(m.poisson_ratio, 0.0, 0.49);
   }
   mat.residual_friction_angle  = 0.0;
   mat.softening_plastic_strain = 0.0;

@@ -12,6 +12,7 @@
 #include "coupling/dem_material_point.h"
 #include "coupling/fe2_continuum.h"
 #include "coupling/fe2_driver.h"
+#include "coupling/rve_run.h"
 
 #include <memory>
 
@@ -79,10 +80,9 @@ struct CalibrationReport
   double rms_residual       = 0; ///< [Pa]
   /// fit through the residual states (last 10 % of each test) [deg], [Pa]
   double residual_friction_angle_deg = 0, residual_cohesion = 0;
-  double softening_plastic_strain = 0; ///< used by the continuum; 0: none
-  std::vector<double> pressures;       ///< of the dry tests [Pa]
-  /// secant E_50 [Pa] and nu_50 [-] of each dry test
-  std::vector<double> secant_youngs_modulus, secant_poisson_ratio;
+  double softening_plastic_strain = 0;          ///< used by the continuum; 0: none
+  std::vector<double> pressures;                ///< of the dry tests [Pa]
+  std::vector<SecantStiffness> secants;         ///< E_50, nu_50 of each dry test
   double youngs_modulus = 0, poisson_ratio = 0; ///< used by the continuum
   bool stiffness_calibrated = false; ///< they are the secant means (else Material's)
   std::vector<double> suctions, suction_stresses; ///< wet cells [Pa]

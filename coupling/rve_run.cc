@@ -1086,6 +1086,17 @@ SecantStiffness secant_stiffness(const std::vector<Mat3> &strain,
   return e;
 }
 
+SecantStiffness mean_secant(const std::vector<SecantStiffness> &secants)
+{
+  SecantStiffness m;
+  for (const SecantStiffness &e : secants)
+  {
+    m.youngs_modulus += e.youngs_modulus / secants.size();
+    m.poisson_ratio += e.poisson_ratio / secants.size();
+  }
+  return m;
+}
+
 void check_rve(const dealii::ParameterHandler &prm)
 {
   (void)read_settings(prm);
@@ -1227,15 +1238,10 @@ void run_rve(const dealii::ParameterHandler &prm)
         json << "\n    }";
       }
       json << "\n  ]";
-      const MohrCoulombFit f  = fit_states(peaks, s.calibration_test);
-      const MohrCoulombFit fr = fit_states(peaks, s.calibration_test, true);
-      double e_mean = 0.0, nu_mean = 0.0;
-      for (const SecantStiffness &e : secants)
-      {
-        e_mean += e.youngs_modulus / secants.size();
-        nu_mean += e.poisson_ratio / secants.size();
-      }
-      std::ostream &cj = out.open("calibration.json");
+      const MohrCoulombFit f     = fit_states(peaks, s.calibration_test);
+      const MohrCoulombFit fr    = fit_states(peaks, s.calibration_test, true);
+      const SecantStiffness mean = mean_secant(secants);
+      std::ostream &cj           = out.open("calibration.json");
       cj << "{\n  \"model\": \""
          << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
                    : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression")
@@ -1251,8 +1257,8 @@ void run_rve(const dealii::ParameterHandler &prm)
          << ",\n"
          << "  \"residual_cohesion\": " << json_number(fr.cohesion) << ",\n"
          << "  \"residual_rms_residual\": " << json_number(fr.rms_residual) << ",\n"
-         << "  \"secant_youngs_modulus\": " << json_number(e_mean) << ",\n"
-         << "  \"secant_poisson_ratio\": " << json_number(nu_mean) << ",\n"
+         << "  \"secant_youngs_modulus\": " << json_number(mean.youngs_modulus) << ",\n"
+         << "  \"secant_poisson_ratio\": " << json_number(mean.poisson_ratio) << ",\n"
          << "  \"limit_states\": [";
       for (std::size_t k = 0; k < peaks.size(); ++k)
       {

@@ -85,6 +85,9 @@ SecantStiffness secant_stiffness(const std::vector<micro::Mat3> &strain,
                                  const std::vector<micro::Mat3> &stress,
                                  CalibrationTest test);
 
+/// Mean E and nu of `secants` (one per test); zeros for none.
+SecantStiffness mean_secant(const std::vector<SecantStiffness> &secants);
+
 /// The two envelopes of a dry calibration, and the tests' secant stiffness.
 struct DryCalibration
 {
