@@ -25,6 +25,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <unsat_fe2_version.h>
 #include <vector>
 
 using namespace micro::capillary;
@@ -325,6 +326,8 @@ int cell_cost(std::size_t n, double suction, std::size_t steps)
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("bridge_bench", argc, argv))
+    return 0;
   double theta = 0, suction = 100e3;
   bool acc           = false;
   std::size_t cell_n = 0, steps = 2000;

@@ -47,6 +47,7 @@
 #include <fstream>
 #include <string>
 #include <type_traits>
+#include <unsat_fe2_version.h>
 #include <vector>
 
 namespace
@@ -118,6 +119,8 @@ CellT make_cell(const micro::Packing &p,
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("dem_bench", argc, argv))
+    return 0;
   std::size_t n = 10000, steps = 2000, repeat = 5;
   double skin_factor = 0.15;
   std::uint64_t seed = 1;

@@ -26,16 +26,20 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <coupling/dem_material_point.h>
-#include <coupling/dem_parameters.h>
-#include <coupling/rve_run.h>
-#include <coupling/tensor_convert.h>
+#include <coupling/app/cli.h>
+#include <coupling/point/dem_material_point.h>
+#include <coupling/point/dem_parameters.h>
+#include <coupling/point/tensor_convert.h>
+#include <coupling/rve/rve_run.h>
 #include <cstdio>
 #include <cstdlib>
 #include <deal.II/base/parameter_handler.h>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unsat_fe2_version.h>
 #include <vector>
 
 namespace
@@ -49,48 +53,81 @@ double norm(const macro::Stress3 &s)
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("trial_roughness", argc, argv))
+    return 0;
+  const char *usage =
+      "usage: trial_roughness PRM [--pressure PA] [--increment E] [--steps N]\n"
+      "                           [--spheres N] [--tolerance T]\n"
+      "  PRM          a .prm with subsections Micro and Coupling (others ignored),\n"
+      "               e.g. examples/footing/footing_fe2.prm\n"
+      "  --pressure   isotropic pressure of the prepared cell [Pa] (> 0, default 20e3)\n"
+      "  --increment  compression of eps_yy per step (0 < E < 0.05, default 1e-3)\n"
+      "  --steps      committed steps (> 0, default 20)\n"
+      "  --spheres    replaces Micro/Number of spheres (0: the file's)\n"
+      "  --tolerance  replaces Coupling/Unbalanced force tolerance (<= 0: the file's)\n"
+      "Prints a table on stdout (columns in its header), progress on stderr.\n";
   try
   {
-    if (argc < 2)
-      throw std::invalid_argument("usage: trial_roughness PRM [--pressure PA] "
-                                  "[--increment E] [--steps N] [--spheres N] "
-                                  "[--tolerance T]");
+    const auto cl = coupling::parse_command_line(
+        argc, argv, {"--pressure", "--increment", "--steps", "--spheres", "--tolerance"});
+    if (cl.help)
+    {
+      std::cout << usage;
+      return 0;
+    }
+    if (cl.positional.size() != 1 || !cl.output_dir.empty() || !cl.restart_dir.empty() ||
+        !cl.sets.empty() || cl.check_only)
+      throw coupling::InputError(std::string("trial_roughness: expected one parameter "
+                                             "file and the options below\n") +
+                                 usage);
     double pressure = 20e3, increment = 1e-3, tolerance = -1.0;
     unsigned int steps = 20, spheres = 0;
-    for (int i = 2; i + 1 < argc; i += 2)
+    for (const auto &[a, v] : cl.extra)
     {
-      const std::string a = argv[i], v = argv[i + 1];
+      double x = 0.0;
+      try
+      {
+        std::size_t used = 0;
+        x                = std::stod(v, &used);
+        if (used != v.size() || !std::isfinite(x))
+          throw std::invalid_argument(v);
+      }
+      catch (const std::exception &)
+      {
+        throw coupling::InputError("trial_roughness: " + a + " \"" + v +
+                                   "\" is not a number");
+      }
+      const bool whole = x >= 0.0 && x == std::floor(x) && x < 4e9;
+      if ((a == "--steps" || a == "--spheres") && !whole)
+        throw coupling::InputError("trial_roughness: " + a + " \"" + v +
+                                   "\" is not a whole number >= 0");
       if (a == "--pressure")
-        pressure = std::stod(v);
+        pressure = x;
       else if (a == "--increment")
-        increment = std::stod(v);
+        increment = x;
       else if (a == "--steps")
-        steps = std::stoul(v);
+        steps = static_cast<unsigned int>(x);
       else if (a == "--spheres")
-        spheres = std::stoul(v);
-      else if (a == "--tolerance")
-        tolerance = std::stod(v);
+        spheres = static_cast<unsigned int>(x);
       else
-        throw std::invalid_argument("trial_roughness: unknown option " + a);
+        tolerance = x;
     }
     if (!(pressure > 0.0 && increment > 0.0 && increment < 0.05 && steps > 0))
-      throw std::invalid_argument("trial_roughness: --pressure > 0, --increment in "
-                                  "(0, 0.05), --steps > 0");
+      throw coupling::InputError("trial_roughness: allowed: --pressure > 0, --increment "
+                                 "in (0, 0.05), --steps > 0");
     dealii::ParameterHandler prm;
     coupling::declare_micro_parameters(prm);
     coupling::declare_coupling_parameters(prm);
-    prm.parse_input(argv[1], "", true);
+    coupling::read_parameters(prm, cl.positional[0], cl, true);
     if (spheres > 0)
-    {
-      prm.enter_subsection("Micro");
-      prm.set("Number of spheres", std::to_string(spheres));
-      prm.leave_subsection();
-    }
+      coupling::set_entry(
+          prm, "Micro/Number of spheres", std::to_string(spheres), "--spheres");
     if (tolerance > 0.0)
     {
-      prm.enter_subsection("Coupling");
-      prm.set("Unbalanced force tolerance", std::to_string(tolerance));
-      prm.leave_subsection();
+      std::ostringstream t;
+      t << std::setprecision(17) << tolerance;
+      coupling::set_entry(
+          prm, "Coupling/Unbalanced force tolerance", t.str(), "--tolerance");
     }
     const coupling::MicroParameters mp = coupling::parse_micro_parameters(prm);
     const coupling::DemControl control = coupling::parse_coupling_parameters(prm);
@@ -211,9 +248,14 @@ int main(int argc, char **argv)
     }
     return 0;
   }
+  catch (const coupling::InputError &e)
+  {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
   catch (const std::exception &e)
   {
-    std::cerr << "trial_roughness: " << e.what() << "\n";
+    std::cerr << coupling::error_line("trial_roughness", e.what()) << "\n";
     return 1;
   }
 }

@@ -1,7 +1,8 @@
 # coupling: the application layer (parameters, file I/O, the executables) and
 # the joining of the scales.
-file(GLOB_RECURSE COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER COUPLING_SOURCES EXCLUDE REGEX "/apps/")
+# (paths relative to this folder, so that the clone's own path cannot match)
+file(GLOB_RECURSE COUPLING_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.cc)
+list(FILTER COUPLING_SOURCES EXCLUDE REGEX "^(apps|python)/")
 add_library(coupling STATIC ${COUPLING_SOURCES})
 target_include_directories(coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(coupling PRIVATE UNSAT_FE2_VERSION="${PROJECT_VERSION}")
@@ -11,7 +12,10 @@ unsat_warnings(coupling)
 
 foreach(app rve fe2)
   add_executable(${app} apps/${app}.cc)
-  target_link_libraries(${app} PRIVATE coupling)
+  target_link_libraries(${app} PRIVATE coupling unsat_version)
   unsat_use_dealii(${app})
   unsat_warnings(${app})
 endforeach()
+
+# The Python module unsat_fe2 (pybind11; docs/python.md).
+add_subdirectory(python)

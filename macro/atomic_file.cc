@@ -11,8 +11,15 @@ namespace macro
 void write_file_atomically(const std::string &name,
                            const std::function<void(std::ostream &)> &writer)
 {
-  const std::string tmp = name + ".tmp";
-  bool good             = false;
+  // a hidden temporary beside the file (.NAME.tmp): a run killed while
+  // writing leaves no visible half-written file, and the next write of NAME
+  // reuses and renames it
+  const std::string::size_type slash = name.find_last_of('/');
+  const std::string tmp =
+      slash == std::string::npos
+          ? "." + name + ".tmp"
+          : name.substr(0, slash + 1) + "." + name.substr(slash + 1) + ".tmp";
+  bool good = false;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (out)

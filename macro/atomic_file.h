@@ -1,4 +1,4 @@
-// Output files that are never half-written: the content goes to NAME.tmp,
+// Output files that are never half-written: the content goes to the hidden .NAME.tmp,
 // which is renamed to NAME once it is complete (rename within a directory is
 // atomic on POSIX file systems). A reader sees the old file or the new one.
 #pragma once
@@ -9,7 +9,7 @@
 
 namespace macro
 {
-/// Write `name` through `writer` via `name.tmp` and a rename. Throws
+/// Write `name` through `writer` via the hidden `.name.tmp` and a rename. Throws
 /// std::runtime_error naming the file when it cannot be written or renamed
 /// (the temporary is removed then; an existing `name` is left as it was).
 void write_file_atomically(const std::string &name,

@@ -120,6 +120,47 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "Iterations per step before the step is cut.");
   prm.declare_entry(
       "Line search", "true", Bool(), "Backtrack when an iteration raises the residual.");
+  prm.declare_entry(
+      "Solution strategy",
+      "newton",
+      Selection("newton|impl-ex|explicit"),
+      "How a load step finds its state (docs/fe2.md, \"Solution strategies\"). "
+      "newton: Newton-Raphson to the Newton tolerance (cuts the step otherwise; "
+      "stalls once softening points localise). impl-ex: one linear solve per step "
+      "with the committed tangent, the points run once to the new strain, the "
+      "out-of-balance force carried into the next step (no iteration; error of "
+      "first order in the step). explicit: quasi-static explicit dynamics (lumped "
+      "stiffness-scaled mass, local damping, no tangent solve; Explicit substeps "
+      "time steps per load step, the step size kept fixed at Loading/Initial step).");
+  prm.declare_entry("IMPL-EX tolerance",
+                    "0",
+                    Double(0.0, 1.0),
+                    "impl-ex: cut a step whose out-of-balance force after the points "
+                    "ran exceeds this share of |f_int| + |f_ext| (0: never cut).");
+  prm.declare_entry("IMPL-EX iterations",
+                    "1",
+                    Integer(1, 100),
+                    "impl-ex: evaluations of the points per step at most (1: pure "
+                    "IMPL-EX); each further one follows a solve with the same committed "
+                    "matrix for the out-of-balance force, until it is below IMPL-EX "
+                    "tolerance / 2. What remains is carried into the next step.");
+  prm.declare_entry("Explicit substeps",
+                    "50",
+                    Integer(1, 1000000),
+                    "explicit: time steps per load step; the loading rate is one load "
+                    "step per this many time steps (twice as many halve the rate).");
+  prm.declare_entry(
+      "Explicit mass safety",
+      "2",
+      Double(1.0001, 1e6),
+      "explicit: nodal masses m_i = safety sum_j |K_ij| dt^2 / 4 from the committed "
+      "tangent (Gershgorin: the central-difference step is stable for safety > 1; "
+      "smaller values are refused as unstable).");
+  prm.declare_entry("Explicit damping",
+                    "0.8",
+                    Double(0.0, 0.99),
+                    "explicit: local non-viscous damping coefficient (force -d |r_i| "
+                    "sign v_i per dof).");
   prm.leave_subsection();
 }
 
@@ -155,6 +196,12 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   newton_patience         = prm.get_integer("Newton patience");
   max_newton_iterations   = prm.get_integer("Max Newton iterations");
   line_search             = prm.get_bool("Line search");
+  solution_strategy       = prm.get("Solution strategy");
+  impl_ex_tolerance       = prm.get_double("IMPL-EX tolerance");
+  impl_ex_iterations      = prm.get_integer("IMPL-EX iterations");
+  explicit_substeps       = prm.get_integer("Explicit substeps");
+  explicit_mass_safety    = prm.get_double("Explicit mass safety");
+  explicit_damping        = prm.get_double("Explicit damping");
   prm.leave_subsection();
   if (geometry == "footing" && !(footing_width > 0.0 && footing_width / 2 < width))
     throw std::invalid_argument("Macro/Footing width = " + std::to_string(footing_width) +
@@ -255,6 +302,29 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "equilibrium at the Minimum step.");
   prm.declare_entry(
       "Maximum steps", "400", Integer(1, 100000), "Steps per stage at most.");
+  prm.declare_entry("Limit drop",
+                    "0.02",
+                    Double(0.0, 1.0),
+                    "Failure read from the curve (docs/fe2.md, \"Failure detection\"): "
+                    "a footing's capacity is a peak when the pressure falls more than "
+                    "this share below its largest value after it [-].");
+  prm.declare_entry("Plateau tolerance",
+                    "0.01",
+                    Double(0.0, 1.0),
+                    "... or a plateau when the pressure stays within +- this share of "
+                    "its mean over the last Plateau window of settlement [-].");
+  prm.declare_entry("Plateau window",
+                    "0.02",
+                    Double(0.0, 100.0),
+                    "[m] settlement over which a plateau must hold (0: no plateau "
+                    "test); neither found: \"no limit reached\" and no limit "
+                    "pressure is written.");
+  prm.declare_entry("Collapse rate ratio",
+                    "50",
+                    Double(1.0, 1e12),
+                    "Gravity increase: the slope collapses at the first step whose "
+                    "displacement rate d max|u| / d lambda exceeds this many times "
+                    "the first step's [-].");
   prm.leave_subsection();
 }
 
@@ -284,6 +354,10 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   peak_window           = prm.get_double("Peak window");
   stop_at_peak          = prm.get_bool("Stop at peak");
   max_steps             = prm.get_integer("Maximum steps");
+  limit_drop            = prm.get_double("Limit drop");
+  plateau_tolerance     = prm.get_double("Plateau tolerance");
+  plateau_window        = prm.get_double("Plateau window");
+  collapse_ratio        = prm.get_double("Collapse rate ratio");
   prm.leave_subsection();
   if (!(fs_low < fs_high))
     throw std::invalid_argument(

@@ -40,6 +40,12 @@ struct MacroParameters
   unsigned int newton_patience   = 0;   ///< see SolverSettings::newton_patience
   unsigned int max_newton_iterations = 15;
   bool line_search                   = true;
+  std::string solution_strategy      = "newton"; ///< newton | impl-ex | explicit
+  double impl_ex_tolerance           = 0.0; ///< see SolverSettings::impl_ex_tolerance
+  unsigned int impl_ex_iterations    = 1;   ///< see SolverSettings::impl_ex_iterations
+  unsigned int explicit_substeps     = 50;  ///< see ExplicitSettings::substeps
+  double explicit_mass_safety        = 2.0; ///< see ExplicitSettings::mass_safety
+  double explicit_damping            = 0.8; ///< see ExplicitSettings::damping
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   void parse_parameters(dealii::ParameterHandler &prm);
@@ -65,7 +71,12 @@ struct LoadingParameters
   double plateau_ratio         = 0.005;
   double peak_window           = 0.0;  ///< see StepControl::peak_window [m]
   bool stop_at_peak            = true; ///< footing: stop at the peak load
-  unsigned int max_steps       = 400;
+  /// failure read from the curve (macro/limit_detection.h, LimitCriteria)
+  double limit_drop        = 0.02;
+  double plateau_tolerance = 0.01;
+  double plateau_window    = 0.02; ///< [m] of settlement
+  double collapse_ratio    = 50.0;
+  unsigned int max_steps   = 400;
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   void parse_parameters(dealii::ParameterHandler &prm);

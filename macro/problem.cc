@@ -231,6 +231,10 @@ void Problem<dim>::setup_system()
   owned_solution_.reinit(owned_, comm_);
   committed_.reinit(owned_, comm_);
   solution_.reinit(owned_, relevant_, comm_);
+  // explicit dynamics starts from rest after a (re)partition: the velocity of
+  // a quasi-static run is small by construction (kinetic_energy_ratio)
+  velocity_.reinit(owned_, comm_);
+  mass_.reinit(owned_, comm_);
 
   footing_dofs_.clear();
   footing_area_ = 0.0;
@@ -300,6 +304,9 @@ void Problem<dim>::setup(const MaterialFactory<dim> &factory, const double reduc
   solution_           = owned_solution_;
   reaction_           = 0.0;
   committed_reaction_ = 0.0;
+  velocity_           = 0.0;
+  kinetic_energy_     = 0.0;
+  external_work_      = 0.0;
 }
 
 template <int dim>
@@ -579,6 +586,150 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
     }
   }
   return false;
+}
+
+template <int dim>
+bool Problem<dim>::impl_ex_step(const LoadStage &stage,
+                                const double lambda_old,
+                                const double lambda_new,
+                                unsigned int &iterations,
+                                double &residual_ratio)
+{
+  make_constraints(step_constraints_, &stage, lambda_old, lambda_new);
+  const double gravity = eval(stage.gravity, lambda_new, 0.0);
+  // The committed state's tangent, and its residual under the new loads: the
+  // out-of-balance force the last step left is corrected in this solve.
+  Norms n = assemble_system(true, step_constraints_, gravity);
+  if (!n.points_ok || !std::isfinite(n.residual))
+    return false;
+  LA::MPI::Vector du(owned_, comm_);
+  try
+  {
+    solve(du, step_constraints_);
+  }
+  catch (const std::exception &e)
+  {
+    pcout_ << "  linear solver failed: " << e.what() << "\n";
+    return false;
+  }
+  owned_solution_.add(1.0, du);
+  solution_        = owned_solution_;
+  const double tol = settings_.solver.impl_ex_tolerance;
+  // corrector iterations with the same (committed) matrix: assemble_system
+  // without a matrix leaves it as it is
+  for (unsigned int it = 1;; ++it)
+  {
+    n = assemble_system(false, zero_constraints_, gravity);
+    if (!n.points_ok || !std::isfinite(n.residual))
+      return false;
+    residual_ratio = n.residual / std::max(n.scale, 1e-300);
+    if (settings_.solver.verbose)
+      pcout_ << "    impl-ex " << it << "  |r| " << n.residual << "  scale " << n.scale
+             << "\n";
+    iterations = it;
+    if (it >= settings_.solver.impl_ex_iterations || residual_ratio <= 0.5 * tol)
+      break;
+    try
+    {
+      du = 0.0;
+      solve(du, zero_constraints_);
+    }
+    catch (const std::exception &e)
+    {
+      pcout_ << "  linear solver failed: " << e.what() << "\n";
+      return false;
+    }
+    owned_solution_.add(1.0, du);
+    solution_ = owned_solution_;
+  }
+  return tol <= 0.0 || residual_ratio <= tol;
+}
+
+template <int dim>
+void Problem<dim>::update_lumped_mass()
+{
+  // Row sums of |K_ij| (Gershgorin): omega_max^2 <= max_i sum_j |K_ij| / m_i.
+  const double factor = settings_.solver.explicit_dynamics.mass_safety / 4.0;
+  for (const auto i : owned_)
+  {
+    double sum = 0.0;
+    for (auto e = matrix_.begin(i); e != matrix_.end(i); ++e)
+      sum += std::abs(e->value());
+    mass_(i) = factor * sum;
+  }
+  mass_.compress(VectorOperation::insert);
+}
+
+template <int dim>
+bool Problem<dim>::explicit_step(const LoadStage &stage,
+                                 const double lambda_old,
+                                 const double lambda_new,
+                                 double &residual_ratio)
+{
+  const ExplicitSettings &ex = settings_.solver.explicit_dynamics;
+  const unsigned int n_sub   = std::max(1u, ex.substeps);
+  // The committed state: its tangent scales the mass, its residual drives the
+  // first time step.
+  Norms n =
+      assemble_system(true, zero_constraints_, eval(stage.gravity, lambda_old, 0.0));
+  if (!n.points_ok || !std::isfinite(n.residual))
+    return false;
+  update_lumped_mass();
+  LA::MPI::Vector du(owned_, comm_);
+  // the prescribed increment of one time step (the stages' prescribed
+  // displacements are linear in lambda, so it is the same in every time step)
+  make_constraints(step_constraints_,
+                   &stage,
+                   lambda_old,
+                   lambda_old + (lambda_new - lambda_old) / n_sub);
+  for (unsigned int k = 1; k <= n_sub; ++k)
+  {
+    const double l1 = lambda_old + (lambda_new - lambda_old) * k / n_sub;
+    // v_{k+1/2} = v_{k-1/2} + dt M^{-1} (r - damping |r| sign v), dt = 1
+    for (const auto i : owned_)
+    {
+      if (zero_constraints_.is_constrained(i))
+      {
+        du(i) = 0.0;
+        continue;
+      }
+      const double r = rhs_(i), v = velocity_(i);
+      const double f = r - ex.damping * std::abs(r) *
+                               (v > 0.0   ? 1.0
+                                : v < 0.0 ? -1.0
+                                          : 0.0);
+      du(i) = v + f / mass_(i);
+    }
+    du.compress(VectorOperation::insert);
+    step_constraints_.distribute(du); // prescribed increments, hanging nodes
+    velocity_ = du;
+    // External work over the time step (forces at its start): the loads on
+    // the free dofs and the reactions f_int at the prescribed ones.
+    double w = 0.0;
+    for (const auto i : owned_)
+      w += (zero_constraints_.is_constrained(i) ? f_int_(i) : f_ext_(i)) * du(i);
+    external_work_ += Utilities::MPI::sum(w, comm_);
+    owned_solution_.add(1.0, du);
+    solution_ = owned_solution_;
+    n         = assemble_system(false, zero_constraints_, eval(stage.gravity, l1, 0.0));
+    if (!n.points_ok || !std::isfinite(n.residual))
+      return false;
+    if (k < n_sub)
+      for (const auto &cell : tria_.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (auto &d : qp_data_.get_data(cell))
+            d->point->commit();
+  }
+  double ke = 0.0;
+  for (const auto i : owned_)
+    ke += 0.5 * mass_(i) * velocity_(i) * velocity_(i);
+  kinetic_energy_ = Utilities::MPI::sum(ke, comm_);
+  residual_ratio  = n.residual / std::max(n.scale, 1e-300);
+  if (settings_.solver.verbose)
+    pcout_ << "    explicit  |r| " << n.residual << "  scale " << n.scale
+           << "  kinetic energy " << kinetic_energy_ << "  external work "
+           << external_work_ << "\n";
+  return true;
 }
 
 template <int dim>
@@ -904,12 +1055,31 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
       res.message = "maximum number of steps reached";
       break;
     }
-    const double step    = std::min(dl, stage.end - lambda);
-    const double lnew    = lambda + step;
-    unsigned int its     = 0;
-    bool at_floor        = false;
-    double ratio         = 0.0;
-    const bool converged = solve_step(stage, lambda, lnew, its, at_floor, ratio);
+    const double step               = std::min(dl, stage.end - lambda);
+    const double lnew               = lambda + step;
+    unsigned int its                = 0;
+    bool at_floor                   = false;
+    double ratio                    = 0.0;
+    const SolutionStrategy strategy = settings_.solver.strategy;
+    bool converged                  = false;
+    if (strategy == SolutionStrategy::impl_ex)
+    {
+      converged = impl_ex_step(stage, lambda, lnew, its, ratio);
+    }
+    else if (strategy == SolutionStrategy::explicit_dynamics)
+    {
+      converged = explicit_step(stage, lambda, lnew, ratio);
+      if (!converged)
+      {
+        // the points were committed at every time step: no step to cut
+        res.message =
+            "explicit dynamics: a point could not be evaluated at load factor " +
+            std::to_string(lnew);
+        break;
+      }
+    }
+    else
+      converged = solve_step(stage, lambda, lnew, its, at_floor, ratio);
     if (!converged)
     {
       revert_points();
@@ -953,8 +1123,12 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     info.residual_ratio    = ratio;
     info.cuts              = cuts;
     info.band_to_surface   = failed_band_reaches_surface();
-    info.wall_time         = wall_.wall_time();
-    cuts                   = 0;
+    info.max_displacement  = committed_.linfty_norm();
+    if (strategy == SolutionStrategy::explicit_dynamics)
+      info.kinetic_energy_ratio =
+          external_work_ > 0.0 ? kinetic_energy_ / external_work_ : 0.0;
+    info.wall_time = wall_.wall_time();
+    cuts           = 0;
     if (reaction_ > res.peak_reaction)
     {
       res.peak_reaction  = reaction_;
@@ -978,10 +1152,14 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
       peak = plateau >= 2;
     }
     prev_reaction = reaction_;
-    if (its <= ctl.fast_iterations)
-      dl = std::min(dl * ctl.growth, ctl.max_step);
-    if (info.new_failed_share > ctl.max_new_failure_share)
-      dl = std::max(dl * ctl.cut, ctl.min_step);
+    // explicit dynamics keeps its load step: it sets the loading rate
+    if (strategy != SolutionStrategy::explicit_dynamics)
+    {
+      if (its <= ctl.fast_iterations)
+        dl = std::min(dl * ctl.growth, ctl.max_step);
+      if (info.new_failed_share > ctl.max_new_failure_share)
+        dl = std::max(dl * ctl.cut, ctl.min_step);
+    }
     if (callback)
       callback(info);
     if (peak)
@@ -1099,17 +1277,26 @@ void Problem<dim>::output_results(const std::string &directory,
   std::vector<Vector<float>> total(n_comp, Vector<float>(n_cells)),
       effective(n_comp, Vector<float>(n_cells));
   Vector<float> ps(n_cells), suction(n_cells), util(n_cells), failed(n_cells),
-      pmult(n_cells), p_eff(n_cells), q_dev(n_cells), rank(n_cells);
+      pmult(n_cells), p_eff(n_cells), q_dev(n_cells), rank(n_cells), eps_q(n_cells);
+  // the shear band: equivalent deviatoric strain sqrt(2/3) |dev eps| of the
+  // displacement (total since the start; a band where it concentrates)
+  FEValues<dim> fv(*fe_, quadrature_, update_gradients);
+  const FEValuesExtractors::Vector disp(0);
+  std::vector<SymmetricTensor<2, dim>> eps(quadrature_.size());
   const float my_rank     = Utilities::MPI::this_mpi_process(comm_);
   const auto &extra_names = settings_.point_field_names;
   std::vector<Vector<float>> extra(extra_names.size(), Vector<float>(n_cells));
   std::vector<double> values;
-  for (const auto &cell : tria_.active_cell_iterators())
+  for (const auto &cell : dof_handler_.active_cell_iterators())
     if (cell->is_locally_owned())
     {
       const unsigned int c = cell->active_cell_index();
       const auto data      = qp_data_.get_data(cell);
       const double w       = 1.0 / data.size();
+      fv.reinit(cell);
+      fv[disp].get_function_symmetric_gradients(solution_, eps);
+      for (const auto &e : eps)
+        eps_q[c] += std::sqrt(2.0 / 3.0) * deviator(to_3d<dim>(e)).norm() / eps.size();
       for (const auto &d : data)
       {
         const MaterialState st = d->point->state();
@@ -1145,6 +1332,7 @@ void Problem<dim>::output_results(const std::string &directory,
   data_out.add_data_vector(suction, "suction");
   data_out.add_data_vector(util, "mc_utilisation");
   data_out.add_data_vector(failed, "failed_points");
+  data_out.add_data_vector(eps_q, "deviatoric_strain");
   data_out.add_data_vector(pmult, "plastic_multiplier");
   data_out.add_data_vector(p_eff, "mean_effective_stress");
   data_out.add_data_vector(q_dev, "deviatoric_stress");

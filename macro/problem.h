@@ -51,9 +51,53 @@ struct FootingSettings
   bool rough        = true; ///< rough: u_x (and u_z) = 0 under it; smooth: free
 };
 
+/// How a load step finds its state (docs/fe2.md, "Solution strategies").
+enum class SolutionStrategy
+{
+  /// Newton-Raphson to the tolerance in every step (the step is cut when it
+  /// does not converge).
+  newton,
+  /// Implicit-explicit: one linear solve per step with the tangent of the
+  /// committed state (its out-of-balance force included), the points run once
+  /// to the new strain, and what is left out of balance is carried into the
+  /// next step's right-hand side. No iteration, so no stall at a peak; the
+  /// error is of first order in the step size.
+  impl_ex,
+  /// Quasi-static explicit dynamics: central differences in a pseudo-time
+  /// with a lumped, stiffness-scaled mass and local non-viscous damping; no
+  /// tangent solve. Each load step is a fixed number of time steps, and the
+  /// points advance once per time step along their strain path.
+  explicit_dynamics
+};
+
+/// Quasi-static explicit dynamics (SolutionStrategy::explicit_dynamics).
+struct ExplicitSettings
+{
+  /// Time steps per load step: the loading rate (twice as many halve it).
+  unsigned int substeps = 50;
+  /// Mass scaling: nodal mass m_i = mass_safety sum_j |K_ij| dt^2 / 4 from the
+  /// committed tangent K at the start of each load step. By Gershgorin's
+  /// theorem omega_max dt <= 2 / sqrt(mass_safety), so central differences
+  /// are stable for mass_safety > 1.
+  double mass_safety = 2.0;
+  /// Local non-viscous damping (Cundall): the damping force on a dof is
+  /// -damping |r_i| sign(v_i), in [0, 1).
+  double damping = 0.8;
+};
+
 /// Linear solver and Newton settings.
 struct SolverSettings
 {
+  SolutionStrategy strategy = SolutionStrategy::newton;
+  /// IMPL-EX: a step whose out-of-balance force after the points ran exceeds
+  /// this share of |f_int| + |f_ext| is cut (0: never cut).
+  double impl_ex_tolerance = 0.0;
+  /// IMPL-EX: evaluations of the points per step at most; after the first,
+  /// each further one follows a solve with the same committed matrix for the
+  /// out-of-balance force (a modified-Newton corrector), until that force is
+  /// below impl_ex_tolerance / 2. 1: pure IMPL-EX.
+  unsigned int impl_ex_iterations = 1;
+  ExplicitSettings explicit_dynamics;
   unsigned int fe_degree = 2; ///< FE_Q degree, 1 or 2
   /// B-bar strain: volumetric strain projected onto P_{k-1} per cell
   /// (macro/volumetric_projection.h); cures volumetric locking.
@@ -150,13 +194,20 @@ struct StepInfo
   /// |r| / (|f_int| + |f_ext|) of the accepted iterate (the equilibrium error
   /// the step leaves; it is carried into the next step's residual).
   double residual_ratio   = 0.0;
-  unsigned int cuts       = 0;     ///< step cuts before this step converged
-  double failed_share     = 0.0;   ///< share of quadrature points on the envelope
-  double new_failed_share = 0.0;   ///< share that reached it in this step
-  double max_utilisation  = 0.0;   ///< max f/f_max
-  bool band_to_surface    = false; ///< a connected band of failed cells links the footing
-                                   ///< (or base) to the free surface
-  double wall_time = 0.0;          ///< [s] since the Problem was set up
+  unsigned int cuts       = 0;   ///< step cuts before this step converged
+  double failed_share     = 0.0; ///< share of quadrature points on the envelope
+  double new_failed_share = 0.0; ///< share that reached it in this step
+  double max_utilisation  = 0.0; ///< max f/f_max
+  /// Largest displacement component |u_i| of the committed state [m] (slope
+  /// collapse: it grows without bound).
+  double max_displacement = 0.0;
+  /// Explicit dynamics: kinetic energy of the (scaled) mass at the end of the
+  /// step over the external work done since the start of the stage [-]
+  /// (quasi-static when small); 0 for the other strategies.
+  double kinetic_energy_ratio = 0.0;
+  bool band_to_surface = false; ///< a connected band of failed cells links the footing
+                                ///< (or base) to the free surface
+  double wall_time = 0.0;       ///< [s] since the Problem was set up
 };
 
 /// Outcome of a stage.
@@ -371,6 +422,22 @@ class Problem
                   unsigned int &iterations,
                   bool &at_noise_floor,
                   double &residual_ratio);
+  /// One IMPL-EX step (SolutionStrategy::impl_ex); false when a point failed
+  /// or the out-of-balance exceeds SolverSettings::impl_ex_tolerance.
+  bool impl_ex_step(const LoadStage &stage,
+                    double lambda_old,
+                    double lambda_new,
+                    unsigned int &iterations,
+                    double &residual_ratio);
+  /// One load step of explicit dynamics (ExplicitSettings::substeps time
+  /// steps); the points are committed after every time step but the last
+  /// (run_stage commits that one). false when a point failed.
+  bool explicit_step(const LoadStage &stage,
+                     double lambda_old,
+                     double lambda_new,
+                     double &residual_ratio);
+  /// Nodal masses of explicit dynamics from the matrix just assembled.
+  void update_lumped_mass();
   void commit_points(double &failed_share, double &new_share, double &max_util);
   void revert_points();
   double compute_reaction() const;
@@ -399,6 +466,9 @@ class Problem
   LA::MPI::Vector solution_; // ghosted
   LA::MPI::Vector owned_solution_;
   LA::MPI::Vector committed_; // owned, last converged displacement
+  // explicit dynamics: velocity (pseudo-time, dt = 1), lumped mass, energies
+  LA::MPI::Vector velocity_, mass_;
+  double kinetic_energy_ = 0.0, external_work_ = 0.0;
 
   dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
                           QuadraturePointData>

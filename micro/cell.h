@@ -17,8 +17,10 @@
 
 #include "micro/contact.h"
 #include "micro/control.h"
+#include "micro/damping.h"
 #include "micro/effects.h"
 #include "micro/periodic_cell.h"
+#include "micro/relaxation.h"
 #include "micro/sphere.h"
 
 #include <cstdint>
@@ -110,6 +112,26 @@ struct CellState
   std::vector<double> accumulators; ///< PairModel::accumulator_size numbers
 };
 
+namespace detail
+{
+// Scenes whose pair model is LinearContact and one more effect X: the
+// vectorised contact kernel evaluates X lane by lane (simd::pair_forces).
+template <typename P>
+struct ContactPlusOne : std::false_type
+{
+  static constexpr bool no_stiffness = false;
+};
+template <typename X>
+struct ContactPlusOne<PairModel<LinearContact, X>>
+    // the kernel adds no couples and passes no partner parameters
+    : std::bool_constant<!carries_torque<X>() && !has_partner<X>::value>
+{
+  using Extra = X;
+  // the kernel's servo stiffness is the contact's alone
+  static constexpr bool no_stiffness = !has_stiffness<X>::value;
+};
+} // namespace detail
+
 template <typename SceneT>
 class Cell
 {
@@ -120,6 +142,19 @@ class Cell
   using PairParams = typename Pair::Params;
   using BodyParams = typename Body::Params;
   using PairState  = typename Pair::State;
+
+  /// Whether the unmeasured steps of this scene run the vectorised pair
+  /// kernel (simd::pair_forces, on CPUs with AVX2): the dry scene and
+  /// LinearContact + one effect without a couple. Every other scene runs the
+  /// scalar pair loop everywhere (same results, slower); coupling says so
+  /// once at start-up.
+  static constexpr bool vectorised_pairs =
+      std::is_same_v<Pair, PairModel<LinearContact>> ||
+      detail::ContactPlusOne<Pair>::value;
+  /// Whether the unmeasured steps run the vectorised integration kernel
+  /// (simd::integrate): scenes whose only body effect is LocalDamping.
+  static constexpr bool vectorised_integration =
+      std::is_same_v<Body, BodyModel<LocalDamping>>;
 
   /// One entry of the neighbour list: storage indices (id of i < id of j),
   /// the periodic image of j (index into the 27 images), the effects' state.
@@ -158,6 +193,17 @@ class Cell
                           std::uint64_t max_steps);
   /// Force a measured step now (a normal step whose forces are measured).
   const CellMeasure &measure_step();
+  /// run_until with FIRE (micro/relaxation.h) after every step: the same
+  /// steps, measures and stop test, plus the velocity mixing and freezes.
+  /// For a relaxation under a fixed boundary: throws std::invalid_argument
+  /// if a component is stress controlled, L != 0, the scene has positional
+  /// body effects (walls: their forces are not in the power), or
+  /// max_time_step_factor x the time step exceeds the critical time step.
+  /// The cell's time step is restored at the end.
+  std::uint64_t relax_fire(const std::function<bool(const CellMeasure &)> &stop,
+                           std::uint64_t every,
+                           std::uint64_t max_steps,
+                           const FireParameters &fire);
 
   // ---- results ----
   const CellMeasure &measure() const { return measure_; }
@@ -248,7 +294,16 @@ class Cell
   /// needs); Full: also the effects' accumulators.
   template <bool Measure, bool Full>
   void step_impl();
+  /// One step of step(n): `last` fully measured, servo steps measured.
+  void advance(bool last, bool servoed);
   void servo();
+  /// FIRE after a step (micro/relaxation.h): power, mixing or freeze.
+  struct FireState
+  {
+    double alpha      = 0.0;
+    unsigned positive = 0; ///< P > 0 steps in a row
+  };
+  void fire_update(const FireParameters &fire, double dt0, FireState &state);
 
   PeriodicCell cell_;
   PairParams pair_params_;

@@ -32,21 +32,6 @@ inline void CellParameters::validate() const
 
 namespace detail
 {
-// Scenes whose pair model is LinearContact and one more effect X: the
-// vectorised contact kernel evaluates X lane by lane (simd::pair_forces).
-template <typename P>
-struct ContactPlusOne : std::false_type
-{
-  static constexpr bool no_stiffness = false;
-};
-template <typename X>
-struct ContactPlusOne<PairModel<LinearContact, X>> : std::true_type
-{
-  using Extra = X;
-  // the kernel's servo stiffness is the contact's alone
-  static constexpr bool no_stiffness = !has_stiffness<X>::value;
-};
-
 inline std::uint32_t image_index(int nx, int ny, int nz)
 {
   return static_cast<std::uint32_t>((nx + 1) + 3 * (ny + 1) + 9 * (nz + 1));
@@ -395,9 +380,9 @@ void Cell<S>::step_impl()
   // the effects' accumulators of a full measure) of the dry scene and of
   // contact + X where X adds no stiffness (K's k is the contact's kn).
   std::size_t first_pair = 0; // pairs before it done by the vectorised kernel
-  if constexpr (!Full && (std::is_same_v<Pair, PairModel<LinearContact>> ||
-                          (detail::ContactPlusOne<Pair>::value &&
-                           (!Measure || detail::ContactPlusOne<Pair>::no_stiffness))))
+  if constexpr (!Full && vectorised_pairs &&
+                (std::is_same_v<Pair, PairModel<LinearContact>> || !Measure ||
+                 detail::ContactPlusOne<Pair>::no_stiffness))
     if (simd::enabled())
     {
       double shift4[27][4], L_rows[9];
@@ -436,6 +421,8 @@ void Cell<S>::step_impl()
         force_sum = sums.force_sum;
       }
     }
+  // The pair loop. Mirror: simd::pair_forces (micro/simd_kernels.h) repeats
+  // it for the dry scene and contact + X; change both together.
   for (std::size_t k = first_pair; k < pairs_.size(); ++k)
   {
     PairEntry &p       = pairs_[k];
@@ -479,8 +466,16 @@ void Cell<S>::step_impl()
              b.v[1] - a.v[1] - a2 * wby - a1 * way + L10 * lx + L11 * ly + L12 * lz,
              b.v[2] - a.v[2] - a2 * wbz - a1 * waz + L20 * lx + L21 * ly + L22 * lz);
     g.dt = dt;
-    const Vec3 f =
-        Pair::template evaluate<Measure, Full>(pair_params_, g, p.state, &stress, &acc_);
+    Vec3 f, couple; // couple: pure couples on b (effects that carry one)
+    if constexpr (Pair::has_torque)
+    {
+      couple.setZero();
+      f = Pair::template evaluate<Measure, Full>(
+          pair_params_, g, p.state, &stress, &acc_, couple);
+    }
+    else
+      f = Pair::template evaluate<Measure, Full>(
+          pair_params_, g, p.state, &stress, &acc_);
     const double fx = f[0], fy = f[1], fz = f[2];
     const double tx = ny * fz - nz * fy, ty = nz * fx - nx * fz, tz = nx * fy - ny * fx;
     Wrench &wa = wr[p.i];
@@ -497,6 +492,12 @@ void Cell<S>::step_impl()
     wb.t[0] -= a2 * tx;
     wb.t[1] -= a2 * ty;
     wb.t[2] -= a2 * tz;
+    if constexpr (Pair::has_torque)
+      for (int c = 0; c < 3; ++c)
+      {
+        wa.t[c] -= couple[c];
+        wb.t[c] += couple[c];
+      }
     if constexpr (Measure)
     {
       const double fm = f.norm();
@@ -520,7 +521,8 @@ void Cell<S>::step_impl()
     }
   }
 
-  // Integration.
+  // The integration loop. Mirror: simd::integrate (micro/simd_kernels.h)
+  // repeats it for BodyModel<LocalDamping>; change both together.
   const Mat3 A         = Mat3::Identity() + dt * L;
   const Mat3 F_rel     = A * h * h_build_inv_;
   double disp2_max     = 0.0;
@@ -534,7 +536,7 @@ void Cell<S>::step_impl()
   if constexpr (Body::positional)
     Body::begin_step(body_params_, dt);
   std::size_t first_sphere = 0; // spheres before it done by the vectorised kernel
-  if constexpr (!Full && std::is_same_v<Body, BodyModel<LocalDamping>>)
+  if constexpr (!Full && vectorised_integration)
     if (simd::enabled())
     {
       double L_rows[9], F_rows[9];
@@ -678,27 +680,124 @@ void Cell<S>::servo()
 }
 
 template <typename S>
+void Cell<S>::advance(const bool last, const bool servoed)
+{
+  if (need_rebuild_)
+    rebuild();
+  if (last)
+  {
+    step_impl<true, true>();
+    if (servoed)
+      servo();
+  }
+  else if (servoed && step_ % control_.servo_interval == 0)
+  {
+    step_impl<true, false>();
+    servo();
+  }
+  else
+    step_impl<false, false>();
+}
+
+template <typename S>
 void Cell<S>::step(std::uint64_t n)
 {
   const bool servoed = control_.any_stress_controlled();
   for (std::uint64_t k = 0; k < n; ++k)
+    advance(k + 1 == n, servoed);
+}
+
+template <typename S>
+void Cell<S>::fire_update(const FireParameters &fp, const double dt0, FireState &st)
+{
+  const std::size_t n = spheres_.size();
+  double power = 0.0, v2 = 0.0, a2 = 0.0, w2 = 0.0, b2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
   {
-    if (need_rebuild_)
-      rebuild();
-    if (k + 1 == n)
-    {
-      step_impl<true, true>();
-      if (servoed)
-        servo();
-    }
-    else if (servoed && step_ % control_.servo_interval == 0)
-    {
-      step_impl<true, false>();
-      servo();
-    }
-    else
-      step_impl<false, false>();
+    const Sphere &s = spheres_[i];
+    const Wrench &q = wrench_[i];
+    power += q.f.dot(s.v) + q.t.dot(s.w);
+    v2 += s.v.squaredNorm();
+    w2 += s.w.squaredNorm();
+    a2 += s.inv_mass * s.inv_mass * q.f.squaredNorm();
+    b2 += s.inv_inertia * s.inv_inertia * q.t.squaredNorm();
   }
+  if (power > 0.0)
+  {
+    const double keep = 1.0 - st.alpha;
+    const double cv   = a2 > 0.0 ? st.alpha * std::sqrt(v2 / a2) : 0.0;
+    const double cw   = b2 > 0.0 ? st.alpha * std::sqrt(w2 / b2) : 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Sphere &s       = spheres_[i];
+      const Wrench &q = wrench_[i];
+      s.v             = keep * s.v + (cv * s.inv_mass) * q.f;
+      s.w             = keep * s.w + (cw * s.inv_inertia) * q.t;
+    }
+    if (++st.positive > fp.n_min)
+    {
+      dt_ = std::min(fp.f_inc * dt_, fp.max_time_step_factor * dt0);
+      st.alpha *= fp.f_alpha;
+    }
+  }
+  else
+  {
+    for (Sphere &s : spheres_)
+    {
+      s.v.setZero();
+      s.w.setZero();
+    }
+    st.alpha    = fp.alpha_start;
+    st.positive = 0;
+    dt_         = std::max(fp.f_dec * dt_, dt0);
+  }
+}
+
+template <typename S>
+std::uint64_t Cell<S>::relax_fire(const std::function<bool(const CellMeasure &)> &stop,
+                                  std::uint64_t every,
+                                  const std::uint64_t max_steps,
+                                  const FireParameters &fire)
+{
+  fire.validate();
+  if (control_.any_stress_controlled() || !L_.isZero(0.0))
+    throw std::invalid_argument("Cell::relax_fire: the boundary must be fixed (L = 0, "
+                                "nothing stress controlled)");
+  if constexpr (Body::positional)
+    throw std::invalid_argument(
+        "Cell::relax_fire: not for scenes with positional body effects (walls)");
+  if (fire.max_time_step_factor * dt_ > dt_crit_)
+    throw std::invalid_argument("Cell::relax_fire: max time step factor x time step " +
+                                std::to_string(fire.max_time_step_factor * dt_) +
+                                " s exceeds the critical time step " +
+                                std::to_string(dt_crit_) + " s");
+  every            = std::max<std::uint64_t>(every, 1);
+  const double dt0 = dt_;
+  FireState st;
+  st.alpha           = fire.alpha_start;
+  std::uint64_t done = 0;
+  try
+  {
+    while (done < max_steps)
+    {
+      const std::uint64_t n = std::min(every, max_steps - done);
+      for (std::uint64_t k = 0; k < n; ++k)
+      {
+        advance(k + 1 == n, false);
+        fire_update(fire, dt0, st);
+      }
+      done += n;
+      if (stop(measure_))
+        break;
+    }
+  }
+  catch (...)
+  {
+    dt_ = dt0;
+    throw;
+  }
+  dt_ = dt0;
+  return done;
 }
 
 template <typename S>

@@ -59,6 +59,8 @@ struct LinearContact
                                     : 2.0 * p.youngs_modulus * r1 * r2 / (r1 + r2);
   }
 
+  // Mirror: simd::pair_forces (micro/simd_kernels.h) repeats this function
+  // four pairs at a time, bit for bit; change both together.
   // Written component by component: this is the hot loop of every dry run
   // (scalar code is ~2x fewer instructions than Eigen's 2+1 packets on Vec3).
   static void apply(const Params &p, const PairGeometry &g, State &s, Vec3 &force)

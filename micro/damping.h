@@ -26,6 +26,7 @@ struct LocalDamping
     }
   };
 
+  // Mirror: simd::integrate (micro/simd_kernels.h) repeats this, bit for bit.
   static void
   apply(const Params &p, const Vec3 &v, const Vec3 &w, double, Vec3 &f, Vec3 &t)
   {

@@ -27,6 +27,23 @@
 //                       Vec3 &force);
 //
 //     // ---- optional members (detected at compile time) ----
+//     // A couple: an effect that also carries a torque (rolling resistance,
+//     // micro/rolling.h) defines apply with one more argument instead,
+//     //   static void apply(const Params &p, const PairGeometry &g, State &s,
+//     //                     Vec3 &force, Vec3 &torque);
+//     // ADDING a pure couple on sphere 2 [N m] to `torque` (sphere 1 gets
+//     // -torque; no lever arm, so angular momentum is conserved). A couple
+//     // does not enter the Love-Weber stress. Scenes whose effects carry no
+//     // couple compile exactly as before (PairModel::has_torque is false and
+//     // the cell's couple code is discarded by `if constexpr`); a scene with
+//     // one runs the scalar pair loop (Cell::vectorised_pairs is false).
+//     // A partner: an effect that needs another effect's parameters (the
+//     // contact's stiffness for a rolling stiffness and a limit moment)
+//     // names it, `using Partner = LinearContact;`, and receives them as the
+//     // second argument of apply:
+//     //   static void apply(const Params &p, const Partner::Params &pp,
+//     //                     const PairGeometry &g, State &s, Vec3 &force
+//     //                     [, Vec3 &torque]);
 //     struct Accumulator { ... };   // per-effect sums, default = zero;
 //                                   // if present, accumulate() is required
 //     // Called on fully measured steps only (the last of Cell::step(n),
@@ -281,6 +298,67 @@ constexpr std::size_t accumulator_size_of()
     return 0;
 }
 
+// An effect that names the effect whose parameters its apply() reads.
+template <typename E, typename = void>
+struct has_partner : std::false_type
+{
+};
+template <typename E>
+struct has_partner<E, std::void_t<typename E::Partner>> : std::true_type
+{
+};
+template <typename E, bool = has_partner<E>::value>
+struct partner_params
+{
+  struct type
+  {
+  };
+};
+template <typename E>
+struct partner_params<E, true>
+{
+  using type = typename E::Partner::Params;
+};
+// An effect whose apply() also adds a couple (the torque argument).
+template <typename E, typename = void>
+struct carries_torque_plain : std::false_type
+{
+};
+template <typename E>
+struct carries_torque_plain<
+    E,
+    std::void_t<decltype(E::apply(std::declval<const typename E::Params &>(),
+                                  std::declval<const PairGeometry &>(),
+                                  std::declval<typename E::State &>(),
+                                  std::declval<Vec3 &>(),
+                                  std::declval<Vec3 &>()))>> : std::true_type
+{
+};
+template <typename E, typename = void>
+struct carries_torque_partner : std::false_type
+{
+};
+template <typename E>
+struct carries_torque_partner<
+    E,
+    std::void_t<decltype(E::apply(
+        std::declval<const typename E::Params &>(),
+        std::declval<const typename partner_params<E>::type &>(),
+        std::declval<const PairGeometry &>(),
+        std::declval<typename E::State &>(),
+        std::declval<Vec3 &>(),
+        std::declval<Vec3 &>()))>> : std::true_type
+{
+};
+template <typename E>
+constexpr bool carries_torque()
+{
+  if constexpr (has_partner<E>::value)
+    return carries_torque_partner<E>::value;
+  else
+    return carries_torque_plain<E>::value;
+}
+
 template <typename T, typename... Ts>
 constexpr std::size_t index_of()
 {
@@ -310,6 +388,9 @@ struct PairModel
   static_assert((detail::accumulator_serialisable<Effects>() && ...),
                 "every effect with an Accumulator must define accumulator_size, "
                 "save_accumulator and load_accumulator (micro/effects.h)");
+  /// Whether some effect adds a couple (micro/effects.h, "A couple").
+  static constexpr bool has_torque = (false || ... || detail::carries_torque<Effects>());
+
   /// Doubles per pair of all effects' states, in effect order.
   static constexpr std::size_t state_size = (0 + ... + detail::state_size_of<Effects>());
   /// Doubles of all effects' accumulators, in effect order.
@@ -423,9 +504,27 @@ struct PairModel
                        Stresses *stress,
                        Accumulators *acc)
   {
+    static_assert(!has_torque, "a scene with couples evaluates with a torque");
+    Vec3 total = Vec3::Zero();
+    Vec3 couple; // unused: no effect adds one
+    evaluate_impl<Measure, Full>(
+        p, g, s, stress, acc, total, couple, std::index_sequence_for<Effects...>{});
+    return total;
+  }
+
+  /// The same for a scene with couples (has_torque): also ADDS the couples
+  /// on sphere 2 [N m] to `couple` (sphere 1 gets -couple).
+  template <bool Measure, bool Full = Measure>
+  static Vec3 evaluate(const Params &p,
+                       const PairGeometry &g,
+                       State &s,
+                       Stresses *stress,
+                       Accumulators *acc,
+                       Vec3 &couple)
+  {
     Vec3 total = Vec3::Zero();
     evaluate_impl<Measure, Full>(
-        p, g, s, stress, acc, total, std::index_sequence_for<Effects...>{});
+        p, g, s, stress, acc, total, couple, std::index_sequence_for<Effects...>{});
     return total;
   }
 
@@ -547,26 +646,48 @@ struct PairModel
                             Stresses *stress,
                             Accumulators *acc,
                             Vec3 &total,
+                            Vec3 &couple,
                             std::index_sequence<I...>)
   {
-    (evaluate_one<Measure, Full, Effects, I>(p, g, s, stress, acc, total), ...);
+    (evaluate_one<Measure, Full, Effects, I>(p, g, s, stress, acc, total, couple), ...);
   }
+  // E::apply with the partner's parameters and the couple where E takes them.
+  template <typename E, std::size_t I>
+  static void
+  apply_one(const Params &p, const PairGeometry &g, State &s, Vec3 &f, Vec3 &c)
+  {
+    if constexpr (detail::has_partner<E>::value)
+    {
+      const auto &pp = std::get<index<typename E::Partner>()>(p);
+      if constexpr (detail::carries_torque<E>())
+        E::apply(std::get<I>(p), pp, g, std::get<I>(s), f, c);
+      else
+        E::apply(std::get<I>(p), pp, g, std::get<I>(s), f);
+    }
+    else if constexpr (detail::carries_torque<E>())
+      E::apply(std::get<I>(p), g, std::get<I>(s), f, c);
+    else
+      E::apply(std::get<I>(p), g, std::get<I>(s), f);
+    (void)c;
+  }
+  // Mirror: simd::LaneEffect (micro/simd_kernels.h) repeats this per lane.
   template <bool Measure, bool Full, typename E, std::size_t I>
   static void evaluate_one(const Params &p,
                            const PairGeometry &g,
                            State &s,
                            Stresses *stress,
                            Accumulators *acc,
-                           Vec3 &total)
+                           Vec3 &total,
+                           Vec3 &couple)
   {
     if constexpr (size == 1 && !Measure)
     {
-      E::apply(std::get<I>(p), g, std::get<I>(s), total);
+      apply_one<E, I>(p, g, s, total, couple);
     }
     else
     {
       Vec3 f = Vec3::Zero();
-      E::apply(std::get<I>(p), g, std::get<I>(s), f);
+      apply_one<E, I>(p, g, s, f, couple);
       if constexpr (Measure)
       {
         (*stress)[I].noalias() += f * g.branch.transpose();

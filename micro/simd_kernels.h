@@ -16,6 +16,19 @@
 // sphere's sums are formed in the same order.
 // tests/unit/micro_dem_simd_kernels.cc checks it.
 //
+// Mirrors (each kernel repeats these scalar functions; change both together,
+// the scalar sources name this file):
+//   pair_forces     <- Cell::step_impl's pair loop (micro/cell_impl.h, "pair
+//                      loop") and LinearContact::apply (micro/contact.h);
+//                      its sums <- the loop's `if constexpr (Measure)` block
+//   LaneEffect      <- PairModel::evaluate_one (micro/effects.h): X::apply
+//                      into a zero force, state reset out of range
+//   integrate       <- Cell::step_impl's integration loop (micro/cell_impl.h,
+//                      "integration loop") and LocalDamping::apply
+//                      (micro/damping.h)
+//   bridge lanes    <- PendularBridge::apply (micro/capillary/bridge_kernel.h
+//                      names its own sources)
+//
 // Data movement per block of 4 pairs: the 96-byte Sphere records are read as
 // three 4-double rows each and transposed in registers (no gathers); forces
 // and torques are transposed back and added to each 48-byte Wrench with one
@@ -171,6 +184,7 @@ enum GeometryColumn
 /// geometry into a zero force, as PairModel::evaluate does, and X's state
 /// reset out of range, as the scalar loop does. ExtraFor<X> may name a
 /// faster equivalent (micro/capillary/bridge_kernel.h).
+/// Mirrors PairModel::evaluate_one (micro/effects.h).
 template <typename X>
 struct LaneEffect
 {
@@ -402,6 +416,7 @@ struct BlockGeometry
 /// of squares in x, y, z order), so they are bit for bit the scalar loop's.
 /// Rows of 4 in registers: row i of a sum gets f_i l (a broadcast times the
 /// branch row), so no transposes are needed.
+// Mirrors Cell::step_impl's pair loop and LinearContact::apply (see the top).
 template <bool Measure = false, typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
 pair_forces(Entry *pairs,
@@ -715,6 +730,7 @@ pair_forces(Entry *pairs,
 /// since the build. Each sphere is one register row (x, y, z, -); the same
 /// scalar operations in the same order as the cell's loop. Call only if
 /// supported().
+// Mirrors Cell::step_impl's integration loop and LocalDamping::apply.
 template <bool Measure = false>
 __attribute__((target("avx2"), noinline)) IntegrateResult
 integrate(std::size_t n, const IntegrateInput &in)

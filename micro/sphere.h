@@ -1,10 +1,12 @@
 // Per-sphere storage of the DEM cell.
 //
 // Layout (chosen by measurement of the pair loop, see docs/rve.md "Speed"): one
-// packed record per sphere holding everything the pair loop reads (position,
-// radius, velocity, spin) in 80 contiguous bytes, followed by the two inverse
-// inertias that only the integrator reads; forces and torques that the pair
-// loop writes live in a second array. At every neighbour-list rebuild the
+// packed record of 96 bytes per sphere, three rows of four doubles:
+// (x, radius), (v, 1/m), (w, 1/I). The pair loop reads position, radius,
+// velocity and spin (the vectorised kernel loads the three rows whole and
+// transposes them, micro/simd_kernels.h); only the integrator reads the
+// inverse mass and inertia. Forces and torques, which the pair loop writes,
+// live in a second array (Wrench, 48 bytes). At every neighbour-list rebuild the
 // records are re-sorted in spatial bin order (Sphere::id keeps the original
 // index, so exported arrays are always in the caller's order).
 #pragma once

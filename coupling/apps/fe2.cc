@@ -6,12 +6,16 @@
 //
 //   fe2 FILE.prm [--output DIR] [--set "Sub/Entry=value"]... [--restart DIR]
 //   fe2 --help
-#include "coupling/cli.h"
-#include "coupling/fe2_dem.h"
+#include "coupling/app/cli.h"
+#include "coupling/fe2/dem_runs.h"
+#include "coupling/io/checkpoint.h"
 
 #include <deal.II/base/mpi.h>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
+#include <unsat_fe2_version.h>
 
 namespace
 {
@@ -20,16 +24,23 @@ const char *usage =
     "           [--restart DIR]\n"
     "       fe2 --help   (lists every entry of FILE.prm)\n"
     "  --check    read and validate the parameters, print them, do no work\n"
+    "  --version  print the version (and git describe of the build) and exit\n"
     "  --restart  continue the run from DIR/checkpoint.h5 (same parameters\n"
-    "             except subsection Output)\n";
+    "             except subsection Output), writing into DIR (or --output)\n";
 } // namespace
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("fe2", argc, argv))
+    return 0;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool root     = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   coupling::Fe2Parameters params;
   std::string used;
+  // the output directory, made ready (root) before any work; a failed run
+  // leaves neither an empty directory nor a lone used.prm
+  std::unique_ptr<coupling::OutputDirectory> directory;
   try
   {
     const auto cl = coupling::parse_command_line(argc, argv);
@@ -48,6 +59,10 @@ int main(int argc, char **argv)
       throw coupling::InputError(std::string("fe2: expected one parameter file\n") +
                                  usage);
     coupling::read_parameters(prm, cl.positional[0], cl);
+    // a restart continues in its own directory unless --output names another
+    // (never in the .prm's Output/Directory: that may hold another run)
+    if (!cl.restart_dir.empty() && cl.output_dir.empty())
+      coupling::set_entry(prm, "Output/Directory", cl.restart_dir, "fe2 --restart");
     try
     {
       params.parse_parameters(prm);
@@ -61,44 +76,109 @@ int main(int argc, char **argv)
     std::ostringstream os;
     prm.print_parameters(os, dealii::ParameterHandler::PRM);
     used = os.str();
+    if (const std::string &mesh = params.macro.mesh_file;
+        !mesh.empty() && !std::ifstream(mesh))
+      throw coupling::InputError("fe2: cannot open Macro/Mesh file \"" + mesh +
+                                 "\": " + coupling::os_reason());
     if (cl.check_only)
     {
       if (root)
         std::cout << "fe2: parameters of " << cl.positional[0] << " are valid\n" << used;
       return 0;
     }
+    if (!params.restart_dir.empty())
+    {
+      const std::string file = params.restart_dir + "/checkpoint.h5";
+      coupling::CheckpointInfo info;
+      try
+      {
+        info =
+            coupling::inspect_checkpoint(file, coupling::restart_fingerprint(used), comm);
+      }
+      catch (const std::runtime_error &e)
+      {
+        throw coupling::InputError("fe2 --restart: " + std::string(e.what()));
+      }
+      if (info.finished)
+      {
+        if (root)
+          std::cout << "fe2: the run of " << file << " already finished (its checkpoint "
+                    << "is of the end, after " << info.global_step
+                    << " steps); nothing to do, nothing written: its results are in "
+                    << params.restart_dir << "\n";
+        return 0;
+      }
+    }
+    std::string error;
+    if (root)
+      try
+      {
+        directory =
+            std::make_unique<coupling::OutputDirectory>(params.output.directory, "fe2");
+        coupling::remove_stale_temporaries(
+            params.output.directory,
+            {"curve.csv", "summary.json", "used.prm", "checkpoint.h5"});
+      }
+      catch (const coupling::InputError &e)
+      {
+        error = e.what();
+      }
+    error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+    if (!error.empty())
+      throw coupling::InputError(error);
   }
   catch (const coupling::InputError &e)
   {
     if (root)
-      std::cerr << e.what() << "\n";
+      std::cerr << coupling::with_program("fe2", e.what()) << "\n";
     return 2;
   }
   try
   {
-    const auto r = coupling::run_fe2(params, MPI_COMM_WORLD, used);
+    const auto r = coupling::run_fe2(params, comm, used);
+    if (directory)
+      directory->keep();
     if (root && r.stopped)
       std::cout << "fe2: " << r.message << "\n";
     else if (root)
     {
       std::cout << "fe2: " << r.type << ": " << r.message << "\n";
-      if (r.type == "settlement")
-        std::cout << "fe2: limit pressure " << r.limit_pressure << " Pa";
+      // the headline says what was found, and compares only a found limit
+      std::cout << "fe2: " << r.limit_description << "\n";
+      if (!r.limit_detected)
+        std::cout << "fe2: no limit reached";
+      else if (r.type == "settlement")
+        std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure
+                  << " Pa";
       else if (r.type == "gravity increase")
-        std::cout << "fe2: limit gravity factor " << r.limit_gravity_factor;
+        std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
+                  << r.limit_gravity_factor;
       else
         std::cout << "fe2: factor of safety " << r.factor_of_safety;
       if (r.analytic > 0.0)
-        std::cout << " (analytic " << r.analytic << ": " << r.analytic_name << ")";
+      {
+        std::cout << (r.limit_detected ? " (analytic " : " (for comparison, analytic ")
+                  << r.analytic;
+        if (r.analytic_residual > 0.0)
+          std::cout << ", at the residual angle " << r.analytic_residual;
+        std::cout << ": " << r.analytic_name << ")";
+      }
       std::cout << "; " << r.steps << " steps, " << r.newton_iterations
                 << " Newton iterations, " << r.wall_time << " s; results in "
                 << params.output.directory << "\n";
     }
   }
+  catch (const coupling::InputError &e)
+  {
+    // input found wrong once the run has started (e.g. a corrupt bridge table)
+    if (root)
+      std::cerr << coupling::error_line("fe2", e.what()) << "\n";
+    return 2;
+  }
   catch (const std::exception &e)
   {
     if (root)
-      std::cerr << "fe2: error: " << e.what() << "\n";
+      std::cerr << coupling::error_line("fe2", e.what()) << "\n";
     return 1;
   }
   return 0;

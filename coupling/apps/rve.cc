@@ -4,25 +4,30 @@
 //   rve FILE.prm [--output DIR] [--set "Sub/Entry=value"]... [--check]
 //   rve bridge ...        (capillary bridge sub-command, when built)
 //   rve --help
-#include "coupling/cli.h"
-#include "coupling/rve_run.h"
+#include "coupling/app/cli.h"
+#include "coupling/rve/rve_run.h"
 
-#if __has_include("coupling/bridge_command.h")
-#include "coupling/bridge_command.h"
+#if __has_include("coupling/rve/bridge_command.h")
+#include "coupling/rve/bridge_command.h"
 #define UNSAT_HAVE_BRIDGE_COMMAND 1
 #endif
 
 #include <cstring>
 #include <deal.II/base/mpi.h>
 #include <iostream>
+#include <unsat_fe2_version.h>
 
 namespace
 {
 const char *usage =
     "usage: rve FILE.prm [--output DIR] [--set \"Sub/Entry=value\"]... [--check]\n"
+    "           [--restart DIR]\n"
     "       rve bridge ...   (capillary bridge sub-command)\n"
     "       rve --help   (lists every entry of FILE.prm)\n"
-    "  --check  read and validate the parameters, print them, do no work\n";
+    "  --check    read and validate the parameters, print them, do no work\n"
+    "  --restart  continue a loading path from DIR/checkpoint.h5 (same parameters\n"
+    "             except subsection Output), writing into DIR (or --output)\n"
+    "  --version  print the version (and git describe of the build) and exit\n";
 
 /// The first word that is neither an option nor an option's value.
 const char *first_positional(int argc, char **argv)
@@ -44,6 +49,8 @@ const char *first_positional(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("rve", argc, argv))
+    return 0;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const char *word = first_positional(argc, argv);
   if (word && std::strcmp(word, "bridge") == 0)
@@ -70,6 +77,9 @@ int main(int argc, char **argv)
       throw coupling::InputError(std::string("rve: expected one parameter file\n") +
                                  usage);
     coupling::read_parameters(prm, cl.positional[0], cl);
+    // a restart continues in its own directory unless --output names another
+    if (!cl.restart_dir.empty() && cl.output_dir.empty())
+      coupling::set_entry(prm, "Output/Directory", cl.restart_dir, "rve --restart");
     if (cl.check_only)
     {
       coupling::check_rve(prm);
@@ -77,16 +87,16 @@ int main(int argc, char **argv)
       prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       return 0;
     }
-    coupling::run_rve(prm);
+    coupling::run_rve(prm, cl.restart_dir);
   }
   catch (const coupling::InputError &e)
   {
-    std::cerr << e.what() << "\n";
+    std::cerr << coupling::with_program("rve", e.what()) << "\n";
     return 2;
   }
   catch (const std::exception &e)
   {
-    std::cerr << "\nrve: error: " << e.what() << "\n";
+    std::cerr << "\n" << coupling::error_line("rve", e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -27,9 +27,10 @@ for psi in 20 5; do
 import json, sys
 s = json.load(open(sys.argv[1]))
 print("%-5s %-11s %8d %8d %14.1f %14.1f %+9.2f %9.1f" % (sys.argv[3], sys.argv[2], s["cells"], s["dofs"],
-      s["limit_pressure_Pa"], s["analytic"], 100 * s["relative_error"], s["wall_time_s"]))
+      s.get("limit_pressure_Pa", float("nan")), s["analytic"], 100 * s.get("relative_error", float("nan")),
+      s["wall_time_s"]))
 PY
-    [ "$psi" = 20 ] && err=$(python3 -c "import json;print(abs(json.load(open('$dir/summary.json'))['relative_error']))")
+    [ "$psi" = 20 ] && err=$(python3 -c "import json;print(abs(json.load(open('$dir/summary.json')).get('relative_error', float('nan'))))")
   done
   if [ "$psi" = 20 ]; then
     python3 -c "import sys; sys.exit(0 if $err < 0.05 else 1)" && echo "finest mesh within 5 % of c N_c" \

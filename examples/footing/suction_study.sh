@@ -7,8 +7,8 @@
 #   (defaults: build/bin, 2, 20e3 100e3; as root export
 #    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
 #   RAMP (default 0.25 m) is the settlement ramp of the FE² runs; they run the
-#   long-ramp protocol of docs/fe2.md ("Why the FE² footing stalls, and long
-#   ramps"): steps accepted at their best iterate up to 6 % of the residual
+#   long-ramp protocol of
+#   docs/notes/2026-12-18-why-the-footing-stalls.md: steps accepted at their best iterate up to 6 % of the residual
 #   scale (Newton patience 3, stagnation ratio 0.98), no peak stop.
 #   Every curve is also read at a settlement of 10 % of the footing width
 #   (the s/B = 10 % criterion of a footing without a clear peak); the
@@ -105,11 +105,11 @@ for s in suctions:
     tmean, trate = tail(f"{tag}_full")
     s_b = 0.1 * footing_width(f"{tag}_full")
     plateau = 1 if trate < 0.02 else 0
-    rows.append(f"{float(s):g},{f['limit_pressure_Pa']:.6g},{tmean:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
-                f"{c['limit_pressure_Pa']:.6g},{c['analytic']:.6g},"
+    rows.append(f"{float(s):g},{f['peak_pressure_Pa']:.6g},{tmean:.6g},{f['settlement_at_end_m']:.4g},{plateau},"
+                f"{c['peak_pressure_Pa']:.6g},{c['analytic']:.6g},"
                 f"{cal['friction_angle_deg']:.4g},{ps:.5g},{capp:.5g},{f['wall_time_s']:.4g},{c['wall_time_s']:.4g},"
                 f"{at(tag + '_full', s_b):.6g},{at(tag + '_continuum', s_b):.6g},"
-                f"{r['limit_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
+                f"{r['peak_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
                 f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g},"
                 f"{r['calibration']['youngs_modulus']:.4g}")
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")

@@ -26,7 +26,7 @@ for variant in "1 full false" "1 b-bar true" "2 full false" "2 reduced false"; d
 import json, sys
 s = json.load(open(sys.argv[1]))
 print("%-6s %-8s %4s %6d %6d %10.4f %10.4f %+9.2f %9.1f" % (sys.argv[2], sys.argv[3], sys.argv[4],
-      s["cells"], s["dofs"], s["limit_gravity_factor"], s["analytic"], 100 * s["relative_error"],
+      s["cells"], s["dofs"], s["limit_gravity_factor"], s["analytic"], 100 * s.get("relative_error", float("nan")),
       s["wall_time_s"]))
 PY
   done

@@ -161,9 +161,19 @@ BridgeTable::BridgeTable(const BridgeTableSpec &spec,
                                   " is not positive");
     log_rupture_[i] = std::log(rupture_[i]);
   }
+  // a table read from a file may hold anything: a NaN would reach every force
+  for (std::size_t i = 0; i < n3; ++i)
+    if (!std::isfinite(force_[i]))
+      throw std::invalid_argument("bridge table: force entry " + std::to_string(i) +
+                                  " is not finite");
   log_fields_.resize(fields_.size());
   for (std::size_t i = 0; i < fields_.size(); ++i)
+  {
+    if (std::isnan(fields_[i]))
+      throw std::invalid_argument("bridge table: field entry " + std::to_string(i) +
+                                  " is NaN");
     log_fields_[i] = std::log(fields_[i]);
+  }
   inv_log_ratio_ = (nr_ - 1) / std::log(spec_.ratio_max);
   inv_log_sstar_ = (ns_ - 1) / std::log(spec_.sstar_max / spec_.sstar_min);
   log_sstar_min_ = std::log(spec_.sstar_min);

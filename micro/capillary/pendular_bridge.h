@@ -131,6 +131,8 @@ struct PendularBridge
   /// ratio, r2 = r_max for a few ratios), plus 1 %.
   static double range(const Params &p, double r_max);
 
+  /// Mirror: micro/capillary/bridge_kernel.h repeats it four pairs at a time
+  /// (table model, existing bridges), bit for bit; change both together.
   static void apply(const Params &p, const PairGeometry &g, State &s, Vec3 &force)
   {
     if (!s.exists)
@@ -156,6 +158,7 @@ struct PendularBridge
   static bool active(const PairGeometry &, const State &s) { return s.exists; }
 
   /// Attractive force [N] of an existing bridge at the pair's current gap.
+  /// Mirror: micro/capillary/bridge_kernel.h repeats it (table model).
   static double attraction(const Params &p, const PairGeometry &g, const State &s)
   {
     switch (p.model)

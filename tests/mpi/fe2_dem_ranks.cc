@@ -10,7 +10,7 @@
 // A partition-dependent seed, rotation or preparation shows up at 1e-3 or more.
 // At 1 rank both runs are the same process layout (the test still checks the
 // run and the determinism of two identical runs).
-#include <coupling/fe2_dem.h>
+#include <coupling/fe2/dem_runs.h>
 #include <deal.II/base/mpi.h>
 #include <fstream>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 # plane-strain tests (Calibration test = auto in 2D) and says so; asked to
 # soften (Calibration softening plastic strain), it reports the residual
 # envelope of the example's dense cells below the peak one (they soften
-# from 38 deg at 1.5 % to 34 deg at 3 % axial strain, docs/fe2.md) and the
+# from 38 deg at 1.5 % to 34 deg at 3 % axial strain, docs/notes/2026-12-18-why-the-footing-stalls.md) and the
 # analytic value at the residual angle below the one at the peak; asked to
 # calibrate the stiffness, it uses the mean of the tests' secant E_50 and
 # nu_50 (nu within [0, 0.49]).

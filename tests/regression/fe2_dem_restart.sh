@@ -10,7 +10,7 @@
 # Quantity: every deterministic column of curve.csv (all but wall_time_s and
 # the DEM timing columns dem_s_max, dem_s_mean, imbalance,
 # particle_steps_per_s, weight_*), and summary.json's pressures, steps and
-# Newton iterations (its dem block counts this invocation only: not compared). Reference: the same run
+# Newton iterations. Reference: the same run
 # uninterrupted. Tolerances: identical text (bit for bit at the printed 10
 # digits) on the same rank count (2), dry and wet (s = 100 kPa: the capillary
 # bridges, their existence flags and rupture gaps, must survive the
@@ -55,7 +55,7 @@ timing = {"wall_time_s", "dem_s_max", "dem_s_mean", "imbalance", "particle_steps
           "weight_imbalance_before", "weight_imbalance_after", "weight_cell_max"}
 def curve(d):
     return [{k: v for k, v in r.items() if k not in timing} for r in csv.DictReader(open(d + "/curve.csv"))]
-keys = ["limit_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]
+keys = ["peak_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]
 dem_keys = ["trials", "steps", "warnings"]
 def summary(d):
     j = json.load(open(d + "/summary.json"))
@@ -68,8 +68,12 @@ for case in ["dry", "wet"]:
     s_got, d_got, _ = summary(case + ".cont")
     assert s_got == s_ref, (case, s_got, s_ref)
     assert j["dem"]["wet"] == (case == "wet"), j["dem"]
-    # the analytic value takes the wet cells' own suction stress: c > 0 wet, 0 dry
-    assert (j["analytic_cohesion_Pa"] > 0.0) == (case == "wet"), j["analytic_cohesion_Pa"]
+    # the analytic value takes the cells' calibrated envelope (c' = the dry fit's
+    # intercept) plus, wet, the cells' own suction stress: c larger wet than c'
+    c_prime = j["envelope"]["cohesion_Pa"]
+    assert j["envelope"]["source"] == "calibrated", j["envelope"]
+    assert (j["analytic_cohesion_Pa"] > c_prime) == (case == "wet"), (j["analytic_cohesion_Pa"], c_prime)
+    assert j["analytic_cohesion_Pa"] >= c_prime, (j["analytic_cohesion_Pa"], c_prime)
     print("ok   %s: restart after footing step 1 on 2 ranks: curve.csv (%d rows, %d columns "
           "compared) and summary.json identical; footing step 2 %s Pa, %s Newton iterations, "
           "%s DEM trials" % (case, len(ref), len(ref[0]), ref[1]["pressure_Pa"],

@@ -3,7 +3,7 @@
 # gravity increase) on 2 ranks, cut to gravity factor 0.5 on a 1 m mesh:
 # fe2 exits 0, curve.csv has gravity steps up to 0.5 with DEM trials, the
 # cells carry liquid bridges (dem_Sr > 0 in the fields, suction stress in
-# histories.h5 between 1 and 50 kPa: docs/fe2.md measured 8-11 kPa at the
+# histories.h5 between 1 and 50 kPa: 8-11 kPa were measured at the
 # default mesh), summary.json names the full fidelity and the analytic value.
 # Usage: fe2_dem_slope_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u

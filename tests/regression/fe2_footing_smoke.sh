@@ -22,7 +22,7 @@ import csv, json, sys
 rows = list(csv.DictReader(open("out/curve.csv")))
 need = ["step", "stage", "load_factor", "gravity_factor", "settlement_m", "reaction", "pressure_Pa",
         "newton_iterations", "newton_at_floor", "residual_ratio", "cuts", "failed_share", "new_failed_share", "max_utilisation",
-        "band_to_surface", "wall_time_s"]
+        "band_to_surface", "wall_time_s", "max_displacement_m", "kinetic_energy_ratio"]
 assert list(rows[0].keys()) == need, rows[0].keys()
 s = [float(r["settlement_m"]) for r in rows]; q = [float(r["pressure_Pa"]) for r in rows]
 assert abs(s[-1] - 0.006) < 1e-12 and all(b > a for a, b in zip(q, q[1:])) and q[0] > 0, (s, q)
@@ -31,9 +31,14 @@ assert abs(s[-1] - 0.006) < 1e-12 and all(b > a for a, b in zip(q, q[1:])) and q
 r = [(float(x["residual_ratio"]), x["newton_at_floor"]) for x in rows]
 assert all(v <= 1e-8 for v, fl in r if fl == "0") and all(v >= 0 for v, _ in r), r
 j = json.load(open("out/summary.json"))
-for k in ["type", "cells", "dofs", "mpi_ranks", "limit_detected", "limit_pressure_Pa", "analytic",
-          "relative_error", "steps", "newton_iterations", "wall_time_s"]:
+for k in ["type", "cells", "dofs", "mpi_ranks", "limit_detected", "limit_kind",
+          "limit_description", "peak_pressure_Pa", "analytic", "steps", "newton_iterations",
+          "wall_time_s"]:
     assert k in j, k
+# 6 mm of a rising curve: no limit, so no limit pressure and no relative error
+assert j["limit_kind"] == "none" and not j["limit_detected"], j["limit_kind"]
+assert "limit_pressure_Pa" not in j and "relative_error" not in j, j.keys()
+assert j["limit_description"].startswith("settlement no limit reached at 0.006"), j["limit_description"]
 assert j["mpi_ranks"] == 2 and j["steps"] == len(rows)
 print("ok   curve.csv (%d rows), summary.json, fields" % len(rows))
 PY

@@ -56,7 +56,7 @@ for a, b in zip(c, ref):
         if k == "residual_ratio": continue
         x, y = float(a[k]), float(b[k])
         worst = max(worst, abs(x - y) / max(abs(y), 1e-300) if y else abs(x))
-for k in ["limit_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]:
+for k in ["peak_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]:
     worst = max(worst, abs(s[k] - refs[k]) / max(abs(refs[k]), 1e-300))
 assert worst < 1e-8, worst
 print("ok   2-rank checkpoint continued on 1 rank: max relative difference %.2g" % worst)

@@ -6,7 +6,8 @@
 # every section; results.json has a finite dry friction angle in (10, 50)
 # deg, finite RMS values, initial S_r > 0 and < 20 % for each wet case; the
 # wall case's history has the wall columns with wall_identity_residual < 0.1
-# and finite; with matplotlib every figure named in results.json exists.
+# and finite; the simple-shear case has a finite limit-state angle for each
+# Lode correction; with matplotlib every figure named in results.json exists.
 # The numbers are not checked against the study here (too small a run):
 # docs/paper/report.md does that for the default run.
 # Usage: paper_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
@@ -36,7 +37,7 @@ work = sys.argv[1]
 docs = os.path.join(work, "docs")
 rep = open(os.path.join(docs, "report.md")).read()
 for sec in ("## Set-up", "## Dry limit states", "## Degrees of saturation",
-            "## Effective limit states", "## Trends of the study", "## Run time"):
+            "## Effective limit states", "## The interface term M", "## Checks", "## Run time"):
     assert sec in rep, "report.md lacks " + sec
 res = json.load(open(os.path.join(docs, "results.json")))
 phi = res["friction_angle_deg"]
@@ -46,7 +47,11 @@ for k in ("dry_rms", "rms_total", "rms_eff", "rms_effM", "wall_time_s"):
 assert len(res["initial_Sr_percent"]) == 2, res["initial_Sr_percent"]
 for n, sr in res["initial_Sr_percent"].items():
     assert 0 < sr < 20, "%s: S_r %r %%" % (n, sr)
-rows = list(csv.DictReader(open(os.path.join(work, "run", "cases", "tx_w_10", "history.csv"))))
+# the rve's Lode-corrected limit states reach the report: one per criterion
+for k in ("none", "mohr_coulomb", "matsuoka_nakai", "lade_duncan"):
+    v = res["stats"]["case/ss_p_10/dry/%s/phi_deg" % k]["mean"]
+    assert math.isfinite(v) and 0 < v < 60, "%s: %r" % (k, v)
+rows = list(csv.DictReader(open(os.path.join(work, "run", "seed1", "cases", "tx_w_10", "history.csv"))))
 for c in ("lw_xx", "lw_p", "wall_identity_residual", "wall_contacts", "box_y"):
     assert c in rows[0], "wall column %s missing" % c
 for r in rows:
@@ -56,7 +61,7 @@ try:
     import matplotlib  # noqa: F401
     assert res["figures"], "no figures with matplotlib installed"
     for f in res["figures"]:
-        assert os.path.getsize(os.path.join(docs, f)) > 1000, f
+        assert os.path.getsize(os.path.join(docs, f["file"])) > 1000, f
 except ImportError:
     pass
 print("paper smoke: phi %.1f deg, RMS total %.3f eff %.3f, figures %d"

@@ -19,7 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <coupling/dem_material_point.h>
+#include <coupling/point/dem_material_point.h>
 #include <gtest/gtest.h>
 
 namespace

@@ -1,9 +1,9 @@
-// HDF5 cache of bridge tables (coupling/bridge_table_io.h): a written table
+// HDF5 cache of bridge tables (coupling/io/bridge_table_io.h): a written table
 // reads back bit for bit; the cache builds once and then reads; no temporary
 // file is left; a file that is not a table is an error naming the file.
-#include "coupling/bridge_table_io.h"
+#include "coupling/io/bridge_table_io.h"
 
-#include "coupling/cli.h"
+#include "coupling/app/cli.h"
 
 #include <filesystem>
 #include <fstream>

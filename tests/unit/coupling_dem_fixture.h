@@ -6,7 +6,7 @@
 
 #include "verification/micro_dem_helpers.h"
 
-#include <coupling/dem_material_point.h>
+#include <coupling/point/dem_material_point.h>
 #include <micro/packing.h>
 
 namespace coupling_test

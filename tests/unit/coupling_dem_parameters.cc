@@ -1,8 +1,8 @@
 // Subsections `Micro` and `Coupling` of the DEM points: defaults parse into
 // the documented values, every entry can be set, and bad values are errors
 // naming the entry (Patterns for ranges, validate() for the rest).
-#include <coupling/dem_material_point.h>
-#include <coupling/dem_parameters.h>
+#include <coupling/point/dem_material_point.h>
+#include <coupling/point/dem_parameters.h>
 #include <deal.II/base/parameter_handler.h>
 #include <gtest/gtest.h>
 
@@ -33,6 +33,11 @@ TEST(DemParameters, DefaultsMatchTheStructs)
   EXPECT_DOUBLE_EQ(c.tangent_tolerance, d.tangent_tolerance);
   EXPECT_DOUBLE_EQ(c.tangent_scale, d.tangent_scale);
   EXPECT_EQ(c.max_relaxation_steps, d.max_relaxation_steps);
+  EXPECT_EQ(c.relaxation, RelaxationMethod::damping);
+  EXPECT_EQ(c.relaxation, d.relaxation);
+  EXPECT_DOUBLE_EQ(c.fire.max_time_step_factor, d.fire.max_time_step_factor);
+  EXPECT_EQ(c.reuse_trials, d.reuse_trials);
+  EXPECT_FALSE(c.reuse_trials);
   const MicroParameters m = parse_micro_parameters(prm);
   EXPECT_EQ(m.packing.n_spheres, 200u);
   EXPECT_EQ(m.rotation, RotationMode::none);
@@ -58,6 +63,9 @@ TEST(DemParameters, EntriesAreRead)
                               "  set Tangent scale = 0.5\n"
                               "  set Friction angle = 35\n"
                               "  set Require equilibrium = true\n"
+                              "  set Relaxation = fire\n"
+                              "  set FIRE max time step factor = 2\n"
+                              "  set Reuse trials = true\n"
                               "end\n"
                               "subsection Micro\n"
                               "  set Number of spheres = 300\n"
@@ -73,6 +81,9 @@ TEST(DemParameters, EntriesAreRead)
   EXPECT_DOUBLE_EQ(c.tangent_scale, 0.5);
   EXPECT_NEAR(c.friction_angle, 35.0 * M_PI / 180.0, 1e-15);
   EXPECT_TRUE(c.require_equilibrium);
+  EXPECT_EQ(c.relaxation, RelaxationMethod::fire);
+  EXPECT_DOUBLE_EQ(c.fire.max_time_step_factor, 2.0);
+  EXPECT_TRUE(c.reuse_trials);
   const MicroParameters m = parse_micro_parameters(prm);
   EXPECT_EQ(m.packing.n_spheres, 300u);
   EXPECT_EQ(m.rotation, RotationMode::vertical);
@@ -103,6 +114,23 @@ TEST(DemParameters, BadValuesNameTheEntry)
   EXPECT_THROW(d.validate(), std::invalid_argument);
   EXPECT_THROW(tangent_type("exact"), std::invalid_argument);
   EXPECT_THROW(tangent_update("never"), std::invalid_argument);
+  EXPECT_THROW(relaxation_method("kinetic"), std::invalid_argument);
+  EXPECT_ANY_THROW(prm.parse_input_from_string("subsection Coupling\n"
+                                               "  set FIRE max time step factor = 6\n"
+                                               "end\n"));
+  DemControl f;
+  f.fire.max_time_step_factor = 0.5;
+  try
+  {
+    f.validate();
+    FAIL() << "no error for a FIRE time step factor below 1";
+  }
+  catch (const std::invalid_argument &x)
+  {
+    EXPECT_NE(std::string(x.what()).find("Coupling/FIRE max time step factor"),
+              std::string::npos)
+        << x.what();
+  }
   DemControl e;
   e.tangent_scale = 0.0;
   EXPECT_THROW(e.validate(), std::invalid_argument);

@@ -66,6 +66,52 @@ TEST(DemPoint, TwoTrialsFromTheSameStateAreBitForBitEqual)
   }
 }
 
+TEST(DemPoint, FireTrialsAreBitForBitAndReachEquilibrium)
+{
+  // Coupling/Relaxation = fire: the same identities as the damped trials,
+  // the tolerance reached, fewer relaxation steps on this increment
+  DemControl ctl  = coupling_test::control();
+  ctl.relaxation  = RelaxationMethod::fire;
+  DemControl damp = coupling_test::control();
+  DryMaterialPoint p(coupling_test::prepared_cell(), ctl);
+  DryMaterialPoint q(coupling_test::prepared_cell(), damp);
+  const auto a = p.trial(path_strain(3.0));
+  EXPECT_TRUE(p.last_trial().run.converged);
+  EXPECT_LT(p.last_trial().run.unbalanced, ctl.unbalanced_tolerance);
+  const std::uint64_t fire_steps = p.last_trial().run.relaxation_steps;
+  p.trial(path_strain(-2.0));
+  const auto b = p.trial(path_strain(3.0));
+  expect_identical(a, b);
+  q.trial(path_strain(3.0));
+  EXPECT_EQ(q.last_trial().run.strain_steps, p.last_trial().run.strain_steps);
+  EXPECT_LT(fire_steps, q.last_trial().run.relaxation_steps);
+}
+
+TEST(DemPoint, ReuseStartsFromTheNearerTrialOfTheStep)
+{
+  // Coupling/Reuse trials: a trial nearer to the previous trial's strain
+  // than to the committed one continues from that trial's cell and imposes
+  // the difference; after revert (or commit) it starts from the committed
+  // cell again, bit for bit as without reuse
+  DemControl ctl   = coupling_test::control();
+  ctl.reuse_trials = true;
+  DryMaterialPoint p(coupling_test::prepared_cell(), ctl);
+  DryMaterialPoint plain(coupling_test::prepared_cell(), coupling_test::control());
+  const auto a = p.trial(path_strain(1.0));
+  EXPECT_FALSE(p.last_trial().reused);
+  expect_identical(a, plain.trial(path_strain(1.0)));
+  const std::uint64_t full = p.last_trial().run.strain_steps;
+  p.trial(path_strain(1.1));
+  EXPECT_TRUE(p.last_trial().reused);
+  EXPECT_LT(p.last_trial().run.strain_steps, full);
+  p.trial(path_strain(-1.0)); // nearer to the committed state: from it
+  EXPECT_FALSE(p.last_trial().reused);
+  p.revert();
+  const auto c = p.trial(path_strain(1.0));
+  EXPECT_FALSE(p.last_trial().reused);
+  expect_identical(a, c);
+}
+
 TEST(DemPoint, CommitKeepsTheTrialAndRevertForgetsIt)
 {
   DryMaterialPoint p(coupling_test::prepared_cell(), coupling_test::control());
@@ -166,11 +212,13 @@ TEST(DemPoint, SaveLoadRestartsExactly)
   bad    = data;
   bad[1] = 1.0;
   rejects(bad, "version");
-  bad     = data;
-  bad[16] = 199.5; // number of spheres
+  bad = data;
+  // header of record version 3: tag, version, strain (6), stress (6), secant,
+  // suction, past-peak flag; then the cell state's counts (5), the spheres
+  bad[17] = 199.5; // number of spheres
   rejects(bad, "number of spheres");
   bad     = data;
-  bad[21] = data[21 + 14]; // id of the first sphere record := the second's
+  bad[22] = data[22 + 14]; // id of the first sphere record := the second's
   rejects(bad, "permutation");
   q.revert();
   EXPECT_TRUE(q.committed_stress() == p.committed_stress()); // unchanged

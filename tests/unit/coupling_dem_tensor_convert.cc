@@ -1,9 +1,9 @@
-// The one place of sign conversion (coupling/tensor_convert.h) and the small
+// The one place of sign conversion (coupling/point/tensor_convert.h) and the small
 // tensor helpers of the DEM point. References: identities (round trips exact,
 // sign flips exact), the isotropic stiffness of macro (K, G recovered to 1e-12),
 // rotation matrices orthonormal to 1e-14.
-#include <coupling/dem_material_point.h>
-#include <coupling/tensor_convert.h>
+#include <coupling/point/dem_material_point.h>
+#include <coupling/point/tensor_convert.h>
 #include <gtest/gtest.h>
 #include <macro/materials/mohr_coulomb.h>
 #include <random>

@@ -1,5 +1,5 @@
 // Output files of macro::Problem::output_results and macro::write_file_atomically
-// are never half-written: every file is written to NAME.tmp and renamed.
+// are never half-written: every file is written to .NAME.tmp (hidden) and renamed.
 // Checks: after a write no *.tmp is left and every .vtu/.pvtu/.pvd is a
 // complete XML document (ends with </VTKFile>); writing the same step again
 // replaces each file by a new one (a new inode: renamed into place, not
@@ -124,4 +124,5 @@ TEST(MacroOutputAtomic, FailedWriteNamesFileAndKeepsOld)
   }
   EXPECT_EQ(slurp(good), "old\n");
   EXPECT_FALSE(fs::exists(dir / "summary.json.tmp"));
+  EXPECT_FALSE(fs::exists(dir / ".summary.json.tmp"));
 }

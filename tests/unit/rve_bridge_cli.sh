@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `rve bridge` (coupling/bridge_command.h) against stated references:
+# `rve bridge` (coupling/rve/bridge_command.h) against stated references:
 # - s = 0, theta = 0, equal spheres: the catenoid y = c cosh(x/c),
 #   c = R sin^2(delta): F = 2 pi gamma c and
 #   D = 2 c asinh(cot delta) - 2 R (1 - cos delta) from the printed delta1

@@ -20,7 +20,8 @@
 // algorithmic tangent (Coupling/Tangent = algorithmic: forward differences of
 // the increment replayed from the committed cell, the Jacobian of this
 // scalar problem itself; 6 extra trials per iteration). Every step's
-// iterations and DEM steps are printed (docs/fe2.md quotes them).
+// iterations and DEM steps are printed (docs/notes/2026-12-18-why-the-footing-stalls.md
+// quotes them).
 #include "unit/coupling_dem_fixture.h"
 
 #include <cmath>

@@ -37,7 +37,7 @@
 //    printed, not asserted (observed: wet 0.75, dry 0.82; the bridge term is
 //    0.2 % of |C_num| here, far below the Voigt overestimate, so this
 //    reference cannot test it).
-#include <coupling/dem_material_point.h>
+#include <coupling/point/dem_material_point.h>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <map>

@@ -12,7 +12,7 @@
 // a reverted trial changes the stress at 1e-3 or more.
 #include "unit/coupling_dem_fixture.h"
 
-#include <coupling/dem_material_point.h>
+#include <coupling/point/dem_material_point.h>
 #include <deal.II/base/function.h>
 #include <deal.II/fe/fe_values.h>
 #include <gtest/gtest.h>

@@ -17,23 +17,7 @@ using namespace micro;
 
 TEST(Conservation, MomentumAndEnergyWithoutDamping)
 {
-  Packing p = dem_test::small_packing(300);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g(0.0, 1.0);
-  p.velocity.assign(p.size(), Vec3::Zero());
-  p.spin.assign(p.size(), Vec3::Zero());
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    p.velocity[i] = 1e-3 * Vec3(g(rng), g(rng), g(rng));
-    p.spin[i]     = 1.0 * Vec3(g(rng), g(rng), g(rng));
-  }
-  LinearContact::Params c = dem_test::contact();
-  c.friction              = 0.0;
-  LocalDamping::Params d;
-  d.coefficient     = 0.0;
-  CellParameters cp = dem_test::cell_parameters();
-  cp.safety         = 0.05;
-  DryCell cell(p, {c}, {d}, cp);
+  DryCell cell  = dem_test::conservative_cell(300, 7, 5);
   const Vec3 P0 = cell.momentum();
   double mv     = 0.0;
   for (const auto &s : cell.spheres())

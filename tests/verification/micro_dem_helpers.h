@@ -1,7 +1,10 @@
 // Small packings shared by the DEM tests (generated, deterministic).
 #pragma once
 
+#include "micro/dry.h"
 #include "micro/packing.h"
+
+#include <random>
 
 namespace dem_test
 {
@@ -40,6 +43,32 @@ inline micro::Packing small_packing(std::size_t n, std::uint64_t seed = 7)
   pp.pressure_tolerance     = 0.02;
   pp.unbalanced_tolerance   = 0.02;
   return micro::generate_packing(pp, contact(), damping(), cell_parameters());
+}
+
+/// A frictionless, undamped cell of `small_packing(n, packing_seed)` with
+/// random velocities (1e-3 m/s) and spins (1 rad/s) drawn from
+/// `velocity_seed` (time-step safety 0.05): the closed system of the
+/// conservation tests (momentum and energy are exact invariants).
+inline micro::DryCell
+conservative_cell(std::size_t n, std::uint64_t packing_seed, std::uint64_t velocity_seed)
+{
+  micro::Packing p = small_packing(n, packing_seed);
+  std::mt19937_64 rng(velocity_seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  p.velocity.assign(p.size(), micro::Vec3::Zero());
+  p.spin.assign(p.size(), micro::Vec3::Zero());
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    p.velocity[i] = 1e-3 * micro::Vec3(g(rng), g(rng), g(rng));
+    p.spin[i]     = 1.0 * micro::Vec3(g(rng), g(rng), g(rng));
+  }
+  micro::LinearContact::Params c = contact();
+  c.friction                     = 0.0;
+  micro::LocalDamping::Params d;
+  d.coefficient            = 0.0;
+  micro::CellParameters cp = cell_parameters();
+  cp.safety                = 0.05;
+  return micro::DryCell(p, {c}, {d}, cp);
 }
 
 } // namespace dem_test

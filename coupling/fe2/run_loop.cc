@@ -1,0 +1,773 @@
+#include "coupling/fe2/run_loop.h"
+
+#include "coupling/io/checkpoint.h"
+#include "coupling/io/histories.h"
+#include "macro/atomic_file.h"
+#include "macro/limit_analysis.h"
+#include "macro/limit_detection.h"
+#include "macro/mesh.h"
+#include "macro/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deal.II/grid/grid_in.h>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+namespace coupling
+{
+namespace
+{
+using namespace dealii;
+
+void write_atomically(const std::string &name, const std::string &text)
+{
+  macro::write_file_atomically(name, text);
+}
+
+std::string json_escape(const std::string &s)
+{
+  std::string r;
+  for (const char c : s)
+    r += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return r;
+}
+
+/// The values of `column` in the rows of `stage` of a curve.csv text (its
+/// header names the columns).
+std::vector<double>
+curve_values(const std::string &csv, const std::string &stage, const std::string &column)
+{
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::istringstream h(line); std::getline(h, cell, ',');)
+    names.push_back(cell);
+  const auto find = [&](const std::string &n)
+  { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const std::size_t c = find(column), st = find("stage");
+  if (c == names.size() || st == names.size())
+    throw std::logic_error("curve.csv has no column " + column);
+  std::vector<double> v;
+  while (std::getline(in, line))
+  {
+    std::vector<std::string> row;
+    for (std::istringstream r(line); std::getline(r, cell, ',');)
+      row.push_back(cell);
+    if (row.size() > std::max(c, st) && row[st] == stage)
+      v.push_back(std::stod(row[c]));
+  }
+  return v;
+}
+
+/// Thrown by the step callback at Output/Stop after steps.
+struct StopRun
+{
+};
+
+// Bearing capacity factors of a strip footing (phi in radians): Prandtl-Reissner
+// N_q and N_c (exact for a weightless Mohr-Coulomb soil), Vesic's N_gamma
+// (an estimate; the weight term has no closed form).
+double prandtl_nq(const double phi)
+{
+  return std::exp(M_PI * std::tan(phi)) * std::pow(std::tan(M_PI / 4 + phi / 2), 2);
+}
+double prandtl_nc(const double phi)
+{
+  return (prandtl_nq(phi) - 1.0) / std::tan(phi);
+}
+double vesic_ngamma(const double phi)
+{
+  return 2.0 * (prandtl_nq(phi) + 1.0) * std::tan(phi);
+}
+
+template <int dim>
+void make_mesh(const macro::MacroParameters &m,
+               parallel::distributed::Triangulation<dim> &tria)
+{
+  if (!m.mesh_file.empty())
+  {
+    GridIn<dim> in;
+    in.attach_triangulation(tria);
+    if (!std::ifstream(m.mesh_file))
+      throw std::runtime_error("fe2: cannot open Macro/Mesh file \"" + m.mesh_file +
+                               "\"");
+    try
+    {
+      in.read(m.mesh_file);
+    }
+    catch (const std::exception &e)
+    {
+      throw std::runtime_error("fe2: cannot read Macro/Mesh file \"" + m.mesh_file +
+                               "\": " + e.what());
+    }
+    tria.refine_global(m.refinements);
+    return;
+  }
+  if (m.geometry == "footing")
+    macro::make_footing_domain<dim>(tria,
+                                    m.width,
+                                    m.depth,
+                                    m.length,
+                                    0.5 * m.footing_width,
+                                    m.cells_under_footing,
+                                    m.cells_beside_footing,
+                                    m.cells_in_depth,
+                                    m.cells_in_length,
+                                    m.refinements);
+  else if constexpr (dim == 2)
+    macro::make_slope_domain(tria,
+                             m.width,
+                             m.slope_height,
+                             m.depth_below_toe,
+                             m.toe_distance,
+                             m.slope_angle,
+                             m.cell_size,
+                             m.refinements);
+}
+
+} // namespace
+
+template <int dim>
+Fe2Result run_fe2_with(const Fe2Parameters &p,
+                       MPI_Comm comm,
+                       const std::string &used_prm,
+                       Fe2Driver<dim> *driver)
+{
+  const bool root        = Utilities::MPI::this_mpi_process(comm) == 0;
+  const auto &m          = p.macro;
+  const auto &ld         = p.loading;
+  const auto &mat        = p.material;
+  const std::string &dir = p.output.directory;
+  if (root)
+  {
+    std::filesystem::create_directories(dir);
+    write_atomically(dir + "/used.prm", used_prm);
+  }
+  MPI_Barrier(comm);
+
+  macro::ProblemSettings<dim> s;
+  s.solver.fe_degree               = m.fe_degree;
+  s.solver.b_bar                   = m.b_bar;
+  s.solver.reduced_integration     = m.reduced_integration;
+  s.solver.linear_solver           = m.linear_solver;
+  s.solver.linear_tolerance        = m.linear_tolerance;
+  s.solver.newton_tolerance        = m.newton_tolerance;
+  s.solver.newton_noise_tolerance  = m.newton_noise_tolerance;
+  s.solver.newton_stagnation_ratio = m.newton_stagnation_ratio;
+  s.solver.newton_patience         = m.newton_patience;
+  s.solver.max_newton_iterations   = m.max_newton_iterations;
+  s.solver.line_search             = m.line_search;
+  s.solver.strategy = m.solution_strategy == "impl-ex" ? macro::SolutionStrategy::impl_ex
+                      : m.solution_strategy == "explicit"
+                          ? macro::SolutionStrategy::explicit_dynamics
+                          : macro::SolutionStrategy::newton;
+  s.solver.impl_ex_tolerance             = m.impl_ex_tolerance;
+  s.solver.impl_ex_iterations            = m.impl_ex_iterations;
+  s.solver.explicit_dynamics.substeps    = m.explicit_substeps;
+  s.solver.explicit_dynamics.mass_safety = m.explicit_mass_safety;
+  s.solver.explicit_dynamics.damping     = m.explicit_damping;
+  s.solver.verbose                       = p.dem.print_newton;
+  const bool footing                     = m.geometry == "footing";
+  if (footing)
+  {
+    s.footing.half_width = 0.5 * m.footing_width;
+    s.footing.rough      = m.rough_footing;
+  }
+  ComponentMask mx(dim, false), all(dim, true);
+  mx.set(0, true);
+  s.dirichlet = {{0, mx, nullptr}, {1, mx, nullptr}, {2, all, nullptr}};
+  if constexpr (dim == 3)
+  {
+    ComponentMask mz(dim, false);
+    mz.set(2, true);
+    s.dirichlet.push_back({4, mz, nullptr});
+    s.dirichlet.push_back({5, mz, nullptr});
+  }
+  const double gamma = mat.unit_weight(ld.gravity); // [N/m^3]
+  const bool weight  = ld.self_weight || ld.type != "settlement";
+  if (weight)
+    s.body_force = [gamma](const Point<dim> &)
+    {
+      Tensor<1, dim> b;
+      b[1] = -gamma;
+      return b;
+    };
+
+  const double q0 = ld.surcharge;
+  if (q0 > 0.0 && !(footing && ld.type == "settlement"))
+    throw std::runtime_error("fe2: Loading/Surcharge (" + std::to_string(q0) +
+                             " Pa) needs Macro/Geometry = footing and Loading/Type = "
+                             "settlement; allowed: 0 otherwise");
+  s.surcharge = q0;
+  if (driver)
+    s.point_field_names = driver->point_fields();
+  macro::Problem<dim> problem(comm, s);
+  make_mesh<dim>(m, problem.triangulation());
+
+  const bool mc = mat.model == macro::MaterialParameters::Model::mohr_coulomb;
+  // c = c' + p_s tan(phi) of the analytic estimates: p_s of the prepared DEM cells
+  // (their mean) in a DEM run, else Material's suction stress; second: from cells
+  // The envelope of the analytic references: the cells' calibrated one in a
+  // DEM run that has it (Coupling/Envelope = calibrated), else Material's.
+  const std::optional<CellEnvelope> envelope =
+      driver ? driver->envelope() : std::optional<CellEnvelope>();
+  const double c_prime = envelope ? envelope->cohesion : mat.cohesion;
+  const double phi_ref = (envelope ? envelope->friction_angle_deg : mat.friction_angle);
+  const double phi_ref_residual =
+      envelope ? envelope->residual_friction_angle_deg
+               : (mat.softening_plastic_strain > 0.0 ? mat.residual_friction_angle : 0.0);
+  const std::string phi_name =
+      envelope ? "phi = the cells' calibrated " + envelope->test + " peak angle"
+               : std::string("phi = Material/Friction angle");
+  auto analytic_cohesion = [&](const double phi) -> std::pair<double, bool>
+  {
+    const double ps_cells = driver ? driver->cells_suction_stress()
+                                   : std::numeric_limits<double>::quiet_NaN();
+    const bool cells      = std::isfinite(ps_cells);
+    return {c_prime +
+                (cells ? ps_cells * std::tan(phi) : mat.apparent_cohesion(ld.suction)),
+            cells};
+  };
+  const double k0      = 1.0 - std::sin(mat.friction_angle * M_PI / 180.0);
+  const bool geostatic = footing && weight;
+  Fe2Context<dim> context;
+  context.unit_weight = weight ? gamma : 0.0;
+  context.geostatic   = geostatic;
+  context.suction     = [&](const Point<dim> &x)
+  { return ld.suction_at(x[1], mat.water_density); };
+  // sigma_v = q0 + gamma depth (ground surface at y = 0), K0 sigma_v horizontally
+  context.initial_stress = [&, gamma, k0, q0](const Point<dim> &x)
+  {
+    macro::Stress3 sigma0;
+    if (geostatic || q0 > 0.0)
+    {
+      sigma0[1][1] = -q0 + (geostatic ? gamma * std::min(x[1], 0.0) : 0.0);
+      sigma0[0][0] = sigma0[2][2] = k0 * sigma0[1][1];
+    }
+    return sigma0;
+  };
+  macro::MaterialFactory<dim> factory = [&](const Point<dim> &x, const double reduction)
+  {
+    return macro::make_material_point(
+        mat, context.suction(x), context.initial_stress(x), reduction, true);
+  };
+  if (driver)
+    if (auto f = driver->factory(problem, context))
+      factory = f;
+  problem.setup(factory);
+  if (driver)
+    driver->after_setup(problem);
+
+  macro::LimitCriteria criteria;
+  criteria.drop              = ld.limit_drop;
+  criteria.plateau_tolerance = ld.plateau_tolerance;
+  criteria.window            = ld.plateau_window;
+  criteria.collapse_ratio    = ld.collapse_ratio;
+  macro::StepControl ctl;
+  ctl.initial_step          = ld.initial_step;
+  ctl.min_step              = ld.min_step;
+  ctl.max_step              = ld.max_step;
+  ctl.growth                = ld.growth;
+  ctl.fast_iterations       = ld.fast_iterations;
+  ctl.max_new_failure_share = ld.max_new_failure_share;
+  ctl.plateau_ratio         = ld.plateau_ratio;
+  ctl.peak_window           = ld.peak_window;
+  ctl.max_steps             = ld.max_steps;
+
+  Fe2Result res;
+  res.type = ld.type;
+  std::ostringstream curve;
+  curve << std::setprecision(10);
+  const bool srm                = ld.type == "strength reduction";
+  const std::string fingerprint = restart_fingerprint(used_prm);
+  const bool resumed            = !p.restart_dir.empty();
+  RunState rs;
+  if (resumed)
+  {
+    if (srm)
+      throw std::runtime_error(
+          "fe2 --restart: Loading/Type = strength reduction writes no checkpoints");
+    rs = read_checkpoint<dim>(p.restart_dir + "/checkpoint.h5", problem, fingerprint);
+    if (driver)
+      driver->restore_counters(rs.driver_counters);
+    curve << rs.curve;
+    res.steps             = rs.steps_before;
+    res.newton_iterations = rs.newton_before;
+    if (root)
+      std::fprintf(stderr,
+                   "[fe2] restart from %s/checkpoint.h5 at step %u\n",
+                   p.restart_dir.c_str(),
+                   problem.global_step());
+  }
+  else if (srm)
+    curve << "trial,strength_reduction_factor,stable,steps,newton_iterations,cuts,wall_"
+             "time_s\n";
+  else
+    curve << "step,stage,load_factor,gravity_factor,settlement_m,reaction,pressure_Pa,"
+             "newton_iterations,newton_at_floor,residual_ratio,cuts,failed_share,new_"
+             "failed_share,"
+             "max_utilisation,"
+             "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
+          << (driver ? driver->curve_columns() : std::string()) << "\n";
+  std::unique_ptr<HistoryWriter<dim>> histories;
+  if (p.histories && !srm)
+    histories = std::make_unique<HistoryWriter<dim>>(
+        dir, problem, resumed ? p.restart_dir : "", rs.history_rows);
+  unsigned int field_index = resumed ? rs.field_index : 0;
+  Timer wall;
+  double last_written = resumed ? rs.last_written : -1.0;
+  auto write_fields   = [&](const double time)
+  {
+    if (p.output.write_fields && time != last_written)
+      problem.output_results(dir, "fields", field_index++, time);
+    last_written = time;
+  };
+  double stage_end = 1.0;
+  macro::StepInfo last;
+  last.settlement            = rs.last_settlement;
+  last.band_to_surface       = rs.last_band;
+  last.global_step           = rs.last_global_step;
+  unsigned int current_stage = 0, steps_this_run = 0;
+  auto checkpoint = [&]()
+  {
+    Timer t;
+    rs.stage            = current_stage;
+    rs.stage_state      = problem.stage_state();
+    rs.steps_before     = res.steps;
+    rs.newton_before    = res.newton_iterations;
+    rs.last_settlement  = last.settlement;
+    rs.last_band        = last.band_to_surface;
+    rs.last_global_step = last.global_step;
+    rs.field_index      = field_index;
+    rs.last_written     = last_written;
+    rs.curve            = curve.str();
+    rs.history_rows     = histories ? histories->rows() : 0;
+    if (driver)
+      rs.driver_counters = driver->counters(problem);
+    if (histories)
+      histories->flush();
+    RunState w = rs;
+    w.wall_before += wall.wall_time();
+    write_checkpoint<dim>(dir + "/checkpoint.h5", problem, w, fingerprint);
+    if (root)
+      std::fprintf(stderr,
+                   "[fe2] checkpoint at step %u: %s/checkpoint.h5, %.3g MB in %.3g s\n",
+                   problem.global_step(),
+                   dir.c_str(),
+                   std::filesystem::file_size(dir + "/checkpoint.h5") / 1e6,
+                   t.wall_time());
+  };
+  auto on_step = [&](const macro::StepInfo &i)
+  {
+    last = i;
+    curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
+          << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
+          << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ','
+          << i.residual_ratio << ',' << i.cuts << ',' << i.failed_share << ','
+          << i.new_failed_share << ',' << i.max_utilisation << ','
+          << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ','
+          << i.max_displacement << ',' << i.kinetic_energy_ratio;
+    std::string extra;
+    if (driver)
+      driver->after_step(problem, i, curve, extra);
+    curve << '\n';
+    if (root)
+    {
+      write_atomically(dir + "/curve.csv", curve.str());
+      const double f   = std::max(1e-9, i.load_factor / stage_end);
+      const double t   = wall.wall_time();
+      const double eta = t * (1.0 - f) / f;
+      std::fprintf(
+          stderr,
+          "[fe2] %s step %u  lambda %.4g  settlement %.4g m  q %.5g Pa  newton %u  "
+          "failed %.3f  elapsed %.1f s  ETA %.1f s%s\n",
+          i.stage.c_str(),
+          i.step,
+          i.load_factor,
+          i.settlement,
+          i.pressure,
+          i.newton_iterations,
+          i.failed_share,
+          t,
+          eta,
+          extra.c_str());
+    }
+    if (p.output.every > 0 && i.global_step % p.output.every == 0)
+      write_fields(i.global_step);
+    if (histories)
+      histories->append(i);
+    const bool stop = p.stop_after > 0 && ++steps_this_run >= p.stop_after;
+    if (!srm &&
+        ((p.checkpoint_interval > 0 && i.global_step % p.checkpoint_interval == 0) ||
+         stop))
+      checkpoint();
+    if (stop)
+      throw StopRun();
+  };
+
+  auto run_stage = [&](const unsigned int k, const macro::LoadStage &st)
+  {
+    current_stage = k;
+    if (resumed && k < rs.stage)
+      return macro::StageResult(); // finished before the checkpoint (counted in rs)
+    return problem.run_stage(
+        st, on_step, resumed && k == rs.stage ? &rs.stage_state : nullptr);
+  };
+  try
+  {
+    if (ld.type == "settlement")
+    {
+      if (!footing)
+        throw std::runtime_error(
+            "fe2: Loading/Type = settlement needs Macro/Geometry = footing");
+      if (geostatic)
+      {
+        macro::LoadStage g;
+        g.name                 = "geostatic";
+        g.gravity              = [](double) { return 1.0; };
+        g.control              = ctl;
+        g.control.initial_step = g.control.max_step = 1.0;
+        stage_end                                   = 1.0;
+        const auto r                                = run_stage(0, g);
+        res.steps += r.steps;
+        res.newton_iterations += r.newton_iterations;
+      }
+      macro::LoadStage st;
+      st.name        = "footing";
+      st.gravity     = [geostatic](double) { return geostatic ? 1.0 : 0.0; };
+      const double d = ld.max_settlement;
+      st.settlement  = [d](double l) { return d * l; };
+      st.limit       = ld.stop_at_peak ? macro::LimitMode::peak_load
+                                       : macro::LimitMode::non_convergence;
+      st.control     = ctl;
+      stage_end      = 1.0;
+      const auto r   = run_stage(geostatic ? 1 : 0, st);
+      res.steps += r.steps;
+      res.newton_iterations += r.newton_iterations;
+      res.message           = r.message;
+      res.peak_pressure     = r.peak_pressure;
+      res.limit_reaction    = r.peak_reaction;
+      res.settlement_at_end = last.settlement;
+      res.band_to_surface   = last.band_to_surface;
+      // the capacity is what the curve shows, whatever stopped the stage
+      const macro::LimitFinding f =
+          macro::find_footing_limit(curve_values(curve.str(), "footing", "settlement_m"),
+                                    curve_values(curve.str(), "footing", "pressure_Pa"),
+                                    criteria);
+      res.limit_kind        = macro::to_string(f.kind);
+      res.limit_detected    = f.kind != macro::LimitKind::none;
+      res.limit_pressure    = res.limit_detected ? f.value : 0.0;
+      res.residual_pressure = f.residual;
+      res.limit_description = "settlement " + f.description;
+      if ((mc || envelope) && ld.suction_distribution == "uniform")
+      {
+        const double phi      = phi_ref * M_PI / 180.0;
+        const auto [c, cells] = analytic_cohesion(phi);
+        res.analytic_cohesion = c;
+        auto capacity         = [&](const double angle, const double cohesion)
+        {
+          double q = cohesion * prandtl_nc(angle) + q0 * prandtl_nq(angle);
+          if (geostatic)
+            q += 0.5 * gamma * m.footing_width * vesic_ngamma(angle);
+          return q;
+        };
+        res.analytic                    = capacity(phi, c);
+        res.analytic_friction_angle_deg = phi_ref;
+        if (phi_ref_residual > 0.0)
+        {
+          const double phi_r    = phi_ref_residual * M_PI / 180.0;
+          res.analytic_residual = capacity(phi_r, analytic_cohesion(phi_r).first);
+        }
+        const std::string terms =
+            "c = c' + p_s tan(phi), " + phi_name + ", q = Loading/Surcharge" +
+            (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "") +
+            ") [Pa]";
+        res.analytic_name =
+            "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; " + terms;
+        if (geostatic)
+          res.analytic_name =
+              "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
+              "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); " +
+              terms;
+      }
+    }
+    else
+    {
+      if (!mc)
+        throw std::runtime_error("fe2: Loading/Type = " + ld.type +
+                                 " needs Material/Model = mohr coulomb");
+      macro::LoadStage st;
+      st.name    = "gravity";
+      st.gravity = [](double l) { return l; };
+      st.limit   = macro::LimitMode::non_convergence;
+      st.control = ctl;
+      if (ld.type == "gravity increase")
+      {
+        st.end = stage_end = ld.max_gravity_factor;
+        for (double *v :
+             {&st.control.initial_step, &st.control.min_step, &st.control.max_step})
+          *v *= st.end;
+        const auto r          = run_stage(0, st);
+        res.steps             = r.steps;
+        res.newton_iterations = r.newton_iterations;
+        res.message           = r.message;
+        res.band_to_surface   = last.band_to_surface;
+        // collapse: the displacement runs away (any strategy); Newton's
+        // non-convergence counts only with a failed band to the surface
+        const macro::LimitFinding f = macro::find_collapse(
+            curve_values(curve.str(), "gravity", "gravity_factor"),
+            curve_values(curve.str(), "gravity", "max_displacement_m"),
+            criteria);
+        res.limit_description = "gravity factor " + f.description;
+        if (f.kind == macro::LimitKind::collapse)
+        {
+          res.limit_kind           = "collapse";
+          res.limit_gravity_factor = f.value;
+        }
+        else if (r.limit_detected && last.band_to_surface)
+        {
+          res.limit_kind           = "no equilibrium";
+          res.limit_gravity_factor = r.limit_load_factor;
+          res.limit_description    = "gravity factor: no equilibrium beyond " +
+                                  std::to_string(r.limit_load_factor) +
+                                  " at the minimum step, with a band of failed points "
+                                  "from the base of the slope to its surface";
+        }
+        res.limit_detected = res.limit_kind != "none";
+        if (!res.limit_detected)
+          res.limit_gravity_factor = r.limit_load_factor; // the last that stood
+      }
+      else
+      {
+        unsigned int trial = 0;
+        st.end = stage_end   = 1.0;
+        res.factor_of_safety = problem.factor_of_safety(
+            factory,
+            st,
+            ld.fs_low,
+            ld.fs_high,
+            ld.fs_tolerance,
+            [&](double f, bool stable, const macro::StageResult &r)
+            {
+              ++trial;
+              res.steps += r.steps;
+              res.newton_iterations += r.newton_iterations;
+              curve << trial << ',' << f << ',' << (stable ? 1 : 0) << ',' << r.steps
+                    << ',' << r.newton_iterations << ',' << r.cuts << ','
+                    << wall.wall_time() << '\n';
+              if (root)
+              {
+                write_atomically(dir + "/curve.csv", curve.str());
+                std::fprintf(
+                    stderr,
+                    "[fe2] strength reduction trial %u  F %.4f  %s  elapsed %.1f s\n",
+                    trial,
+                    f,
+                    stable ? "stable" : "unstable",
+                    wall.wall_time());
+              }
+            });
+        res.limit_detected    = true;
+        res.limit_kind        = "factor of safety";
+        res.message           = "bisection bracket below FS tolerance";
+        res.limit_description = "factor of safety " +
+                                std::to_string(res.factor_of_safety) +
+                                " (bisection to Loading/FS tolerance)";
+      }
+      if (m.geometry == "slope" && m.slope_angle >= 90.0 &&
+          ld.suction_distribution == "uniform")
+      {
+        const double phi                = phi_ref * M_PI / 180.0;
+        const auto [c, cells]           = analytic_cohesion(phi);
+        res.analytic_cohesion           = c;
+        res.analytic_friction_angle_deg = phi_ref;
+        if (ld.type == "gravity increase")
+        {
+          res.analytic =
+              macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
+          res.analytic_name =
+              std::string(
+                  "critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
+                  "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
+                  "c' + p_s tan(phi), ") +
+              phi_name +
+              (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "");
+        }
+        else
+        {
+          res.analytic =
+              c > 0.0
+                  ? macro::vertical_cut_factor_of_safety(c, phi, gamma, m.slope_height)
+                  : 0.0;
+          res.analytic_name =
+              "factor of safety F with H_c(c/F, tan(phi)/F) = H, H_c the log-spiral "
+              "upper bound (Chen 1975), c = c' + p_s tan(phi)";
+        }
+      }
+    }
+  }
+  catch (const StopRun &)
+  {
+    res.stopped = true;
+    res.message = "stopped after " + std::to_string(steps_this_run) +
+                  " steps (Output/Stop after steps); continue with fe2 --restart " + dir;
+  }
+  res.wall_time = rs.wall_before + wall.wall_time();
+  if (histories)
+    histories->finish();
+  if (s.solver.strategy == macro::SolutionStrategy::explicit_dynamics && root &&
+      last.kinetic_energy_ratio > 1e-3)
+    std::fprintf(stderr,
+                 "[fe2] warning: explicit dynamics is not quasi-static: kinetic energy / "
+                 "external work = %.3g > 1e-3 at the last step; raise Macro/Explicit "
+                 "substeps (a slower loading rate)\n",
+                 last.kinetic_energy_ratio);
+  if (res.stopped)
+  {
+    problem.timer().print_summary();
+    return res;
+  }
+  write_fields(last.global_step);
+  if (!srm)
+    checkpoint(); // at the end: a restart from it reproduces the outputs
+  problem.timer()
+      .print_summary(); // setup, material setup, assembly, linear solver, output
+  {
+    const auto t = problem.timer().get_summary_data(TimerOutput::total_wall_time);
+    auto get     = [&t](const char *k)
+    {
+      const auto it = t.find(k);
+      return it == t.end() ? 0.0 : it->second;
+    };
+    res.split.total    = res.wall_time;
+    res.split.dem      = driver ? Utilities::MPI::max(driver->dem_seconds(), comm) : 0.0;
+    res.split.setup    = get("setup") + get("material setup");
+    res.split.assembly = get("assembly") - (driver ? driver->dem_seconds() : 0.0);
+    res.split.solve    = get("linear solver");
+    res.split.output   = get("output");
+  }
+  std::ostringstream driver_json;
+  if (driver)
+    driver->summary(problem, driver_json);
+
+  if (root)
+  {
+    write_atomically(dir + "/curve.csv", curve.str());
+    const double measured = srm                       ? res.factor_of_safety
+                            : ld.type == "settlement" ? res.limit_pressure
+                                                      : res.limit_gravity_factor;
+    std::ostringstream js;
+    js << std::setprecision(10) << "{\n"
+       << "  \"type\": \"" << res.type << "\",\n"
+       << "  \"geometry\": \"" << m.geometry << "\",\n"
+       << "  \"dimension\": " << dim << ",\n"
+       << "  \"cells\": " << problem.triangulation().n_global_active_cells() << ",\n"
+       << "  \"dofs\": " << problem.dof_handler().n_dofs() << ",\n"
+       << "  \"quadrature_points\": " << problem.n_quadrature_points() << ",\n"
+       << "  \"mpi_ranks\": " << Utilities::MPI::n_mpi_processes(comm) << ",\n"
+       << "  \"limit_detected\": " << (res.limit_detected ? "true" : "false") << ",\n"
+       << "  \"limit_kind\": \"" << res.limit_kind << "\",\n"
+       << "  \"limit_description\": \"" << json_escape(res.limit_description) << "\",\n"
+       << "  \"message\": \"" << json_escape(res.message) << "\",\n";
+    if (ld.type == "settlement" && res.limit_detected)
+      js << "  \"limit_pressure_Pa\": " << res.limit_pressure << ",\n";
+    js << "  \"peak_pressure_Pa\": " << res.peak_pressure << ",\n"
+       << "  \"residual_pressure_Pa\": " << res.residual_pressure << ",\n"
+       << "  \"limit_reaction\": " << res.limit_reaction << ",\n"
+       << "  \"footing_area\": " << problem.footing_area() << ",\n"
+       << "  \"settlement_at_end_m\": " << res.settlement_at_end << ",\n"
+       << "  \"limit_gravity_factor\": " << res.limit_gravity_factor << ",\n"
+       << "  \"factor_of_safety\": " << res.factor_of_safety << ",\n"
+       << "  \"band_to_surface\": " << (res.band_to_surface ? "true" : "false") << ",\n"
+       << "  \"analytic\": " << res.analytic << ",\n"
+       << "  \"analytic_name\": \"" << json_escape(res.analytic_name) << "\",\n"
+       << "  \"analytic_cohesion_Pa\": " << res.analytic_cohesion << ",\n"
+       << "  \"analytic_residual\": " << res.analytic_residual << ",\n"
+       << "  \"analytic_friction_angle_deg\": " << res.analytic_friction_angle_deg
+       << ",\n";
+    // a relative error only of a limit that was found
+    if (res.analytic > 0.0 && res.limit_detected)
+      js << "  \"relative_error\": " << measured / res.analytic - 1.0 << ",\n";
+    js << "  \"steps\": " << res.steps << ",\n"
+       << "  \"newton_iterations\": " << res.newton_iterations << ",\n"
+       << "  \"fidelity\": \"" << to_string(p.dem.fidelity) << "\",\n"
+       << driver_json.str() << "  \"wall_time_split_s\": {\"dem\": " << res.split.dem
+       << ", \"assembly_without_dem\": " << res.split.assembly
+       << ", \"linear_solver\": " << res.split.solve
+       << ", \"output\": " << res.split.output << ", \"setup\": " << res.split.setup
+       << "},\n"
+       << "  \"wall_time_s\": " << res.wall_time << "\n"
+       << "}\n";
+    write_atomically(dir + "/summary.json", js.str());
+  }
+  return res;
+}
+
+void Fe2Parameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  macro::MacroParameters::declare_parameters(prm);
+  macro::MaterialParameters::declare_parameters(prm);
+  macro::LoadingParameters::declare_parameters(prm);
+  macro::OutputParameters::declare_parameters(prm);
+  declare_micro_parameters(prm);
+  declare_coupling_parameters(prm);
+  Fe2DemOptions::declare_parameters(prm);
+  declare_bridge_parameters(prm);
+  prm.enter_subsection("Output");
+  prm.declare_entry("Checkpoint interval",
+                    "10",
+                    Patterns::Integer(0),
+                    "Write checkpoint.h5 every this many converged steps (0: only at "
+                    "the end; always at the end). Continue a run with fe2 --restart DIR "
+                    "(not for strength reduction).");
+  prm.declare_entry("Stop after steps",
+                    "0",
+                    Patterns::Integer(0),
+                    "Stop with a checkpoint after this many converged steps of this "
+                    "invocation (0: never), e.g. to split a run into batch jobs.");
+  prm.declare_entry("Histories",
+                    "true",
+                    Patterns::Bool(),
+                    "Write histories.h5: stresses and state of every quadrature point "
+                    "at every converged step (docs/fe2.md).");
+  prm.leave_subsection();
+}
+
+void Fe2Parameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  macro.parse_parameters(prm);
+  material.parse_parameters(prm);
+  loading.parse_parameters(prm);
+  output.parse_parameters(prm);
+  micro   = parse_micro_parameters(prm);
+  control = parse_coupling_parameters(prm);
+  dem.parse_parameters(prm);
+  bridges = parse_bridge_parameters(prm);
+  prm.enter_subsection("Output");
+  checkpoint_interval = prm.get_integer("Checkpoint interval");
+  stop_after          = prm.get_integer("Stop after steps");
+  histories           = prm.get_bool("Histories");
+  prm.leave_subsection();
+}
+
+Fe2Result
+run_fe2_continuum(const Fe2Parameters &p, MPI_Comm comm, const std::string &used_prm)
+{
+  if (p.macro.dimension == 2)
+    return run_fe2_with<2>(p, comm, used_prm, nullptr);
+  return run_fe2_with<3>(p, comm, used_prm, nullptr);
+}
+
+template Fe2Result
+run_fe2_with<2>(const Fe2Parameters &, MPI_Comm, const std::string &, Fe2Driver<2> *);
+template Fe2Result
+run_fe2_with<3>(const Fe2Parameters &, MPI_Comm, const std::string &, Fe2Driver<3> *);
+} // namespace coupling

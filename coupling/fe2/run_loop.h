@@ -1,0 +1,105 @@
+// The continuum run of `fe2`: a strip footing or a slope on the macro solver
+// (macro::Problem) with the continuum material points of subsection
+// `Material` (linear elastic or Mohr-Coulomb on effective stress). Writes
+// curve.csv, summary.json, used.prm and the fields (docs/fe2.md).
+#pragma once
+
+#include "coupling/fe2/coupling_parameters.h"
+#include "coupling/fe2/driver.h"
+#include "coupling/io/bridge_table_io.h"
+#include "coupling/point/dem_parameters.h"
+#include "macro/materials/material_parameters.h"
+#include "macro/parameters.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <string>
+
+namespace coupling
+{
+/// All subsections read by fe2: the macro problem (Macro, Material,
+/// Loading, Output) and the DEM cells (Micro, Coupling, Capillary bridges;
+/// used when Coupling/Fidelity is not `material`).
+struct Fe2Parameters
+{
+  macro::MacroParameters macro;
+  macro::MaterialParameters material;
+  macro::LoadingParameters loading;
+  macro::OutputParameters output;
+  MicroParameters micro;
+  DemControl control;
+  Fe2DemOptions dem;
+  BridgeParameters bridges;
+  /// Output/Checkpoint interval: a checkpoint every this many converged
+  /// steps (0: only at the end).
+  unsigned int checkpoint_interval = 10;
+  /// Output/Stop after steps: stop with a checkpoint after this many
+  /// converged steps of this invocation (0: never).
+  unsigned int stop_after = 0;
+  /// Output/Histories: write histories.h5 (per point, per step).
+  bool histories = true;
+  /// Directory of the checkpoint to continue from (fe2 --restart; not a .prm
+  /// entry); empty: a fresh run.
+  std::string restart_dir;
+
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  /// Throws std::invalid_argument naming the entry on values the patterns
+  /// cannot check.
+  void parse_parameters(dealii::ParameterHandler &prm);
+};
+
+/// What a run found (also written to summary.json).
+struct Fe2Result
+{
+  std::string type;            ///< Loading/Type
+  bool limit_detected = false; ///< a limit state was found (limit_kind)
+  /// what the curve shows (macro/limit_detection.h): "peak", "plateau",
+  /// "collapse", "no equilibrium" (load control: Newton found none at the
+  /// minimum step while a band of failed points reached the surface) or "none"
+  std::string limit_kind = "none";
+  std::string limit_description; ///< one sentence: what was found, or not
+  std::string message;           ///< why the last stage stopped
+  /// [Pa] the footing capacity: the peak or plateau pressure; 0 (and not
+  /// written) when no limit was found
+  double limit_pressure       = 0.0;
+  double peak_pressure        = 0.0; ///< [Pa] largest mean footing pressure
+  double residual_pressure    = 0.0; ///< [Pa] post-peak plateau (0: none found)
+  double limit_reaction       = 0.0; ///< [N/m] (2D) or [N] (3D), half model
+  double settlement_at_end    = 0.0; ///< [m]
+  double limit_gravity_factor = 0.0; ///< [-] gravity increase
+  double factor_of_safety     = 0.0; ///< [-] strength reduction
+  bool band_to_surface        = false;
+  double analytic             = 0.0; ///< analytic reference (see analytic_name), 0: none
+  /// the friction angle of the analytic reference [deg]: the cells' calibrated
+  /// peak angle in a DEM run with Coupling/Envelope = calibrated, else
+  /// Material/Friction angle
+  double analytic_friction_angle_deg = 0.0;
+  std::string analytic_name;
+  /// c = c' + p_s tan(phi) of the analytic footing value [Pa]
+  double analytic_cohesion = 0.0;
+  /// the footing's analytic value at the residual friction angle of a
+  /// softening Mohr-Coulomb material [Pa], 0: no softening
+  double analytic_residual = 0.0;
+  unsigned int steps = 0, newton_iterations = 0;
+  double wall_time = 0.0; ///< [s] (over all invocations of a restarted run)
+  WallSplit split;        ///< rank 0's split of wall_time (DEM: max over ranks)
+  bool stopped = false; ///< stopped by Output/Stop after steps (continue with --restart)
+};
+
+/// Run the problem described by `p` on `comm` with the continuum points of
+/// subsection Material (Fidelity material); `used_prm` is the complete
+/// parameter text written to used.prm. Throws std::runtime_error on a mesh
+/// or solver failure.
+Fe2Result
+run_fe2_continuum(const Fe2Parameters &p, MPI_Comm comm, const std::string &used_prm);
+
+/// The run loop with `driver` supplying the points (nullptr: continuum).
+template <int dim>
+Fe2Result run_fe2_with(const Fe2Parameters &p,
+                       MPI_Comm comm,
+                       const std::string &used_prm,
+                       Fe2Driver<dim> *driver);
+
+/// Run `p` at its Coupling/Fidelity (material, continuum, adaptive, full).
+Fe2Result run_fe2(const Fe2Parameters &p, MPI_Comm comm, const std::string &used_prm);
+} // namespace coupling

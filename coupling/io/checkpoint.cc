@@ -1,0 +1,356 @@
+#include "coupling/io/checkpoint.h"
+
+#include "coupling/io/hdf5_file.h"
+
+#include <deal.II/base/mpi.h>
+#include <map>
+#include <sstream>
+
+namespace coupling
+{
+namespace
+{
+using namespace dealii;
+const char *format_tag = "unsat-fe2 checkpoint 1";
+const char *kind       = "checkpoint";
+
+/// Calls f(name, member) for every scalar of the run state (one list for
+/// writing and reading).
+template <class State, class F>
+void visit_scalars(State &s, F &&f)
+{
+  auto &ss = s.stage_state;
+  auto &r  = ss.result;
+  f("stage", s.stage);
+  f("steps_before", s.steps_before);
+  f("newton_before", s.newton_before);
+  f("last_settlement", s.last_settlement);
+  f("last_band_to_surface", s.last_band);
+  f("last_global_step", s.last_global_step);
+  f("field_index", s.field_index);
+  f("last_written", s.last_written);
+  f("wall_before", s.wall_before);
+  f("history_rows", s.history_rows);
+  f("lambda", ss.lambda);
+  f("step", ss.step);
+  f("previous_reaction", ss.previous_reaction);
+  f("first_rate", ss.first_rate);
+  f("plateau", ss.plateau);
+  f("peak_settlement", ss.peak_settlement);
+  f("finished", ss.finished);
+  f("reached_end", r.reached_end);
+  f("limit_detected", r.limit_detected);
+  f("limit_load_factor", r.limit_load_factor);
+  f("peak_reaction", r.peak_reaction);
+  f("peak_pressure", r.peak_pressure);
+  f("stage_steps", r.steps);
+  f("stage_newton_iterations", r.newton_iterations);
+  f("stage_cuts", r.cuts);
+}
+
+using Binary = CellId::binary_type;
+
+/// Throws (on all ranks) the first non-empty error of any rank.
+void collective_fail(const h5::Node &f, const std::string &error, MPI_Comm comm)
+{
+  for (const auto &e : Utilities::MPI::all_gather(comm, error))
+    if (!e.empty())
+      f.fail(e);
+}
+
+std::string first_difference(const std::string &a, const std::string &b)
+{
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  for (unsigned int line = 1;; ++line)
+  {
+    const bool ea = !std::getline(sa, la), eb = !std::getline(sb, lb);
+    if (ea && eb)
+      return "";
+    if (ea || eb || la != lb)
+      return "line " + std::to_string(line) +
+             " of the printed parameters: checkpoint \"" + (ea ? "<end>" : la) +
+             "\", this run \"" + (eb ? "<end>" : lb) + "\"";
+  }
+}
+/// The format tag and the parameters of an opened checkpoint (else fails).
+void check_identity(const h5::File &f, const std::string &fingerprint)
+{
+  if (!f.has_attribute("format") || f.string_attribute("format") != format_tag)
+    f.fail(std::string("not a checkpoint (no format attribute \"") + format_tag + "\")");
+  const std::string diff = first_difference(f.read_string("parameters"), fingerprint);
+  if (!diff.empty())
+    f.fail("written with other parameters (" + diff + ")");
+}
+} // namespace
+
+CheckpointInfo
+inspect_checkpoint(const std::string &file, const std::string &fingerprint, MPI_Comm comm)
+{
+  const auto f = h5::File::open(file, kind, comm);
+  check_identity(f, fingerprint);
+  const auto load = f.group("load");
+  CheckpointInfo i;
+  i.finished    = load.number_attribute("finished") != 0.0;
+  i.global_step = static_cast<unsigned int>(load.number_attribute("global_step"));
+  return i;
+}
+
+std::string restart_fingerprint(const std::string &printed)
+{
+  std::istringstream in(printed);
+  std::ostringstream out;
+  int depth = 0, skip_depth = -1;
+  for (std::string line; std::getline(in, line);)
+  {
+    const auto first    = line.find_first_not_of(' ');
+    const std::string t = first == std::string::npos ? "" : line.substr(first);
+    if (t.empty() || t[0] == '#')
+      continue;
+    const bool open = t.rfind("subsection ", 0) == 0, close = t == "end";
+    if (open && depth == 0 && t.substr(11) == "Output")
+      skip_depth = depth;
+    if (skip_depth < 0)
+      out << t << '\n';
+    if (open)
+      ++depth;
+    if (close && --depth == skip_depth)
+      skip_depth = -1;
+  }
+  return out.str();
+}
+
+template <int dim>
+void write_checkpoint(const std::string &file,
+                      macro::Problem<dim> &problem,
+                      const RunState &state,
+                      const std::string &fingerprint)
+{
+  const MPI_Comm comm            = problem.communicator();
+  const auto &dh                 = problem.dof_handler();
+  const unsigned int n_dofs_cell = dh.get_fe().n_dofs_per_cell();
+  const unsigned int n_q         = problem.quadrature().size();
+  std::vector<unsigned int> ids;
+  std::vector<double> dofs, points;
+  std::vector<unsigned long long> lengths;
+  std::vector<unsigned char> failed;
+  Vector<double> values(n_dofs_cell);
+  std::vector<double> saved;
+  for (const auto &cell : dh.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      const Binary b = cell->id().template to_binary<dim>();
+      ids.insert(ids.end(), b.begin(), b.end());
+      cell->get_dof_values(problem.solution(), values);
+      dofs.insert(dofs.end(), values.begin(), values.end());
+      for (const auto &d : problem.point_data(cell))
+      {
+        d->point->save(saved);
+        points.insert(points.end(), saved.begin(), saved.end());
+        lengths.push_back(saved.size());
+        failed.push_back(d->was_failed ? 1 : 0);
+      }
+    }
+  auto f = h5::File::create(file, kind, comm);
+  f.set_attribute("format", format_tag);
+  f.set_attribute("dimension", dim);
+  f.set_attribute("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
+  f.set_attribute("fe_degree", dh.get_fe().degree);
+  f.set_attribute("n_active_cells",
+                  double(problem.triangulation().n_global_active_cells()));
+  f.set_attribute("n_dofs", double(dh.n_dofs()));
+  f.set_attribute("quadrature_points_per_cell", n_q);
+  f.write_string("parameters", fingerprint);
+  {
+    const auto mesh = f.create_group("mesh");
+    mesh.write_distributed("cell_id", ids, {hsize_t(std::tuple_size_v<Binary>)});
+    const auto sol = f.create_group("solution");
+    sol.write_distributed("cell_dofs", dofs, {n_dofs_cell});
+    const auto pts = f.create_group("points");
+    pts.write_distributed("length", lengths, {n_q});
+    pts.write_distributed("was_failed", failed, {n_q});
+    pts.write_distributed("state", points);
+    const auto load = f.create_group("load");
+    visit_scalars(state,
+                  [&](const char *name, const auto &v)
+                  { load.set_attribute(name, double(v)); });
+    load.set_attribute("global_step", problem.global_step());
+    load.set_attribute("reaction", problem.footing_reaction());
+    load.write_string("message", state.stage_state.result.message);
+    load.write_string("curve", state.curve);
+    if (!state.driver_counters.empty())
+      load.write("driver_counters",
+                 state.driver_counters,
+                 {hsize_t(state.driver_counters.size())});
+    const auto out = f.create_group("output");
+    std::vector<double> times;
+    std::string names;
+    for (const auto &[t, n] : problem.output_records())
+    {
+      times.push_back(t);
+      names += n + '\n';
+    }
+    out.write("pvd_time", times, {times.size()});
+    out.write_string("pvd_file", names);
+  }
+  f.commit();
+}
+
+template <int dim>
+RunState read_checkpoint(const std::string &file,
+                         macro::Problem<dim> &problem,
+                         const std::string &fingerprint)
+{
+  const MPI_Comm comm            = problem.communicator();
+  const auto &dh                 = problem.dof_handler();
+  const unsigned int n_dofs_cell = dh.get_fe().n_dofs_per_cell();
+  const unsigned int n_q         = problem.quadrature().size();
+  const auto f                   = h5::File::open(file, kind, comm);
+  check_identity(f, fingerprint);
+  auto expect = [&](const char *name, double want)
+  {
+    const double got = f.number_attribute(name);
+    if (got != want)
+    {
+      std::ostringstream os;
+      os << "written for " << name << " = " << got << ", this run has " << want;
+      f.fail(os.str());
+    }
+  };
+  expect("dimension", dim);
+  expect("fe_degree", dh.get_fe().degree);
+  expect("n_active_cells", double(problem.triangulation().n_global_active_cells()));
+  expect("n_dofs", double(dh.n_dofs()));
+  expect("quadrature_points_per_cell", n_q);
+
+  // File row of every cell id; this rank's rows span [lo, hi].
+  const auto mesh = f.group("mesh");
+  std::vector<hsize_t> id_dims;
+  const auto ids    = mesh.template read<unsigned int>("cell_id", &id_dims);
+  const hsize_t w   = std::tuple_size_v<Binary>;
+  const hsize_t n_c = problem.triangulation().n_global_active_cells();
+  if (id_dims != std::vector<hsize_t>{n_c, w})
+    f.fail("dataset /mesh/cell_id does not hold one id per cell");
+  std::map<Binary, hsize_t> row_of;
+  for (hsize_t r = 0; r < n_c; ++r)
+  {
+    Binary b;
+    std::copy(ids.begin() + r * w, ids.begin() + (r + 1) * w, b.begin());
+    row_of[b] = r;
+  }
+  std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, hsize_t>> mine;
+  hsize_t lo = n_c, hi = 0;
+  std::string error;
+  for (const auto &cell : dh.active_cell_iterators())
+    if (cell->is_locally_owned() && error.empty())
+    {
+      const auto it = row_of.find(cell->id().template to_binary<dim>());
+      if (it == row_of.end())
+      {
+        std::ostringstream os;
+        os << "cell " << cell->id()
+           << " of this mesh is not in the checkpoint (another mesh)";
+        error = os.str();
+        break;
+      }
+      mine.emplace_back(cell, it->second);
+      lo = std::min(lo, it->second);
+      hi = std::max(hi, it->second);
+    }
+  collective_fail(f, error, comm);
+  const hsize_t n_rows = mine.empty() ? 0 : hi - lo + 1;
+  if (mine.empty())
+    lo = 0;
+
+  const auto sol = f.group("solution");
+  if (sol.dims("cell_dofs") != std::vector<hsize_t>{n_c, n_dofs_cell})
+    f.fail("dataset /solution/cell_dofs is not cells x dofs per cell");
+  const auto dofs =
+      sol.template read_block<double>("cell_dofs", {lo, 0}, {n_rows, n_dofs_cell});
+  const auto pts = f.group("points");
+  std::vector<hsize_t> ld;
+  const auto lengths = pts.template read<unsigned long long>("length", &ld);
+  if (ld != std::vector<hsize_t>{n_c, n_q})
+    f.fail("dataset /points/length is not cells x quadrature points");
+  std::vector<unsigned long long> offset(n_c * n_q + 1, 0);
+  for (std::size_t k = 0; k < lengths.size(); ++k)
+    offset[k + 1] = offset[k] + lengths[k];
+  if (pts.dims("state") != std::vector<hsize_t>{offset.back()})
+    f.fail("dataset /points/state does not hold the lengths of /points/length");
+  const hsize_t s0 = offset[lo * n_q], s1 = offset[(lo + n_rows) * n_q];
+  const auto state = pts.template read_block<double>("state", {s0}, {s1 - s0});
+  const auto failed =
+      pts.template read_block<unsigned char>("was_failed", {lo, 0}, {n_rows, n_q});
+
+  macro::LA::MPI::Vector u(dh.locally_owned_dofs(), comm);
+  std::vector<types::global_dof_index> idx(n_dofs_cell);
+  std::vector<double> saved;
+  for (const auto &[cell, row] : mine)
+  {
+    cell->get_dof_indices(idx);
+    for (unsigned int i = 0; i < n_dofs_cell; ++i)
+      if (u.in_local_range(idx[i]))
+        u[idx[i]] = dofs[(row - lo) * n_dofs_cell + i];
+    const auto data = problem.point_data(cell);
+    for (unsigned int q = 0; q < n_q; ++q)
+    {
+      const std::size_t k = row * n_q + q;
+      saved.assign(state.begin() + (offset[k] - s0),
+                   state.begin() + (offset[k + 1] - s0));
+      try
+      {
+        data[q]->point->load(saved);
+      }
+      catch (const std::exception &e)
+      {
+        std::ostringstream os;
+        os << "point " << q << " of cell " << cell->id() << ": " << e.what();
+        if (error.empty())
+          error = os.str();
+      }
+      data[q]->was_failed = failed[(row - lo) * n_q + q] != 0;
+    }
+  }
+  u.compress(VectorOperation::insert);
+  collective_fail(f, error, comm);
+
+  RunState s;
+  const auto load = f.group("load");
+  visit_scalars(s,
+                [&](const char *name, auto &v) {
+                  v = static_cast<std::decay_t<decltype(v)>>(load.number_attribute(name));
+                });
+  s.stage_state.result.message = load.read_string("message");
+  s.curve                      = load.read_string("curve");
+  if (load.exists("driver_counters"))
+    s.driver_counters = load.template read<double>("driver_counters");
+  problem.restore(u,
+                  static_cast<unsigned int>(load.number_attribute("global_step")),
+                  load.number_attribute("reaction"));
+  const auto out   = f.group("output");
+  const auto times = out.template read<double>("pvd_time");
+  std::istringstream names(out.read_string("pvd_file"));
+  auto &records = problem.output_records();
+  records.clear();
+  for (const double t : times)
+  {
+    std::string n;
+    std::getline(names, n);
+    records.emplace_back(t, n);
+  }
+  return s;
+}
+
+template void write_checkpoint<2>(const std::string &,
+                                  macro::Problem<2> &,
+                                  const RunState &,
+                                  const std::string &);
+template void write_checkpoint<3>(const std::string &,
+                                  macro::Problem<3> &,
+                                  const RunState &,
+                                  const std::string &);
+template RunState
+read_checkpoint<2>(const std::string &, macro::Problem<2> &, const std::string &);
+template RunState
+read_checkpoint<3>(const std::string &, macro::Problem<3> &, const std::string &);
+} // namespace coupling

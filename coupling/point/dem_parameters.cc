@@ -1,0 +1,437 @@
+#include "coupling/point/dem_parameters.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace coupling
+{
+namespace
+{
+void check(const bool ok, const std::string &entry, const std::string &range, double v)
+{
+  if (!ok)
+    throw std::invalid_argument(entry + " = " + std::to_string(v) +
+                                " is out of range: " + range);
+}
+constexpr double deg = M_PI / 180.0;
+} // namespace
+
+void DemControl::validate() const
+{
+  check(max_inertial_number > 0.0 && max_inertial_number <= 0.1,
+        "Coupling/Max inertial number",
+        "(0, 0.1]",
+        max_inertial_number);
+  check(std::isfinite(max_strain_rate),
+        "Coupling/Max strain rate",
+        "finite [1/s]",
+        max_strain_rate);
+  check(reference_pressure > 0.0 && std::isfinite(reference_pressure),
+        "Coupling/Reference pressure",
+        "> 0 [Pa]",
+        reference_pressure);
+  check(unbalanced_tolerance > 0.0 && unbalanced_tolerance < 1.0,
+        "Coupling/Unbalanced force tolerance",
+        "(0, 1)",
+        unbalanced_tolerance);
+  check(max_relaxation_steps >= 1,
+        "Coupling/Max relaxation steps",
+        ">= 1",
+        static_cast<double>(max_relaxation_steps));
+  check(check_interval >= 1,
+        "Coupling/Check interval",
+        ">= 1",
+        static_cast<double>(check_interval));
+  try
+  {
+    fire.validate();
+  }
+  catch (const std::invalid_argument &e)
+  {
+    throw std::invalid_argument(std::string("Coupling/FIRE max time step factor: ") +
+                                e.what());
+  }
+  check(perturbation > 0.0 && perturbation <= 1e-2,
+        "Coupling/Perturbation",
+        "(0, 1e-2]",
+        perturbation);
+  check(algorithmic_perturbation > 0.0 && algorithmic_perturbation <= 1.0,
+        "Coupling/Algorithmic perturbation",
+        "(0, 1]",
+        algorithmic_perturbation);
+  check(tangent_tolerance >= 0.0 && tangent_tolerance < 1.0,
+        "Coupling/Tangent tolerance",
+        "[0, 1)",
+        tangent_tolerance);
+  check(tangent_scale > 0.0 && tangent_scale <= 10.0,
+        "Coupling/Tangent scale",
+        "(0, 10]",
+        tangent_scale);
+  check(friction_angle > 0.0 && friction_angle < M_PI / 2.0,
+        "Coupling/Friction angle",
+        "(0, 90) degrees (value shown in radians)",
+        friction_angle);
+  check(cohesion >= 0.0 && std::isfinite(cohesion),
+        "Coupling/Cohesion",
+        ">= 0 [Pa]",
+        cohesion);
+  check(tangent_floor >= 0.0 && tangent_floor < 1.0,
+        "Coupling/Tangent floor",
+        "[0, 1)",
+        tangent_floor);
+  check(stress_tolerance > 0.0 && stress_tolerance < 1.0,
+        "Coupling/Initial stress tolerance",
+        "(0, 1)",
+        stress_tolerance);
+  check(max_preparation_steps >= 1,
+        "Coupling/Max preparation steps",
+        ">= 1",
+        static_cast<double>(max_preparation_steps));
+}
+
+MicroParameters::MicroParameters()
+{
+  packing.n_spheres       = 200;
+  packing.d50             = 1e-3;
+  packing.size_ratio      = 2.0;
+  packing.seed            = 1;
+  packing.pressure        = 50e3;
+  packing.target_porosity = 0.0;
+  contact.youngs_modulus  = 1e8;
+  contact.stiffness_ratio = 0.5;
+  contact.friction        = 0.5;
+  damping.coefficient     = 0.2;
+  cell.density            = 2650.0;
+  cell.safety             = 0.2;
+}
+
+void MicroParameters::validate() const
+{
+  if (packing_source != "generate")
+    throw std::invalid_argument("Micro/Packing source = " + packing_source +
+                                ": only 'generate' is available");
+  packing.validate();
+  contact.validate();
+  damping.validate();
+  cell.validate();
+  if (vertical_axis > 2)
+    throw std::invalid_argument("Micro/Vertical axis must be 0, 1 or 2 (got " +
+                                std::to_string(vertical_axis) + ")");
+}
+
+TangentType tangent_type(const std::string &n)
+{
+  if (n == "micromechanical")
+    return TangentType::micromechanical;
+  if (n == "numerical")
+    return TangentType::numerical;
+  if (n == "secant")
+    return TangentType::secant;
+  if (n == "algorithmic")
+    return TangentType::algorithmic;
+  throw std::invalid_argument("tangent type '" + n +
+                              "' unknown: micromechanical|numerical|secant|algorithmic");
+}
+
+RelaxationMethod relaxation_method(const std::string &n)
+{
+  if (n == "damping")
+    return RelaxationMethod::damping;
+  if (n == "fire")
+    return RelaxationMethod::fire;
+  throw std::invalid_argument("relaxation method '" + n + "' unknown: damping|fire");
+}
+
+TangentUpdate tangent_update(const std::string &n)
+{
+  if (n == "iteration")
+    return TangentUpdate::iteration;
+  if (n == "step")
+    return TangentUpdate::step;
+  throw std::invalid_argument("tangent update '" + n + "': allowed iteration|step");
+}
+
+std::string to_string(const TangentType t)
+{
+  switch (t)
+  {
+    case TangentType::micromechanical:
+      return "micromechanical";
+    case TangentType::numerical:
+      return "numerical";
+    case TangentType::secant:
+      return "secant";
+    case TangentType::algorithmic:
+      return "algorithmic";
+  }
+  return "?";
+}
+
+PerturbationScheme perturbation_scheme(const std::string &n)
+{
+  if (n == "forward")
+    return PerturbationScheme::forward;
+  if (n == "central")
+    return PerturbationScheme::central;
+  throw std::invalid_argument("perturbation scheme '" + n + "' unknown: forward|central");
+}
+
+RotationMode rotation_mode(const std::string &n)
+{
+  if (n == "none")
+    return RotationMode::none;
+  if (n == "random")
+    return RotationMode::random;
+  if (n == "vertical")
+    return RotationMode::vertical;
+  throw std::invalid_argument("rotation '" + n + "' unknown: none|random|vertical");
+}
+
+void declare_coupling_parameters(dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.enter_subsection("Coupling");
+  prm.declare_entry("Max inertial number",
+                    "1e-3",
+                    Double(0.0, 0.1),
+                    "Bound on the inertial number I = rate d_mean sqrt(rho/p) while a "
+                    "strain increment is imposed on a DEM cell [-]; the strain rate "
+                    "follows from it (quasi-static: <= 1e-3).");
+  prm.declare_entry("Max strain rate",
+                    "0",
+                    Double(0.0),
+                    "Additional cap on the strain rate |D| of the imposed increments "
+                    "[1/s]; 0: only the inertial number bound.");
+  prm.declare_entry("Reference pressure",
+                    "1e3",
+                    Double(0.0),
+                    "Floor of the mean stress p used in the inertial-number rate bound "
+                    "[Pa] (a cell without contacts has p = 0).");
+  prm.declare_entry("Unbalanced force tolerance",
+                    "1e-4",
+                    Double(0.0, 1.0),
+                    "Equilibrium of a cell after an increment: mean resultant force over "
+                    "mean contact force below this [-].");
+  prm.declare_entry("Max relaxation steps",
+                    "50000",
+                    Integer(1),
+                    "DEM steps allowed to reach equilibrium after an increment [-].");
+  prm.declare_entry("Check interval",
+                    "25",
+                    Integer(1),
+                    "DEM steps between equilibrium checks during relaxation [-].");
+  prm.declare_entry("Relaxation",
+                    "damping",
+                    Selection("damping|fire"),
+                    "How a cell is relaxed after its strain increment: damping (DEM "
+                    "steps with the local damping of Micro/Damping alone) or fire (the "
+                    "same steps plus FIRE, Bitzek et al. 2006: the velocities are mixed "
+                    "towards the out-of-balance forces and frozen when the power f.v "
+                    "turns negative; docs/coupling.md).");
+  prm.declare_entry("FIRE max time step factor",
+                    "1",
+                    Double(1.0, 5.0),
+                    "Relaxation = fire: largest DEM time step during the relaxation as "
+                    "a multiple of the cell's time step [-] (1: fixed time step; it "
+                    "must stay below the critical time step min sqrt(m/k)).");
+  prm.declare_entry(
+      "Reuse trials",
+      "false",
+      Bool(),
+      "true: a trial starts from the cell of the previous trial of the "
+      "same load step (Newton iteration) when its strain is nearer than the "
+      "committed one, and imposes only the difference; false: every trial "
+      "restarts from the committed cell (docs/coupling.md §Reuse).");
+  prm.declare_entry("Require equilibrium",
+                    "false",
+                    Bool(),
+                    "true: a cell that does not reach the tolerance within the max "
+                    "relaxation steps reports failure (ok = false, the FE step is cut); "
+                    "false: its stress is used and a warning is counted.");
+  prm.declare_entry("Tangent",
+                    "micromechanical",
+                    Selection("micromechanical|numerical|secant|algorithmic"),
+                    "Tangent of the DEM point: micromechanical (affine contact "
+                    "stiffness, an upper bound), numerical (strain perturbations of the "
+                    "cell), secant (micromechanical scaled by the secant ratio of the "
+                    "last committed increment), algorithmic (forward differences of the "
+                    "step's strain increment replayed from the committed cell: the "
+                    "Jacobian of the trial itself, what Newton needs; 6 extra trials per "
+                    "trial, 4 in plane strain; always per iteration).");
+  prm.declare_entry("Perturbation scheme",
+                    "central",
+                    Selection("forward|central"),
+                    "Finite differences of the numerical tangent: forward (6 perturbed "
+                    "relaxations) or central (12).");
+  prm.declare_entry("Perturbation",
+                    "1e-5",
+                    Double(0.0, 1e-2),
+                    "Strain perturbation h of the numerical tangent [-].");
+  prm.declare_entry("Algorithmic perturbation",
+                    "1e-2",
+                    Double(0.0, 1.0),
+                    "Algorithmic tangent: perturbation h = max(Perturbation, this x "
+                    "|d_eps|) of the trial's increment d_eps since the commit [-] (the "
+                    "DEM response is rough below ~1e-3 |d_eps|: benchmarks/"
+                    "trial_roughness.cc).");
+  prm.declare_entry("Tangent update",
+                    "iteration",
+                    Selection("iteration|step"),
+                    "Where the tangent is evaluated: iteration (at the trial cell, in "
+                    "every trial) or step (at the committed, relaxed cell, once per load "
+                    "step at its first trial, reused in every Newton iteration and step "
+                    "cut until the next commit; with Tangent = numerical the strain "
+                    "perturbations of the relaxed cell cost once per step).");
+  prm.declare_entry(
+      "Tangent tolerance",
+      "0",
+      Double(0.0, 1.0),
+      "Unbalanced force tolerance of the perturbed runs of the numerical "
+      "tangent [-]; 0: Unbalanced force tolerance. A tighter value than the "
+      "trials' tolerance keeps the relaxation drift out of the tangent.");
+  prm.declare_entry(
+      "Tangent scale",
+      "1",
+      Double(0.0, 10.0),
+      "Factor on the micromechanical (affine) tangent and the secant "
+      "tangent [-] (1: the affine upper bound as derived; e.g. 0.5: a fixed "
+      "softening towards the relaxed response). Not applied to numerical.");
+  prm.declare_entry("Friction angle",
+                    "30",
+                    Double(0.0, 90.0),
+                    "Dry Mohr-Coulomb envelope of the utilisation output [deg] (from a "
+                    "calibration run).");
+  prm.declare_entry("Cohesion", "0", Double(0.0), "Dry envelope cohesion [Pa].");
+  prm.declare_entry("Tangent floor",
+                    "1e-3",
+                    Double(0.0, 1.0),
+                    "Isotropic stiffness returned by a cell without contacts, as a "
+                    "fraction of the initial affine bulk and shear moduli [-].");
+  prm.declare_entry("Initial stress tolerance",
+                    "0.01",
+                    Double(0.0, 1.0),
+                    "Preparation of the initial state: max |sigma_ij - target_ij| over "
+                    "the largest target component [-].");
+  prm.declare_entry(
+      "Max preparation steps",
+      "500000",
+      Integer(1),
+      "DEM steps allowed to bring a template cell to its initial state [-].");
+  prm.leave_subsection();
+}
+
+DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
+{
+  DemControl c;
+  prm.enter_subsection("Coupling");
+  c.max_inertial_number       = prm.get_double("Max inertial number");
+  c.max_strain_rate           = prm.get_double("Max strain rate");
+  c.reference_pressure        = prm.get_double("Reference pressure");
+  c.unbalanced_tolerance      = prm.get_double("Unbalanced force tolerance");
+  c.max_relaxation_steps      = prm.get_integer("Max relaxation steps");
+  c.check_interval            = prm.get_integer("Check interval");
+  c.require_equilibrium       = prm.get_bool("Require equilibrium");
+  c.relaxation                = relaxation_method(prm.get("Relaxation"));
+  c.reuse_trials              = prm.get_bool("Reuse trials");
+  c.fire.max_time_step_factor = prm.get_double("FIRE max time step factor");
+  c.tangent                   = tangent_type(prm.get("Tangent"));
+  c.scheme                    = perturbation_scheme(prm.get("Perturbation scheme"));
+  c.perturbation              = prm.get_double("Perturbation");
+  c.algorithmic_perturbation  = prm.get_double("Algorithmic perturbation");
+  c.tangent_update            = tangent_update(prm.get("Tangent update"));
+  c.tangent_tolerance         = prm.get_double("Tangent tolerance");
+  c.tangent_scale             = prm.get_double("Tangent scale");
+  c.friction_angle            = prm.get_double("Friction angle") * deg;
+  c.cohesion                  = prm.get_double("Cohesion");
+  c.tangent_floor             = prm.get_double("Tangent floor");
+  c.stress_tolerance          = prm.get_double("Initial stress tolerance");
+  c.max_preparation_steps     = prm.get_integer("Max preparation steps");
+  prm.leave_subsection();
+  c.validate();
+  return c;
+}
+
+void declare_micro_parameters(dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.enter_subsection("Micro");
+  prm.declare_entry("Packing source",
+                    "generate",
+                    Selection("generate"),
+                    "Where the template packing comes from: generate (micro's packing "
+                    "generator with the entries below).");
+  prm.declare_entry("Number of spheres", "200", Integer(2), "Spheres per cell [-].");
+  prm.declare_entry("D50", "1e-3", Double(0.0), "Median diameter [m].");
+  prm.declare_entry("Size ratio",
+                    "2",
+                    Double(1.0, 20.0),
+                    "D_max / D_min, uniform distribution of diameters [-].");
+  prm.declare_entry("Seed", "1", Integer(0), "Seed of the packing generator [-].");
+  prm.declare_entry("Packing pressure",
+                    "50e3",
+                    Double(0.0),
+                    "Isotropic pressure at which the template is generated [Pa].");
+  prm.declare_entry(
+      "Target porosity",
+      "0",
+      Double(0.0, 0.9),
+      "Porosity reached by lowering friction during generation; 0: none [-].");
+  prm.declare_entry("Young modulus",
+                    "1e8",
+                    Double(0.0),
+                    "Contact modulus E, kn = 2 E R1 R2 / (R1 + R2) [Pa].");
+  prm.declare_entry("Stiffness ratio", "0.5", Double(0.0, 10.0), "ks / kn [-].");
+  prm.declare_entry("Friction coefficient",
+                    "0.5",
+                    Double(0.0),
+                    "Inter-particle Coulomb coefficient tan(phi_mu) [-].");
+  prm.declare_entry(
+      "Damping", "0.2", Double(0.0, 0.999), "Local damping coefficient [-].");
+  prm.declare_entry("Density",
+                    "2650",
+                    Double(0.0),
+                    "Solid density, including any density scaling [kg/m^3].");
+  prm.declare_entry("Time step safety",
+                    "0.2",
+                    Double(0.0, 1.0),
+                    "Time step as a fraction of min sqrt(m/kn) [-].");
+  prm.declare_entry("Rotation",
+                    "none",
+                    Selection("none|random|vertical"),
+                    "Rotation of the prepared template per Gauss point: none, random "
+                    "(uniform; isotropic initial states only) or vertical (about the "
+                    "vertical axis; keeps a K0 state).");
+  prm.declare_entry("Rotation seed", "1", Integer(0), "Seed of the rotations [-].");
+  prm.declare_entry("Vertical axis",
+                    "1",
+                    Integer(0, 2),
+                    "Index of the vertical axis (0 x, 1 y, 2 z) [-].");
+  prm.leave_subsection();
+}
+
+MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm)
+{
+  MicroParameters m;
+  prm.enter_subsection("Micro");
+  m.packing_source          = prm.get("Packing source");
+  m.packing.n_spheres       = prm.get_integer("Number of spheres");
+  m.packing.d50             = prm.get_double("D50");
+  m.packing.size_ratio      = prm.get_double("Size ratio");
+  m.packing.seed            = prm.get_integer("Seed");
+  m.packing.pressure        = prm.get_double("Packing pressure");
+  m.packing.target_porosity = prm.get_double("Target porosity");
+  m.contact.youngs_modulus  = prm.get_double("Young modulus");
+  m.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
+  m.contact.friction        = prm.get_double("Friction coefficient");
+  m.damping.coefficient     = prm.get_double("Damping");
+  m.cell.density            = prm.get_double("Density");
+  m.cell.safety             = prm.get_double("Time step safety");
+  m.rotation                = rotation_mode(prm.get("Rotation"));
+  m.rotation_seed           = prm.get_integer("Rotation seed");
+  m.vertical_axis           = prm.get_integer("Vertical axis");
+  prm.leave_subsection();
+  m.validate();
+  return m;
+}
+
+} // namespace coupling

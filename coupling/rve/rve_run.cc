@@ -1,0 +1,1763 @@
+#include "coupling/rve/rve_run.h"
+
+#include "coupling/app/cli.h"
+#include "coupling/io/cell_state_io.h"
+#include "coupling/io/checkpoint.h"
+#include "coupling/io/hdf5_file.h"
+#include "coupling/io/packing_io.h"
+#include "coupling/rve/rve_lode.h"
+#include "coupling/rve/rve_wet.h"
+#include "micro/packing.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace coupling
+{
+namespace fs = std::filesystem;
+using micro::Mat3;
+
+void declare_rve_parameters(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::FileName;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::List;
+  using dealii::Patterns::Selection;
+  prm.enter_subsection("Packing");
+  prm.declare_entry("Source",
+                    "generate",
+                    Selection("generate|file"),
+                    "generate: random cloud compressed isotropically to 'Pressure'; "
+                    "file: read the HDF5 packing 'File'.");
+  prm.declare_entry("File",
+                    "",
+                    FileName(FileName::input),
+                    "HDF5 packing to load when Source = file (written by 'Save as').");
+  prm.declare_entry("Save as",
+                    "",
+                    FileName(FileName::output),
+                    "If not empty: file name (in Output/Directory) of the HDF5 packing "
+                    "used, saved after a successful run.");
+  prm.declare_entry("Number of spheres",
+                    "1000",
+                    Integer(2, 10000000),
+                    "Number of spheres of a generated packing.");
+  prm.declare_entry(
+      "Seed", "1", Integer(0), "Seed of the random generator (same seed, same packing).");
+  prm.declare_entry("D50", "1e-3", Double(1e-9), "Median diameter [m].");
+  prm.declare_entry("Size ratio",
+                    "3",
+                    Double(1, 20),
+                    "D_max / D_min; diameters uniform in [D_min, D_max] [-].");
+  prm.declare_entry("Pressure",
+                    "100e3",
+                    Double(1e-3),
+                    "Isotropic pressure of the generated packing [Pa].");
+  prm.declare_entry("Target porosity",
+                    "0",
+                    Double(0, 0.9),
+                    "Porosity reached by lowering friction during compression (0: none; "
+                    "the achieved value is reported) [-].");
+  prm.declare_entry("Initial solid fraction",
+                    "0.1",
+                    Double(0.001, 0.3),
+                    "Solid fraction of the random cloud before compression [-].");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Material");
+  prm.declare_entry("Density", "2650", Double(1), "Solid density [kg/m^3].");
+  prm.declare_entry("Density scaling",
+                    "1",
+                    Double(1),
+                    "Factor on all masses (quasi-static speed-up; the inertial number "
+                    "is reported with the scaled density) [-].");
+  prm.declare_entry("Young modulus",
+                    "1e8",
+                    Double(1),
+                    "Contact modulus E, kn = 2 E R1 R2/(R1 + R2) [Pa].");
+  prm.declare_entry("Stiffness ratio", "0.5", Double(0, 10), "ks / kn [-].");
+  prm.declare_entry("Friction angle",
+                    "26.565",
+                    Double(0, 89),
+                    "Inter-particle friction angle phi_mu [deg] (26.565 = tan^-1 0.5).");
+  prm.declare_entry("Damping", "0.2", Double(0, 0.99), "Local non-viscous damping [-].");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Cell");
+  prm.declare_entry(
+      "Boundary",
+      "periodic",
+      Selection("periodic|walls"),
+      "periodic: the deforming periodic cell; walls: six rigid frictionless "
+      "walls around the generated (or loaded) packing (micro/walls.h, "
+      "docs/rve.md 'Wall box'): stresses are wall forces over the current "
+      "wall areas, strains from the wall positions. Simple shear needs "
+      "periodic.");
+  prm.declare_entry("Host factor",
+                    "1.5",
+                    Double(1.05, 4),
+                    "walls: the periodic host cell is this factor times the initial box "
+                    "(plus a margin of the search range); the box may not grow beyond "
+                    "it [-].");
+  prm.declare_entry("Wall compaction friction",
+                    "-1",
+                    Double(-1, 10),
+                    "walls: before consolidation the box is compressed, dry, to "
+                    "Packing/Pressure with this inter-particle friction coefficient "
+                    "tan(phi), then friction is restored and the box re-equilibrated "
+                    "(the packing's loose layer along the new walls densifies; a wet "
+                    "scene is wetted after). -1: the friction the generator lowered to "
+                    "reach Packing/Target porosity (a loaded packing: the material "
+                    "friction, i.e. no low-friction stage) [-].");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Loading");
+  prm.declare_entry("Path",
+                    "triaxial",
+                    Selection("isotropic|triaxial|plane strain|simple shear|calibration"),
+                    "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
+                    "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
+                    "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
+                    "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
+                    "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
+                    "each 'Calibration pressures' and a Mohr-Coulomb fit.");
+  prm.declare_entry(
+      "Confining pressure",
+      "100e3",
+      Double(1e-3),
+      "Held stress of triaxial / simple shear, consolidation pressure [Pa].");
+  prm.declare_entry("Strain rate",
+                    "0",
+                    Double(0),
+                    "Imposed rate (compression positive): eps_yy rate (triaxial), each "
+                    "normal rate (isotropic), dv_x/dy (simple shear) [1/s]; 0: from "
+                    "'Inertial number'.");
+  prm.declare_entry("Inertial number",
+                    "2.5e-4",
+                    Double(1e-7, 0.1),
+                    "Used when Strain rate = 0: rate = I sqrt(p/rho)/d_mean [-].");
+  prm.declare_entry("Target strain",
+                    "0.15",
+                    Double(1e-6, 10),
+                    "End of the path: eps_yy (triaxial, plane strain), volumetric strain "
+                    "(isotropic), "
+                    "gamma (simple shear) [-].");
+  prm.declare_entry("Calibration pressures",
+                    "50e3, 100e3, 200e3",
+                    List(Double(1e-3), 2, 20),
+                    "Confining pressures of the calibration tests [Pa].");
+  prm.declare_entry("Calibration test",
+                    "triaxial",
+                    Selection("triaxial|plane strain"),
+                    "calibration: triaxial compression (fit of the peaks (p, q)) or "
+                    "plane strain (fit of the in-plane peaks (s, t)).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Control");
+  prm.declare_entry("Servo gain",
+                    "0.05",
+                    Double(1e-6, 1),
+                    "Fraction of the stress error corrected per step [-].");
+  prm.declare_entry("Max strain rate",
+                    "0",
+                    Double(0),
+                    "Cap of servoed strain rates [1/s]; 0: 1e-4 per time step while "
+                    "consolidating, 10 x the loading rate while loading.");
+  prm.declare_entry("Time step safety",
+                    "0.2",
+                    Double(1e-4, 1),
+                    "Time step = safety x min sqrt(m/kn) [-].");
+  prm.declare_entry(
+      "Skin factor", "0.3", Double(0.01, 2), "Verlet skin / mean radius [-].");
+  prm.declare_entry("Max skew",
+                    "0.75",
+                    Double(0.51, 5),
+                    "Cell re-map when |a_i.a_j|/|a_i|^2 exceeds this [-].");
+  prm.declare_entry("Consolidation tolerance",
+                    "0.01",
+                    Double(1e-6, 0.5),
+                    "Consolidation ends when every |sigma_ii - p*|/p* and the "
+                    "unbalanced force ratio are below this [-].");
+  prm.declare_entry("Max steps",
+                    "100000000",
+                    Integer(1),
+                    "A stage that needs more steps is an error (nothing is written).");
+  prm.declare_entry("Servo interval",
+                    "1",
+                    Integer(1, 1000),
+                    "Steps between servo updates (stress measured, strain rates re-set; "
+                    "the rate is divided by it so each update corrects 'Servo gain' of "
+                    "the error). A measured step of a wet scene evaluates every bridge's "
+                    "stress tensors: 10 makes examples/rve/triaxial_wet.prm 4x faster, "
+                    "but the held stress then drifts by ~15 % at I = 1e-3 [-].");
+  prm.declare_entry("Servo stress",
+                    "total",
+                    Selection("total|contact"),
+                    "Stress the servo holds (consolidation and the stress-controlled "
+                    "components of the path): total = Love-Weber stress of all forces "
+                    "(what a boundary carries; a triaxial at 10 kPa confinement has "
+                    "10 kPa of total lateral stress), contact = sigma_c, the stress of "
+                    "the contact forces alone (the same in a dry scene).");
+  prm.leave_subsection();
+  declare_bridge_parameters(prm);
+
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory",
+                    "out/rve",
+                    FileName(FileName::output),
+                    "Directory that receives history.csv, summary.json and the used "
+                    "parameters.");
+  prm.declare_entry("History rows",
+                    "400",
+                    Integer(2, 10000000),
+                    "Approximate number of rows of history.csv over the loading path.");
+  prm.declare_entry("Progress", "true", Bool(), "Progress line with ETA on stderr.");
+  prm.declare_entry("Checkpoint interval",
+                    "200000",
+                    Integer(0),
+                    "Write checkpoint.h5 (the cell and the history so far) every this "
+                    "many DEM steps of the loading path (0: never); rve FILE.prm "
+                    "--restart DIR continues from it and ends as the uninterrupted run. "
+                    "Periodic cells and one loading path only (not Loading/Path = "
+                    "calibration, not Cell/Boundary = walls); removed when the run "
+                    "finishes.");
+  prm.leave_subsection();
+}
+
+double mobilised_friction_angle(const Mat3 &sigma)
+{
+  Eigen::SelfAdjointEigenSolver<Mat3> es(micro::sym(sigma));
+  const double s3 = es.eigenvalues()[0], s1 = es.eigenvalues()[2];
+  if (!(s1 + s3 > 0.0))
+    return 0.0;
+  return std::asin(std::clamp((s1 - s3) / (s1 + s3), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+std::pair<double, double> inplane_circle(const Mat3 &sigma)
+{
+  const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
+  const double h = 0.5 * (sigma(0, 0) - sigma(1, 1));
+  return {c, std::sqrt(h * h + sigma(0, 1) * sigma(0, 1))};
+}
+
+namespace
+{
+/// Least-squares line y = slope x + intercept with its rms residual (the
+/// other fields of the result are left 0). `pair` names the points in the
+/// error messages, e.g. "(p, q)".
+MohrCoulombFit
+fit_line(const std::vector<double> &x, const std::vector<double> &y, const char *pair)
+{
+  const std::size_t n = x.size();
+  if (n < 2 || y.size() != n)
+    throw std::invalid_argument(std::string("Mohr-Coulomb fit: needs at least 2 ") +
+                                pair + " points");
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    mx += x[k] / n;
+    my += y[k] / n;
+  }
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  if (!(sxx > 0.0))
+    throw std::invalid_argument("Mohr-Coulomb fit: the pressures must differ");
+  MohrCoulombFit f;
+  f.slope     = sxy / sxx;
+  f.intercept = my - f.slope * mx;
+  double r2   = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const double r = y[k] - (f.intercept + f.slope * x[k]);
+    r2 += r * r;
+  }
+  f.rms_residual = std::sqrt(r2 / n);
+  return f;
+}
+} // namespace
+
+MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
+                                const std::vector<double> &q)
+{
+  MohrCoulombFit f = fit_line(p, q, "(p, q)");
+  const double M   = f.slope;
+  const double sp  = 3.0 * M / (6.0 + M); // from M = 6 sin phi / (3 - sin phi)
+  f.friction_angle = std::asin(std::clamp(sp, -1.0, 1.0)) * 180.0 / M_PI;
+  // intercept = M c cot(phi)  ->  c = intercept tan(phi) / M
+  f.cohesion =
+      M > 0 ? f.intercept * std::tan(std::asin(std::clamp(sp, -1.0, 1.0))) / M : 0;
+  return f;
+}
+
+MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
+                                      const std::vector<double> &t)
+{
+  MohrCoulombFit f = fit_line(s, t, "(s, t)"); // slope sin phi, intercept c cos phi
+  if (!(f.slope >= 0.0 && f.slope < 1.0))
+    throw std::invalid_argument(
+        "Mohr-Coulomb fit: plane-strain slope sin(phi) = " + std::to_string(f.slope) +
+        " outside [0, 1) (did the tests reach their peak? a "
+        "larger target strain)");
+  const double phi = std::asin(f.slope);
+  f.friction_angle = phi * 180.0 / M_PI;
+  f.cohesion       = f.intercept / std::cos(phi);
+  return f;
+}
+
+CalibrationTest calibration_test(const std::string &name)
+{
+  if (name == "triaxial")
+    return CalibrationTest::triaxial;
+  if (name == "plane strain")
+    return CalibrationTest::plane_strain;
+  throw std::invalid_argument("calibration test '" + name +
+                              "': allowed are triaxial, plane strain");
+}
+
+std::string calibration_test_name(const CalibrationTest t)
+{
+  return t == CalibrationTest::triaxial ? "triaxial" : "plane strain";
+}
+
+namespace
+{
+/// Output files of a run, kept in memory until commit() writes each under a
+/// hidden temporary name (.rve.NAME.tmp) and renames them, so that a run that
+/// fails or is killed never leaves a result file half-written or empty: a
+/// killed run leaves at most hidden temporaries, removed by the next run in
+/// that directory.
+class OutputSet
+{
+ public:
+  explicit OutputSet(const fs::path &dir)
+      : dir_(dir)
+  {
+    std::error_code ec;
+    for (const auto &e : fs::directory_iterator(dir_, ec))
+    {
+      const std::string n = e.path().filename().string();
+      if (n.rfind(".rve.", 0) == 0 && n.size() > 9 && n.substr(n.size() - 4) == ".tmp")
+        fs::remove(e.path(), ec);
+    }
+  }
+  std::ostream &open(const std::string &name)
+  {
+    auto s = std::make_unique<std::ostringstream>();
+    *s << std::setprecision(10);
+    files_.emplace_back(name, std::move(s));
+    return *files_.back().second;
+  }
+  fs::path path(const std::string &name) const { return dir_ / name; }
+  /// Hidden temporary name of `name` (also for files written by others).
+  fs::path tmp(const std::string &name) const { return dir_ / (".rve." + name + ".tmp"); }
+  void commit()
+  {
+    for (auto &f : files_)
+    {
+      std::ofstream o(tmp(f.first));
+      o << f.second->str();
+      o.close();
+      if (!o)
+      {
+        const std::string why = os_reason();
+        remove_temporaries();
+        throw std::runtime_error("rve: cannot write " + tmp(f.first).string() + ": " +
+                                 why);
+      }
+    }
+    // summary.json last: a reader that finds the new summary finds the new rest
+    std::stable_partition(files_.begin(),
+                          files_.end(),
+                          [](const auto &f) { return f.first != "summary.json"; });
+    for (auto &f : files_)
+    {
+      std::error_code ec;
+      fs::rename(tmp(f.first), dir_ / f.first, ec);
+      if (ec)
+      {
+        remove_temporaries();
+        throw std::runtime_error("rve: cannot rename " + tmp(f.first).string() + " to " +
+                                 f.first + ": " + ec.message());
+      }
+    }
+  }
+
+ private:
+  void remove_temporaries()
+  {
+    std::error_code ec;
+    for (auto &f : files_)
+      fs::remove(tmp(f.first), ec);
+  }
+  fs::path dir_;
+  std::vector<std::pair<std::string, std::unique_ptr<std::ostringstream>>> files_;
+};
+
+struct Settings
+{
+  micro::PackingParameters packing;
+  std::string source, file, save_as;
+  micro::LinearContact::Params contact;
+  micro::LocalDamping::Params damping;
+  micro::CellParameters cell;
+  std::string path;
+  double confining = 0, rate = 0, inertial = 0, target = 0;
+  std::vector<double> calibration;
+  CalibrationTest calibration_test = CalibrationTest::triaxial;
+  double gain = 0, max_rate = 0, tol = 0;
+  unsigned servo_interval         = 1; ///< steps between servo updates
+  micro::ServoStress servo_stress = micro::ServoStress::total; ///< what the servo holds
+  std::uint64_t max_steps         = 0;
+  std::string dir;
+  std::uint64_t checkpoint_interval = 0; ///< DEM steps between checkpoints (0: none)
+  std::uint64_t rows                = 0;
+  bool progress                     = true;
+  double density_nominal            = 0;
+  BridgeParameters bridges;     ///< wet scene when bridges.enabled
+  bool walls           = false; ///< Cell/Boundary = walls
+  double host_factor   = 1.5;
+  double wall_friction = -1; ///< Cell/Wall compaction friction
+};
+
+Settings read_settings(const dealii::ParameterHandler &prm_in)
+{
+  auto &prm = const_cast<dealii::ParameterHandler &>(prm_in);
+  Settings s;
+  prm.enter_subsection("Packing");
+  s.source                         = prm.get("Source");
+  s.file                           = prm.get("File");
+  s.save_as                        = prm.get("Save as");
+  s.packing.n_spheres              = prm.get_integer("Number of spheres");
+  s.packing.seed                   = prm.get_integer("Seed");
+  s.packing.d50                    = prm.get_double("D50");
+  s.packing.size_ratio             = prm.get_double("Size ratio");
+  s.packing.pressure               = prm.get_double("Pressure");
+  s.packing.target_porosity        = prm.get_double("Target porosity");
+  s.packing.initial_solid_fraction = prm.get_double("Initial solid fraction");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  s.density_nominal         = prm.get_double("Density");
+  s.cell.density            = s.density_nominal * prm.get_double("Density scaling");
+  s.contact.youngs_modulus  = prm.get_double("Young modulus");
+  s.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
+  s.contact.friction        = std::tan(prm.get_double("Friction angle") * M_PI / 180.0);
+  s.damping.coefficient     = prm.get_double("Damping");
+  prm.leave_subsection();
+  prm.enter_subsection("Cell");
+  s.walls         = prm.get("Boundary") == "walls";
+  s.host_factor   = prm.get_double("Host factor");
+  s.wall_friction = prm.get_double("Wall compaction friction");
+  prm.leave_subsection();
+  prm.enter_subsection("Loading");
+  s.path      = prm.get("Path");
+  s.confining = prm.get_double("Confining pressure");
+  s.rate      = prm.get_double("Strain rate");
+  s.inertial  = prm.get_double("Inertial number");
+  s.target    = prm.get_double("Target strain");
+  for (const auto &v :
+       dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
+    s.calibration.push_back(dealii::Utilities::string_to_double(v));
+  s.calibration_test = calibration_test(prm.get("Calibration test"));
+  prm.leave_subsection();
+  prm.enter_subsection("Control");
+  s.gain           = prm.get_double("Servo gain");
+  s.max_rate       = prm.get_double("Max strain rate");
+  s.cell.safety    = prm.get_double("Time step safety");
+  s.cell.skin      = -prm.get_double("Skin factor"); // resolved with the mean radius
+  s.cell.max_skew  = prm.get_double("Max skew");
+  s.tol            = prm.get_double("Consolidation tolerance");
+  s.max_steps      = prm.get_integer("Max steps");
+  s.servo_interval = prm.get_integer("Servo interval");
+  const std::string servo_stress = prm.get("Servo stress");
+  prm.leave_subsection();
+  s.bridges = parse_bridge_parameters(prm);
+  s.servo_stress =
+      servo_stress == "contact" ? micro::ServoStress::contact : micro::ServoStress::total;
+  prm.enter_subsection("Output");
+  s.dir                 = prm.get("Directory");
+  s.rows                = prm.get_integer("History rows");
+  s.checkpoint_interval = prm.get_integer("Checkpoint interval");
+  s.progress            = prm.get_bool("Progress");
+  prm.leave_subsection();
+
+  if (s.walls && s.path == "simple shear")
+    throw InputError("rve: Loading/Path = simple shear needs Cell/Boundary = periodic "
+                     "(the wall box has no shear walls)");
+  if (s.source == "file" && s.file.empty())
+    throw InputError("rve: Packing/Source = file needs Packing/File");
+  if (s.source == "file" && !fs::exists(s.file))
+    throw InputError("rve: Packing/File '" + s.file + "' does not exist");
+  try
+  {
+    s.packing.validate();
+    s.contact.validate();
+    s.damping.validate();
+  }
+  catch (const std::invalid_argument &e)
+  {
+    throw InputError(std::string("rve: ") + e.what());
+  }
+  // radii of a generated packing: diameters uniform in [D_min, ratio D_min],
+  // median D50 (a packing file is checked when it is loaded)
+  const double d_min = 2.0 * s.packing.d50 / (1.0 + s.packing.size_ratio);
+  if (s.source == "generate")
+    check_bridge_settings(s.bridges, 0.5 * d_min, 0.5 * d_min * s.packing.size_ratio);
+  else
+    check_bridge_settings(s.bridges, 0, 0);
+  return s;
+}
+
+/// The packing of Packing/File (Source = file), checked like the rest of the
+/// input: a missing, non-HDF5, truncated or malformed file is an InputError
+/// naming the entry and the file.
+micro::Packing read_packing_file(const Settings &s)
+{
+  try
+  {
+    return load_packing(s.file);
+  }
+  catch (const std::exception &e)
+  {
+    throw InputError(std::string("rve: Packing/File: ") + e.what());
+  }
+}
+
+/// Progress line on stderr, at most once per second.
+class Progress
+{
+ public:
+  Progress(bool on, std::string what)
+      : on_(on)
+      , what_(std::move(what))
+      , t0_(std::chrono::steady_clock::now())
+      , last_(t0_)
+  {
+  }
+  void update(double fraction, const std::string &info)
+  {
+    if (!on_)
+      return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < 1.0 && fraction < 1.0)
+      return;
+    last_            = now;
+    const double el  = std::chrono::duration<double>(now - t0_).count();
+    const double eta = fraction > 1e-6 ? el * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr,
+                 "\r%s %5.1f%% %s elapsed %.0f s ETA %.0f s   ",
+                 what_.c_str(),
+                 100.0 * std::min(1.0, fraction),
+                 info.c_str(),
+                 el,
+                 eta);
+    std::fflush(stderr);
+  }
+  void done()
+  {
+    if (on_)
+      std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  std::string what_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+struct Row
+{
+  std::uint64_t step;
+  double time;
+  Mat3 strain, stress;
+  double p, q, lode, porosity, coordination, unbalanced, kinetic, inertial, phi;
+  std::vector<double> wet;  ///< wet_history_values (empty in a dry scene)
+  std::vector<double> wall; ///< wall_columns values (empty in a periodic cell)
+};
+
+/// Extra history columns of a wall box (docs/rve.md).
+const char *const wall_columns[] = {"lw_xx",
+                                    "lw_yy",
+                                    "lw_zz",
+                                    "lw_p",
+                                    "lw_q",
+                                    "wall_identity_residual",
+                                    "wall_contacts",
+                                    "box_x",
+                                    "box_y",
+                                    "box_z"};
+
+template <typename CellT>
+constexpr bool has_walls = std::is_same_v<typename CellT::Body, micro::DryWallBody>;
+
+template <typename CellT>
+micro::Walls::Params &walls_of(CellT &cell)
+{
+  return std::get<micro::Walls::Params>(cell.body_params());
+}
+
+/// A row of a wall box: wall stress and strain, the Love-Weber stress of all
+/// forces beside it; the wet columns over the box volume.
+template <typename CellT>
+void fill_wall_row(const CellT &cell, const micro::Vec3 &ref, const Mat3 &e0, Row &row)
+{
+  const micro::WallMeasure wm = micro::wall_measure(cell, ref);
+  const micro::CellMeasure &m = cell.measure();
+  row.stress                  = wm.stress;
+  row.strain                  = wm.strain - e0;
+  const micro::Invariants inv = micro::invariants(wm.stress);
+  row.p                       = inv.p;
+  row.q                       = inv.q;
+  row.lode                    = inv.lode;
+  row.porosity                = wm.porosity;
+  row.coordination            = m.coordination;
+  row.unbalanced              = m.unbalanced;
+  row.kinetic                 = m.kinetic_energy;
+  row.inertial                = inv.p > 0 ? wm.rate * cell.mean_diameter() *
+                                 std::sqrt(cell.parameters().density / inv.p)
+                                          : 0.0;
+  row.phi                     = mobilised_friction_angle(wm.stress);
+  const Mat3 lw               = wm.internal + wm.boundary;
+  const micro::Invariants li  = micro::invariants(lw);
+  row.wall                    = {lw(0, 0),
+                                 lw(1, 1),
+                                 lw(2, 2),
+                                 li.p,
+                                 li.q,
+                                 wm.identity_residual,
+                                 static_cast<double>(wm.wall_contacts),
+                                 wm.lengths[0],
+                                 wm.lengths[1],
+                                 wm.lengths[2]};
+  if constexpr (std::is_same_v<CellT, micro::WetWallCell>)
+    row.wet = wet_history_values(cell, wm.volume, wm.stress);
+}
+
+inline void fill_wet(const micro::DryCell &, const Mat3 &, Row &) {}
+inline void fill_wet(const micro::WetCell &c, const Mat3 &L_last, Row &r)
+{
+  r.wet = wet_history_values(c, L_last);
+}
+
+/// Advance n steps; L_last receives the velocity gradient of the last step
+/// (wet scenes only: the capillary identity needs the volume the last
+/// forces were evaluated in; the servo changes L after each step).
+inline void advance(micro::DryCell &c, std::uint64_t n, Mat3 &)
+{
+  c.step(n);
+}
+inline void advance(micro::DryWallCell &c, std::uint64_t n, Mat3 &)
+{
+  c.step(n);
+}
+inline void advance(micro::WetWallCell &c, std::uint64_t n, Mat3 &)
+{
+  c.step(n);
+}
+inline void advance(micro::WetCell &c, std::uint64_t n, Mat3 &L_last)
+{
+  if (n > 1)
+    c.step(n - 1);
+  L_last = c.velocity_gradient();
+  c.step(1);
+}
+
+void write_history(std::ostream &o, const std::vector<Row> &rows)
+{
+  const char *c = "xyz";
+  o << "step,time";
+  for (const char *t : {"eps", "sig"})
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        o << ',' << t << '_' << c[i] << c[j];
+  o << ",p,q,lode_deg,porosity,coordination,unbalanced,kinetic_energy,inertial_number";
+  if (!rows.empty() && !rows.front().wall.empty())
+    for (const char *n : wall_columns)
+      o << ',' << n;
+  if (!rows.empty() && !rows.front().wet.empty())
+    for (const std::string &n : wet_history_columns())
+      o << ',' << n;
+  o << '\n';
+  for (const Row &r : rows)
+  {
+    o << r.step << ',' << r.time;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        o << ',' << r.strain(i, j);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        o << ',' << r.stress(i, j);
+    o << ',' << r.p << ',' << r.q << ',' << r.lode * 180.0 / M_PI << ',' << r.porosity
+      << ',' << r.coordination << ',' << r.unbalanced << ',' << r.kinetic << ','
+      << r.inertial;
+    for (double v : r.wall)
+      o << ',' << v;
+    for (double v : r.wet)
+      o << ',' << v;
+    o << '\n';
+  }
+}
+
+/// The stress the servo holds (Control/Servo stress) at the last measure.
+template <typename CellT>
+Mat3 held_stress(const CellT &cell, micro::ServoStress which)
+{
+  return which == micro::ServoStress::contact
+             ? cell.template effect_stress<micro::LinearContact>()
+             : cell.measure().stress;
+}
+
+/// Isotropic consolidation to p by the servo.
+template <typename CellT>
+std::uint64_t consolidate(CellT &cell, double p, const Settings &s, Progress *pr)
+{
+  const double cap = s.max_rate > 0 ? s.max_rate : 1e-4 / cell.time_step();
+  // the stress the servo holds: the cell's (total or contact, Control/Servo
+  // stress) Love-Weber stress, or the wall stress
+  auto held = [&]()
+  {
+    if constexpr (has_walls<CellT>)
+      return micro::wall_measure(cell, walls_of(cell).lengths()).stress;
+    else
+      return held_stress(cell, s.servo_stress);
+  };
+  if constexpr (has_walls<CellT>)
+  {
+    micro::Walls::Params &w = walls_of(cell);
+    w.stress_controlled     = {true, true, true};
+    w.target_stress         = micro::Vec3::Constant(p);
+    w.strain_rate.setZero();
+    w.max_strain_rate = cap;
+    w.gain            = s.gain;
+    cell.set_control(micro::BoundaryControl{});
+  }
+  else
+  {
+    micro::BoundaryControl c = micro::BoundaryControl::isotropic(p, cap);
+    c.gain                   = s.gain;
+    c.servo_interval         = s.servo_interval;
+    c.servo_stress           = s.servo_stress;
+    cell.set_control(c);
+  }
+  cell.measure_step();
+  const double p0 = held().trace() / 3.0;
+  std::uint64_t n = 0;
+  while (true)
+  {
+    cell.step(100);
+    n += 100;
+    const auto &m     = cell.measure();
+    const Mat3 stress = held();
+    double err        = 0.0; // each normal component, not only the mean
+    for (int k = 0; k < 3; ++k)
+      err = std::max(err, std::abs(stress(k, k) - p));
+    if (err < s.tol * p && m.unbalanced < s.tol && m.contacts > 0)
+      break;
+    if (n > s.max_steps)
+    {
+      std::ostringstream e;
+      e << "rve: consolidation to " << p
+        << " Pa not reached in Control/Max steps = " << s.max_steps
+        << " steps (p = " << m.inv.p << " Pa, unbalanced " << m.unbalanced << ")";
+      throw std::runtime_error(e.str());
+    }
+    if (pr)
+    {
+      std::ostringstream i;
+      const double pm = stress.trace() / 3.0;
+      i << "consolidating p = " << std::setprecision(4) << pm << " Pa ubf "
+        << m.unbalanced;
+      const double f = std::abs(p - p0) > 0
+                           ? 1.0 - std::min(1.0, std::abs(pm - p) / std::abs(p - p0))
+                           : 0.5;
+      pr->update(f, i.str());
+    }
+  }
+  return n;
+}
+
+/// What a checkpoint of a loading path holds: enough to continue it bit for
+/// bit (micro::CellState) and to write the same outputs as the uninterrupted
+/// run (the summary written before the path, the rows so far).
+struct PathCheckpoint
+{
+  std::string head;                     ///< summary.json text written before the path
+  micro::Packing base;                  ///< the cell's packing before consolidation
+  std::vector<double> cell;             ///< append_cell_state of the path's cell
+  std::vector<Row> rows;                ///< history rows so far
+  Mat3 e0               = Mat3::Zero(); ///< strain at the start of the path
+  Mat3 L_last           = Mat3::Zero(); ///< velocity gradient of the last step
+  double t0             = 0;            ///< time at the start of the path [s]
+  std::uint64_t n0      = 0;            ///< step count at the start of the path
+  double porosity0      = 0;            ///< porosity after consolidation
+  double particle_steps = 0;            ///< particle-steps so far (for the speed)
+  double wall_before    = 0;            ///< wall time so far [s]
+};
+
+const char *checkpoint_format = "unsat-fe2 rve checkpoint 1";
+
+micro::CellState read_cell_state_record(const std::vector<double> &data)
+{
+  std::size_t at     = 0;
+  micro::CellState c = read_cell_state(data, at);
+  if (at != data.size())
+    throw std::invalid_argument("rve checkpoint: the cell state record has " +
+                                std::to_string(data.size() - at) + " values too many");
+  return c;
+}
+
+std::vector<double> flatten_rows(const std::vector<Row> &rows, std::size_t &width)
+{
+  std::vector<double> d;
+  width = 0;
+  for (const Row &r : rows)
+  {
+    const std::size_t before = d.size();
+    d.push_back(static_cast<double>(r.step));
+    d.push_back(r.time);
+    d.insert(d.end(), r.strain.data(), r.strain.data() + 9);
+    d.insert(d.end(), r.stress.data(), r.stress.data() + 9);
+    for (double v : {r.p,
+                     r.q,
+                     r.lode,
+                     r.porosity,
+                     r.coordination,
+                     r.unbalanced,
+                     r.kinetic,
+                     r.inertial,
+                     r.phi})
+      d.push_back(v);
+    d.push_back(static_cast<double>(r.wet.size()));
+    d.insert(d.end(), r.wet.begin(), r.wet.end());
+    d.push_back(static_cast<double>(r.wall.size()));
+    d.insert(d.end(), r.wall.begin(), r.wall.end());
+    width = d.size() - before;
+  }
+  return d;
+}
+
+std::vector<double> flatten_packing(const micro::Packing &p)
+{
+  std::vector<double> d(p.h.data(), p.h.data() + 9);
+  const bool v = !p.velocity.empty(), w = !p.spin.empty();
+  d.push_back(v ? 1.0 : 0.0);
+  d.push_back(w ? 1.0 : 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    d.push_back(p.radius[i]);
+    for (int k = 0; k < 3; ++k)
+      d.push_back(p.position[i][k]);
+    for (int k = 0; k < 3 && v; ++k)
+      d.push_back(p.velocity[i][k]);
+    for (int k = 0; k < 3 && w; ++k)
+      d.push_back(p.spin[i][k]);
+  }
+  return d;
+}
+
+/// Write `ck` to `file` (hidden temporary `temp`, then renamed).
+void write_path_checkpoint(const std::string &file,
+                           const std::string &temp,
+                           const std::string &fingerprint,
+                           const PathCheckpoint &ck)
+{
+  auto f = h5::File::create(file, "rve checkpoint", MPI_COMM_NULL, temp);
+  f.set_attribute("format", checkpoint_format);
+  f.write_string("parameters", fingerprint);
+  f.write_string("summary_head", ck.head);
+  const auto base = flatten_packing(ck.base);
+  f.write("base_packing", base, {hsize_t(base.size())});
+  f.write("cell_state", ck.cell, {hsize_t(ck.cell.size())});
+  std::size_t width = 0;
+  const auto rows   = flatten_rows(ck.rows, width);
+  f.write("rows", rows, {hsize_t(ck.rows.size()), hsize_t(width)});
+  std::vector<double> m(ck.e0.data(), ck.e0.data() + 9);
+  m.insert(m.end(), ck.L_last.data(), ck.L_last.data() + 9);
+  f.write("e0_and_L_last", m, {2, 3, 3});
+  f.set_attribute("t0", ck.t0);
+  f.set_attribute("n0", static_cast<double>(ck.n0));
+  f.set_attribute("porosity0", ck.porosity0);
+  f.set_attribute("particle_steps", ck.particle_steps);
+  f.set_attribute("wall_before", ck.wall_before);
+  f.commit();
+}
+
+/// Read a checkpoint written by write_path_checkpoint for the parameters of
+/// `fingerprint`. Throws InputError naming the file when it is missing,
+/// corrupt, truncated or of other parameters.
+PathCheckpoint read_path_checkpoint(const std::string &file,
+                                    const std::string &fingerprint)
+{
+  try
+  {
+    const auto f = h5::File::open(file, "rve checkpoint");
+    if (!f.has_attribute("format") || f.string_attribute("format") != checkpoint_format)
+      f.fail(std::string("not an rve checkpoint (no format \"") + checkpoint_format +
+             "\")");
+    if (f.read_string("parameters") != fingerprint)
+      f.fail("written with other parameters (only subsection Output may change)");
+    PathCheckpoint ck;
+    ck.head        = f.read_string("summary_head");
+    const auto b   = f.read<double>("base_packing");
+    std::size_t at = 11;
+    if (b.size() < at)
+      f.fail("dataset /base_packing is too short");
+    std::copy(b.begin(), b.begin() + 9, ck.base.h.data());
+    const bool v = b[9] != 0.0, w = b[10] != 0.0;
+    const std::size_t per = 4 + (v ? 3 : 0) + (w ? 3 : 0);
+    if ((b.size() - at) % per != 0)
+      f.fail("dataset /base_packing does not hold whole spheres");
+    while (at < b.size())
+    {
+      ck.base.radius.push_back(b[at++]);
+      ck.base.position.emplace_back(b[at], b[at + 1], b[at + 2]);
+      at += 3;
+      if (v)
+        ck.base.velocity.emplace_back(b[at], b[at + 1], b[at + 2]), at += 3;
+      if (w)
+        ck.base.spin.emplace_back(b[at], b[at + 1], b[at + 2]), at += 3;
+    }
+    ck.cell = f.read<double>("cell_state");
+    std::vector<hsize_t> dims;
+    const auto rows = f.read<double>("rows", &dims);
+    if (dims.size() != 2)
+      f.fail("dataset /rows must be rows x values");
+    for (hsize_t i = 0; i < dims[0]; ++i)
+    {
+      const double *d = rows.data() + i * dims[1];
+      const double *e = d + dims[1];
+      Row r;
+      r.step = static_cast<std::uint64_t>(d[0]);
+      r.time = d[1];
+      std::copy(d + 2, d + 11, r.strain.data());
+      std::copy(d + 11, d + 20, r.stress.data());
+      double *dst[] = {&r.p,
+                       &r.q,
+                       &r.lode,
+                       &r.porosity,
+                       &r.coordination,
+                       &r.unbalanced,
+                       &r.kinetic,
+                       &r.inertial,
+                       &r.phi};
+      for (int k = 0; k < 9; ++k)
+        *dst[k] = d[20 + k];
+      const double *q = d + 29;
+      for (std::vector<double> *vec : {&r.wet, &r.wall})
+      {
+        if (q >= e || q + 1 + static_cast<std::size_t>(*q) > e)
+          f.fail("dataset /rows: a row is truncated");
+        vec->assign(q + 1, q + 1 + static_cast<std::size_t>(*q));
+        q += 1 + static_cast<std::size_t>(*q);
+      }
+      ck.rows.push_back(std::move(r));
+    }
+    if (ck.rows.empty())
+      f.fail("dataset /rows holds no row");
+    const auto m = f.read<double>("e0_and_L_last");
+    if (m.size() != 18)
+      f.fail("dataset /e0_and_L_last must hold 18 values");
+    std::copy(m.begin(), m.begin() + 9, ck.e0.data());
+    std::copy(m.begin() + 9, m.end(), ck.L_last.data());
+    ck.t0             = f.number_attribute("t0");
+    ck.n0             = static_cast<std::uint64_t>(f.number_attribute("n0"));
+    ck.porosity0      = f.number_attribute("porosity0");
+    ck.particle_steps = f.number_attribute("particle_steps");
+    ck.wall_before    = f.number_attribute("wall_before");
+    return ck;
+  }
+  catch (const InputError &)
+  {
+    throw;
+  }
+  catch (const std::exception &e)
+  {
+    throw InputError(std::string("rve --restart: ") + e.what());
+  }
+}
+
+/// Checkpointing of one loading path: where to write, how often, and the
+/// parts of the checkpoint that are not the path's own.
+struct PathCheckpointing
+{
+  std::uint64_t interval = 0; ///< DEM steps (0: none)
+  std::string file, temp, fingerprint;
+  PathCheckpoint fixed;                 ///< head, base, porosity0 (filled by the caller)
+  std::function<double()> wall_seconds; ///< wall time of this invocation so far
+  double particle_steps_before_path =
+      0; ///< particle-steps before the path (all invocations)
+  const PathCheckpoint *resume = nullptr; ///< continue this one
+};
+
+struct PathResult
+{
+  std::vector<Row> rows;
+  std::uint64_t steps = 0;
+  double rate         = 0;
+};
+
+/// One strain-controlled path to the target strain from the current state.
+template <typename CellT>
+PathResult run_path(CellT &cell,
+                    const std::string &path,
+                    double confining,
+                    const Settings &s,
+                    Progress *pr,
+                    PathCheckpointing *ckp = nullptr)
+{
+  PathResult r;
+  const double rho = cell.parameters().density;
+  r.rate           = s.rate > 0 ? s.rate
+                                : s.inertial * std::sqrt(confining / rho) / cell.mean_diameter();
+  micro::BoundaryControl c;
+  c.gain            = s.gain;
+  c.servo_interval  = s.servo_interval;
+  c.servo_stress    = s.servo_stress;
+  c.max_strain_rate = s.max_rate > 0 ? s.max_rate : 10.0 * r.rate;
+  micro::Vec3 ref   = micro::Vec3::Ones();
+  if constexpr (has_walls<CellT>)
+  {
+    micro::Walls::Params &w = walls_of(cell);
+    w.stress_controlled     = {false, false, false};
+    w.strain_rate.setZero();
+    w.max_strain_rate = c.max_strain_rate;
+    w.gain            = s.gain;
+    if (path == "isotropic")
+      w.strain_rate = micro::Vec3::Constant(r.rate);
+    else // triaxial or plane strain (simple shear is rejected with walls)
+    {
+      w.strain_rate[1] = r.rate;
+      for (int k : {0, 2})
+        if (k == 0 || path == "triaxial")
+        {
+          w.stress_controlled[k] = true;
+          w.target_stress[k]     = confining;
+        }
+    }
+    ref = w.lengths();
+    c   = micro::BoundaryControl{};
+  }
+  else if (path == "isotropic")
+    c.velocity_gradient = -r.rate * Mat3::Identity();
+  else if (path == "triaxial" || path == "plane strain")
+  {
+    // plane strain: zz is neither stress controlled nor strained (eps_zz = 0)
+    c.velocity_gradient(1, 1) = -r.rate;
+    for (int k : {0, 2})
+      if (k == 0 || path == "triaxial")
+      {
+        c.stress_controlled[k][k] = true;
+        c.target_stress(k, k)     = confining;
+      }
+  }
+  else // simple shear
+  {
+    c.velocity_gradient(0, 1) = r.rate;
+    for (int k : {1, 2})
+    {
+      c.stress_controlled[k][k] = true;
+      c.target_stress(k, k)     = confining;
+    }
+  }
+  const PathCheckpoint *resume = ckp ? ckp->resume : nullptr;
+  if (resume)
+    cell.import_state(read_cell_state_record(resume->cell)); // its control too
+  else
+    cell.set_control(c);
+  const double strain_per_step = r.rate * cell.time_step();
+  const double total_steps =
+      s.target / (path == "isotropic" ? 3.0 * strain_per_step : strain_per_step);
+  const std::uint64_t every =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(total_steps / s.rows));
+  Mat3 L_last = cell.velocity_gradient(); // of the next step
+  if (!resume)
+    cell.measure_step();
+  const Mat3 e0                 = resume             ? resume->e0
+                                  : has_walls<CellT> ? Mat3::Zero()
+                                                     : cell.measure().strain;
+  const double t0               = resume ? resume->t0 : cell.time();
+  const std::uint64_t n0        = resume ? resume->n0 : cell.steps();
+  std::uint64_t last_checkpoint = cell.steps();
+  bool resuming                 = resume != nullptr;
+  if (resume)
+  {
+    r.rows = resume->rows;
+    L_last = resume->L_last;
+  }
+  auto progress_of = [&](const Mat3 &e)
+  {
+    if (path == "isotropic")
+      return e.trace() / s.target;
+    if (path == "triaxial" || path == "plane strain")
+      return e(1, 1) / s.target;
+    return -2.0 * e(0, 1) / s.target;
+  };
+  while (true)
+  {
+    if (resuming)
+    {
+      // the checkpoint was written after this row and its checks
+      resuming               = false;
+      const double f         = progress_of(r.rows.back().strain);
+      const double remaining = (1.0 - f) * total_steps;
+      std::uint64_t n        = every;
+      if (remaining < every)
+        n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
+      advance(cell, n, L_last);
+      continue;
+    }
+    const micro::CellMeasure &m = cell.measure();
+    Row row;
+    row.step         = m.step - n0;
+    row.time         = m.time - t0;
+    row.strain       = m.strain - e0;
+    row.stress       = m.stress;
+    row.p            = m.inv.p;
+    row.q            = m.inv.q;
+    row.lode         = m.inv.lode;
+    row.porosity     = m.porosity;
+    row.coordination = m.coordination;
+    row.unbalanced   = m.unbalanced;
+    row.kinetic      = m.kinetic_energy;
+    row.inertial     = m.inertial_number;
+    row.phi          = mobilised_friction_angle(m.stress);
+    if constexpr (has_walls<CellT>)
+      fill_wall_row(cell, ref, e0, row);
+    else
+      fill_wet(cell, L_last, row);
+    r.rows.push_back(row);
+    const double f = progress_of(row.strain);
+    if (pr)
+    {
+      std::ostringstream i;
+      i << path << " step " << row.step << " q/p " << std::setprecision(3)
+        << (row.p > 0 ? row.q / row.p : 0.0) << " I " << row.inertial;
+      pr->update(f, i.str());
+    }
+    if (f >= 1.0)
+      break;
+    if (cell.steps() - n0 > s.max_steps)
+    {
+      std::ostringstream e;
+      e << "rve: " << path << " path did not reach Loading/Target strain = " << s.target
+        << " within Control/Max steps = " << s.max_steps << " steps";
+      throw std::runtime_error(e.str());
+    }
+    if (ckp && ckp->interval > 0 && cell.steps() - last_checkpoint >= ckp->interval)
+    {
+      last_checkpoint   = cell.steps();
+      PathCheckpoint ck = ckp->fixed;
+      append_cell_state(cell.export_state(), ck.cell);
+      ck.rows           = r.rows;
+      ck.e0             = e0;
+      ck.L_last         = L_last;
+      ck.t0             = t0;
+      ck.n0             = n0;
+      ck.particle_steps = ckp->particle_steps_before_path;
+      ck.wall_before    = ckp->fixed.wall_before + ckp->wall_seconds();
+      write_path_checkpoint(ckp->file, ckp->temp, ckp->fingerprint, ck);
+    }
+    std::uint64_t n = every;
+    // do not overshoot the target by more than one step
+    const double remaining = (1.0 - f) * total_steps;
+    if (remaining < every)
+      n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
+    advance(cell, n, L_last);
+  }
+  r.steps = cell.steps() - n0;
+  return r;
+}
+
+struct PathSummary
+{
+  Row peak, residual;
+  double peak_phi = 0;
+  Row peak_plane; ///< the row of the largest in-plane radius t
+};
+
+PathSummary summarise(const std::vector<Row> &rows)
+{
+  PathSummary s;
+  s.peak       = rows.front();
+  s.peak_plane = rows.front();
+  for (const Row &r : rows)
+  {
+    if (r.q > s.peak.q)
+      s.peak = r;
+    if (inplane_circle(r.stress).second > inplane_circle(s.peak_plane.stress).second)
+      s.peak_plane = r;
+    s.peak_phi = std::max(s.peak_phi, r.phi);
+  }
+  const std::size_t first = rows.size() - std::max<std::size_t>(1, rows.size() / 10);
+  Row m{};
+  m.stress.setZero();
+  m.strain.setZero();
+  const double n = rows.size() - first;
+  for (std::size_t k = first; k < rows.size(); ++k)
+  {
+    m.stress += rows[k].stress / n;
+    m.p += rows[k].p / n;
+    m.q += rows[k].q / n;
+    m.phi += rows[k].phi / n;
+    m.porosity += rows[k].porosity / n;
+    m.coordination += rows[k].coordination / n;
+  }
+  s.residual = m;
+  return s;
+}
+
+std::string json_number(double v)
+{
+  if (!std::isfinite(v))
+    return "null";
+  std::ostringstream o;
+  o << std::setprecision(10) << v;
+  return o.str();
+}
+
+void write_path_json(std::ostream &o,
+                     const PathSummary &ps,
+                     const std::string &indent,
+                     const bool plane)
+{
+  const Row &pk = ps.peak;
+  if (plane)
+  {
+    const auto [sp, tp] = inplane_circle(ps.peak_plane.stress);
+    o << indent << "\"peak_inplane_s\": " << json_number(sp) << ",\n"
+      << indent << "\"peak_inplane_t\": " << json_number(tp) << ",\n"
+      << indent << "\"peak_inplane_friction_angle_deg\": "
+      << json_number(sp > 0 ? std::asin(std::min(1.0, tp / sp)) * 180.0 / M_PI : 0.0)
+      << ",\n";
+  }
+  o << indent << "\"peak_q\": " << json_number(pk.q) << ",\n"
+    << indent << "\"p_at_peak\": " << json_number(pk.p) << ",\n"
+    << indent << "\"q_over_p_at_peak\": " << json_number(pk.p > 0 ? pk.q / pk.p : 0)
+    << ",\n"
+    << indent << "\"strain_at_peak\": [" << json_number(pk.strain(0, 0)) << ", "
+    << json_number(pk.strain(1, 1)) << ", " << json_number(pk.strain(2, 2)) << ", "
+    << json_number(pk.strain(0, 1)) << "],\n"
+    << indent << "\"peak_friction_angle_deg\": " << json_number(ps.peak_phi) << ",\n"
+    << indent << "\"residual_q\": " << json_number(ps.residual.q) << ",\n"
+    << indent << "\"residual_p\": " << json_number(ps.residual.p) << ",\n"
+    << indent << "\"residual_q_over_p\": "
+    << json_number(ps.residual.p > 0 ? ps.residual.q / ps.residual.p : 0) << ",\n"
+    << indent << "\"residual_friction_angle_deg\": " << json_number(ps.residual.phi)
+    << ",\n"
+    << indent << "\"residual_porosity\": " << json_number(ps.residual.porosity) << ",\n"
+    << indent << "\"residual_coordination\": " << json_number(ps.residual.coordination);
+}
+/// Capillary summary of a wet path (nothing for a dry one): S_r at the start
+/// of the loading path (after consolidation) and at its end, the largest
+/// identity residual.
+void write_wet_json(std::ostream &o,
+                    const std::vector<Row> &rows,
+                    const BridgeParameters &b,
+                    const std::string &indent)
+{
+  if (rows.empty() || rows.front().wet.empty())
+    return;
+  const std::size_t sr = wet_history_column("Sr");
+  const std::size_t ir = wet_history_column("identity_residual");
+  double res           = 0;
+  for (const Row &r : rows)
+    res = std::max(res, r.wet[ir]);
+  o << ",\n"
+    << indent << "\"capillary\": {\"suction\": " << json_number(b.suction)
+    << ", \"model\": \"" << b.model
+    << "\", \"initial_saturation\": " << json_number(rows.front().wet[sr])
+    << ", \"final_saturation\": " << json_number(rows.back().wet[sr])
+    << ", \"max_identity_residual\": " << json_number(res) << "}";
+}
+
+/// The stress measures of a path for summary.json "lode_limit_states"
+/// (coupling/rve/rve_lode.h): "stress" (the sig_* columns) and in a wet path
+/// "effective" (sigeff_*: total + s chi + B) and "effective_M" (+ M + clamp).
+std::vector<StressSeries> lode_series(const std::vector<Row> &rows)
+{
+  std::vector<StressSeries> s(rows.empty() || rows.front().wet.empty() ? 1 : 3);
+  s[0].name = "stress";
+  for (const Row &r : rows)
+    s[0].stress.push_back(r.stress);
+  if (s.size() == 3)
+  {
+    s[1].name = "effective";
+    s[2].name = "effective_M";
+    for (const Row &r : rows)
+    {
+      s[1].stress.push_back(wet_tensor(r.wet, "sigeff"));
+      s[2].stress.push_back(
+          Mat3(s[1].stress.back() + wet_tensor(r.wet, "M") + wet_tensor(r.wet, "clamp")));
+    }
+  }
+  return s;
+}
+} // namespace
+
+namespace
+{
+/// The fit of `test` through one state of each of its paths: the peak (the
+/// largest q, triaxial; the largest in-plane radius t, plane strain) or, with
+/// `residual`, the mean of the path's last rows.
+MohrCoulombFit fit_states(const std::vector<PathSummary> &paths,
+                          const CalibrationTest test,
+                          const bool residual = false)
+{
+  std::vector<double> a, b;
+  for (const PathSummary &sm : paths)
+    if (test == CalibrationTest::triaxial)
+    {
+      const Row &r = residual ? sm.residual : sm.peak;
+      a.push_back(r.p);
+      b.push_back(r.q);
+    }
+    else
+    {
+      const auto [sp, tp] =
+          inplane_circle(residual ? sm.residual.stress : sm.peak_plane.stress);
+      a.push_back(sp);
+      b.push_back(tp);
+    }
+  return test == CalibrationTest::triaxial ? fit_mohr_coulomb(a, b)
+                                           : fit_mohr_coulomb_plane(a, b);
+}
+
+/// secant_stiffness of a path's rows.
+SecantStiffness secant_of(const std::vector<Row> &rows, const CalibrationTest test)
+{
+  std::vector<Mat3> strain, stress;
+  for (const Row &r : rows)
+  {
+    strain.push_back(r.strain);
+    stress.push_back(r.stress);
+  }
+  return secant_stiffness(strain, stress, test);
+}
+} // namespace
+
+DryCalibration calibrate_dry(const micro::DryCell &base,
+                             const std::vector<double> &pressures,
+                             const double inertial,
+                             const double target_strain,
+                             const CalibrationTest test)
+{
+  Settings s;
+  s.gain      = 0.05;
+  s.tol       = 0.01;
+  s.max_steps = 100000000;
+  s.inertial  = inertial;
+  s.target    = target_strain;
+  s.rows      = 200;
+  std::vector<PathSummary> peaks;
+  std::vector<SecantStiffness> stiffness;
+  for (const double pc : pressures)
+  {
+    micro::DryCell cell = base;
+    consolidate(cell, pc, s, nullptr);
+    const std::vector<Row> rows =
+        run_path(cell, calibration_test_name(test), pc, s, nullptr).rows;
+    peaks.push_back(summarise(rows));
+    stiffness.push_back(secant_of(rows, test));
+  }
+  return {fit_states(peaks, test), fit_states(peaks, test, true), stiffness};
+}
+
+SecantStiffness secant_stiffness(const std::vector<Mat3> &strain,
+                                 const std::vector<Mat3> &stress,
+                                 const CalibrationTest test)
+{
+  if (strain.size() < 2 || strain.size() != stress.size())
+    throw std::invalid_argument("secant_stiffness: need at least 2 rows of strain and "
+                                "stress, of the same count");
+  auto rise = [&](const std::size_t k)
+  { return (stress[k](1, 1) - stress[k](0, 0)) - (stress[0](1, 1) - stress[0](0, 0)); };
+  double top = 0.0;
+  for (std::size_t k = 0; k < stress.size(); ++k)
+    top = std::max(top, rise(k));
+  if (!(top > 0.0))
+    throw std::invalid_argument("secant_stiffness: the deviator never rises");
+  std::size_t k = 1;
+  while (rise(k) < 0.5 * top)
+    ++k; // terminates: rise reaches top
+  const double w = (0.5 * top - rise(k - 1)) / (rise(k) - rise(k - 1));
+  auto at        = [&](const std::vector<Mat3> &v, int i, int j)
+  { return v[k - 1](i, j) + w * (v[k](i, j) - v[k - 1](i, j)); };
+  const double dy = at(stress, 1, 1) - stress[0](1, 1);
+  const double ey = at(strain, 1, 1);
+  SecantStiffness e;
+  if (test == CalibrationTest::triaxial)
+  {
+    e.youngs_modulus = dy / ey;
+    e.poisson_ratio  = -at(strain, 0, 0) / ey;
+  }
+  else
+  {
+    e.poisson_ratio  = (at(stress, 2, 2) - stress[0](2, 2)) / dy;
+    e.youngs_modulus = (1.0 - e.poisson_ratio * e.poisson_ratio) * dy / ey;
+  }
+  return e;
+}
+
+SecantStiffness mean_secant(const std::vector<SecantStiffness> &secants)
+{
+  SecantStiffness m;
+  for (const SecantStiffness &e : secants)
+  {
+    m.youngs_modulus += e.youngs_modulus / secants.size();
+    m.poisson_ratio += e.poisson_ratio / secants.size();
+  }
+  return m;
+}
+
+void check_rve(const dealii::ParameterHandler &prm)
+{
+  const Settings s = read_settings(prm);
+  if (s.source == "file")
+    (void)read_packing_file(s);
+}
+
+void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir)
+{
+  const auto wall0 = std::chrono::steady_clock::now();
+  Settings s       = read_settings(prm);
+  std::ostringstream printed;
+  prm.print_parameters(printed, dealii::ParameterHandler::PRM);
+  const std::string fingerprint = restart_fingerprint(printed.str());
+  // a restart: its checkpoint is input, read and checked before any work
+  std::optional<PathCheckpoint> resumed;
+  if (!restart_dir.empty())
+  {
+    if (s.path == "calibration" || s.walls)
+      throw InputError("rve --restart: Loading/Path = calibration and Cell/Boundary = "
+                       "walls write no checkpoints");
+    const fs::path file = fs::path(restart_dir) / "checkpoint.h5";
+    if (!fs::exists(file) && fs::exists(fs::path(restart_dir) / "summary.json"))
+    {
+      std::printf("rve: the run in %s already finished (summary.json is there, its "
+                  "checkpoint was removed at the end); nothing to do, nothing written\n",
+                  restart_dir.c_str());
+      return;
+    }
+    resumed = read_path_checkpoint(file.string(), fingerprint);
+    std::fprintf(stderr,
+                 "rve: restart from %s at path step %llu (%zu history rows)\n",
+                 file.c_str(),
+                 static_cast<unsigned long long>(resumed->rows.back().step),
+                 resumed->rows.size());
+  }
+  const PathCheckpoint *resume = resumed ? &*resumed : nullptr;
+  // 1. the packing: a file is input, read before anything is written
+  micro::Packing packing;
+  micro::PackingReport rep;
+  bool generated = false;
+  if (resume)
+    packing = resume->base;
+  else if (s.source == "file")
+    packing = read_packing_file(s);
+  OutputDirectory directory(s.dir, "rve", {});
+  OutputSet out(s.dir);
+  if (!resume && s.source != "file")
+  {
+    micro::CellParameters gp = s.cell;
+    gp.skin                  = -gp.skin * 0.5 * s.packing.d50; // mean radius
+    Progress pr(s.progress, "rve: generating packing");
+    packing   = micro::generate_packing(s.packing, s.contact, s.damping, gp, &rep);
+    generated = true;
+    pr.done();
+  }
+  double r_mean = 0;
+  for (double r : packing.radius)
+    r_mean += r / packing.size();
+  micro::CellParameters cp = s.cell;
+  cp.skin                  = -cp.skin * r_mean;
+  cp.print_time_step       = true;
+  auto sim_seconds         = [&]()
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0)
+        .count();
+  };
+  std::uint64_t particle_steps = 0;
+  struct
+  {
+    micro::WallMeasure measure; ///< the wall box after its compaction
+    double friction      = 0;   ///< friction coefficient during compaction
+    double core_porosity = 0;   ///< porosity away from the walls (micro::core_porosity)
+    double core_inset    = 0;   ///< distance of that core from every wall [m]
+  } wall_info;
+  std::ostream &json = out.open("summary.json");
+  auto run_cell      = [&](auto &base)
+  {
+    std::fprintf(
+        stderr,
+        "rve: %zu spheres, time step %.4g s (%.3g x min sqrt(m/kn)), skin %.3g m\n",
+        base.size(),
+        base.time_step(),
+        base.time_step() / base.critical_time_step(),
+        base.skin());
+
+    // the summary up to the loading path (a restart writes the checkpoint's)
+    std::ostringstream hj;
+    hj << std::setprecision(10);
+    hj << "{\n  \"path\": \"" << s.path << "\",\n  \"spheres\": " << base.size()
+       << ",\n  \"time_step\": " << json_number(base.time_step())
+       << ",\n  \"density_scaled\": " << json_number(s.cell.density)
+       << ",\n  \"initial_porosity\": " << json_number(1.0 - packing.solid_fraction());
+    if constexpr (has_walls<std::decay_t<decltype(base)>>)
+    {
+      const micro::WallMeasure &wm = wall_info.measure;
+      hj << ",\n  \"boundary\": \"walls\""
+         << ",\n  \"wall_box\": {\"porosity\": " << json_number(wm.porosity)
+         << ", \"pressure\": " << json_number(wm.stress.trace() / 3.0)
+         << ", \"compaction_friction\": " << json_number(wall_info.friction)
+         << ", \"core_porosity\": " << json_number(wall_info.core_porosity)
+         << ", \"core_inset\": " << json_number(wall_info.core_inset)
+         << ", \"lengths\": [" << json_number(wm.lengths[0]) << ", "
+         << json_number(wm.lengths[1]) << ", " << json_number(wm.lengths[2]) << "]}";
+    }
+    else
+      hj << ",\n  \"boundary\": \"periodic\"";
+    if (generated)
+      hj << ",\n  \"generation\": {\"porosity\": " << json_number(rep.porosity)
+         << ", \"pressure\": " << json_number(rep.pressure)
+         << ", \"coordination\": " << json_number(rep.coordination)
+         << ", \"friction_during_compression\": " << json_number(rep.friction_used)
+         << ", \"steps\": " << rep.steps << "}";
+
+    json << (resume ? resume->head : hj.str());
+    if (s.path != "calibration")
+    {
+      auto cell        = base;
+      double porosity0 = 0.0;
+      if (resume)
+      {
+        particle_steps = resume->particle_steps;
+        porosity0      = resume->porosity0;
+      }
+      else
+      {
+        Progress pc(s.progress, "rve: consolidation");
+        particle_steps += consolidate(cell, s.confining, s, &pc) * cell.size();
+        pc.done();
+        porosity0 = cell.measure().porosity;
+        if constexpr (has_walls<std::decay_t<decltype(base)>>)
+          porosity0 = micro::wall_measure(cell, walls_of(cell).lengths()).porosity;
+      }
+      PathCheckpointing ckp;
+      if (!has_walls<std::decay_t<decltype(base)>>)
+      {
+        ckp.interval                   = s.checkpoint_interval;
+        ckp.file                       = out.path("checkpoint.h5").string();
+        ckp.temp                       = out.tmp("checkpoint.h5").string();
+        ckp.fingerprint                = fingerprint;
+        ckp.fixed.head                 = resume ? resume->head : hj.str();
+        ckp.fixed.base                 = packing;
+        ckp.fixed.porosity0            = porosity0;
+        ckp.fixed.wall_before          = resume ? resume->wall_before : 0.0;
+        ckp.wall_seconds               = sim_seconds;
+        ckp.particle_steps_before_path = particle_steps;
+        ckp.resume                     = resume;
+      }
+      Progress pl(s.progress, "rve:");
+      PathResult r = run_path(cell, s.path, s.confining, s, &pl, &ckp);
+      pl.done();
+      particle_steps += r.steps * cell.size();
+      write_history(out.open("history.csv"), r.rows);
+      const PathSummary ps = summarise(r.rows);
+      json << ",\n  \"confining_pressure\": " << json_number(s.confining)
+           << ",\n  \"strain_rate\": " << json_number(r.rate)
+           << ",\n  \"porosity_after_consolidation\": " << json_number(porosity0)
+           << ",\n  \"steps\": " << r.steps << ",\n  \"remaps\": " << cell.remaps()
+           << ",\n";
+      write_path_json(json, ps, "  ", s.path == "plane strain");
+      write_wet_json(json, r.rows, s.bridges, "  ");
+      write_lode_limit_states(json, lode_series(r.rows), "  ");
+      if (!s.save_as.empty())
+        packing = base.packing();
+    }
+    else
+    {
+      std::vector<PathSummary> peaks;
+      std::vector<SecantStiffness> secants;
+      const bool plane = s.calibration_test == CalibrationTest::plane_strain;
+      json << ",\n  \"calibration_test\": \"" << calibration_test_name(s.calibration_test)
+           << "\",\n  \"tests\": [";
+      for (std::size_t k = 0; k < s.calibration.size(); ++k)
+      {
+        auto cell       = base;
+        const double pc = s.calibration[k];
+        Progress pr(s.progress,
+                    "rve: calibration " + std::to_string(k + 1) + "/" +
+                        std::to_string(s.calibration.size()));
+        particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
+        PathResult r =
+            run_path(cell, calibration_test_name(s.calibration_test), pc, s, &pr);
+        pr.done();
+        particle_steps += r.steps * cell.size();
+        write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
+        const PathSummary sm = summarise(r.rows);
+        peaks.push_back(sm);
+        secants.push_back(secant_of(r.rows, s.calibration_test));
+        json << (k ? ",\n" : "\n")
+             << "    {\n      \"confining_pressure\": " << json_number(pc)
+             << ",\n      \"history\": \"history_" << k + 1 << ".csv\",\n"
+             << "      \"secant_youngs_modulus\": "
+             << json_number(secants.back().youngs_modulus)
+             << ",\n      \"secant_poisson_ratio\": "
+             << json_number(secants.back().poisson_ratio) << ",\n";
+        write_path_json(json, sm, "      ", plane);
+        write_wet_json(json, r.rows, s.bridges, "      ");
+        json << "\n    }";
+      }
+      json << "\n  ]";
+      const MohrCoulombFit f     = fit_states(peaks, s.calibration_test);
+      const MohrCoulombFit fr    = fit_states(peaks, s.calibration_test, true);
+      const SecantStiffness mean = mean_secant(secants);
+      std::ostream &cj           = out.open("calibration.json");
+      cj << "{\n  \"model\": \""
+         << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
+                   : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression")
+         << "\",\n"
+         << "  \"friction_angle_deg\": " << json_number(f.friction_angle) << ",\n"
+         << "  \"cohesion\": " << json_number(f.cohesion) << ",\n"
+         << (plane ? "  \"slope_sin_phi\": " : "  \"slope_M\": ") << json_number(f.slope)
+         << ",\n"
+         << (plane ? "  \"intercept_t\": " : "  \"intercept_q\": ")
+         << json_number(f.intercept) << ",\n"
+         << "  \"rms_residual\": " << json_number(f.rms_residual) << ",\n"
+         << "  \"residual_friction_angle_deg\": " << json_number(fr.friction_angle)
+         << ",\n"
+         << "  \"residual_cohesion\": " << json_number(fr.cohesion) << ",\n"
+         << "  \"residual_rms_residual\": " << json_number(fr.rms_residual) << ",\n"
+         << "  \"secant_youngs_modulus\": " << json_number(mean.youngs_modulus) << ",\n"
+         << "  \"secant_poisson_ratio\": " << json_number(mean.poisson_ratio) << ",\n"
+         << "  \"limit_states\": [";
+      for (std::size_t k = 0; k < peaks.size(); ++k)
+      {
+        const Row &pk       = peaks[k].peak;
+        const auto [sp, tp] = inplane_circle(peaks[k].peak_plane.stress);
+        cj << (k ? ", " : "") << "{\"p\": " << json_number(pk.p)
+           << ", \"q\": " << json_number(pk.q);
+        if (plane)
+          cj << ", \"s\": " << json_number(sp) << ", \"t\": " << json_number(tp);
+        cj << "}";
+      }
+      cj << "]\n}\n";
+      json << ",\n  \"mohr_coulomb\": {\"friction_angle_deg\": "
+           << json_number(f.friction_angle)
+           << ", \"cohesion\": " << json_number(f.cohesion)
+           << ", \"rms_residual\": " << json_number(f.rms_residual) << "}";
+    }
+  };
+  double r_min = packing.radius.front(), r_max = r_min;
+  for (double r : packing.radius)
+  {
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  // wall box: walls tangent to the outer spheres in a host cell with a margin
+  // beyond any interaction range (a bridge lives at most to r_max of gap)
+  // compacted dry: the loose layer along the new walls densifies at low
+  // friction, then the friction is restored (the tangential spring history
+  // of this stage is not carried over to the run's cell)
+  auto wall_box = [&]()
+  {
+    micro::WallBox b =
+        micro::make_wall_box(packing, s.host_factor, 2.0 * (3.0 * r_max + cp.skin));
+    b.walls.modulus = s.contact.youngs_modulus;
+    const double f0 = s.contact.friction;
+    const double fc = s.wall_friction >= 0 ? s.wall_friction
+                      : generated          ? std::min(f0, rep.friction_used)
+                                           : f0;
+    micro::DryWallCell dry(b.packing, {s.contact}, {b.walls, s.damping}, cp);
+    Progress pw(s.progress, "rve: wall compaction");
+    auto &fr = dry.params<micro::LinearContact>().friction;
+    if (fc != f0)
+    {
+      fr = fc;
+      particle_steps += consolidate(dry, s.packing.pressure, s, &pw) * dry.size();
+      fr = f0;
+    }
+    particle_steps += consolidate(dry, s.packing.pressure, s, &pw) * dry.size();
+    pw.done();
+    wall_info.measure  = micro::wall_measure(dry, walls_of(dry).lengths());
+    wall_info.friction = fc;
+    // the core one largest diameter away from every wall, sampled at r_min / 10
+    const micro::Walls::Params &wp = walls_of(dry);
+    wall_info.core_inset           = 2.0 * r_max;
+    wall_info.core_porosity        = micro::core_porosity(
+        dry.packing(), wp.lo, wp.hi, wall_info.core_inset, 0.1 * r_min);
+    std::fprintf(
+        stderr,
+        "rve: wall box at %.4g Pa: porosity %.4f, %.4f at more than %.3g m from the "
+        "walls (compaction friction %.3g)\n",
+        wall_info.measure.stress.trace() / 3.0,
+        wall_info.measure.porosity,
+        wall_info.core_porosity,
+        wall_info.core_inset,
+        fc);
+    b.packing = dry.packing();
+    b.walls   = walls_of(dry);
+    return b;
+  };
+  if (s.bridges.enabled)
+  {
+    const auto bp = make_pendular_params(s.bridges, r_min, r_max);
+    if (s.walls)
+    {
+      const micro::WallBox b = wall_box();
+      micro::WetWallCell base(b.packing, {s.contact, bp}, {b.walls, s.damping}, cp);
+      run_cell(base);
+    }
+    else
+    {
+      micro::WetCell base(packing, {s.contact, bp}, {s.damping}, cp);
+      run_cell(base);
+    }
+  }
+  else if (s.walls)
+  {
+    const micro::WallBox b = wall_box();
+    micro::DryWallCell base(b.packing, {s.contact}, {b.walls, s.damping}, cp);
+    run_cell(base);
+  }
+  else
+  {
+    micro::DryCell base(packing, {s.contact}, {s.damping}, cp);
+    run_cell(base);
+  }
+  const double wall = sim_seconds() + (resume ? resume->wall_before : 0.0);
+  json << ",\n  \"wall_time\": " << json_number(wall)
+       << ",\n  \"particle_steps_per_second\": " << json_number(particle_steps / wall)
+       << "\n}\n";
+  prm.print_parameters(out.open("used.prm"), dealii::ParameterHandler::PRM);
+  out.commit();
+  if (!s.save_as.empty())
+    save_packing(packing, out.path(s.save_as).string(), out.tmp(s.save_as).string());
+  directory.keep();
+  std::error_code ec;
+  fs::remove(out.path("checkpoint.h5"), ec); // the results are complete
+  std::fprintf(stderr,
+               "rve: done in %.1f s (%.3g particle-steps/s); results in %s\n",
+               wall,
+               particle_steps / wall,
+               s.dir.c_str());
+}
+
+} // namespace coupling

@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""PNG figures of fe2 runs (docs/fe2.md "Outputs").
+
+    python3 examples/plot/plot_fe2.py out/footing_fe2/curve.csv
+    python3 examples/plot/plot_fe2.py out/footing_fe2 out/footing_continuum --output figs
+    python3 examples/plot/plot_fe2.py out/slope_fe2        # DIR/curve.csv
+
+Any curve.csv of `fe2`; several runs are drawn on the same axes, labelled by their
+directory. Writes into --output (default: the directory of the first run):
+
+  fe2_load_settlement.png  footing runs: mean footing pressure [kPa] against the
+                           settlement [mm] (the footing stage), with the analytic
+                           reference of each run's summary.json when it has one
+                           (`analytic`, `analytic_name`: Prandtl-Reissner q N_q ...)
+  fe2_gravity.png          gravity-increase runs: gravity factor and the share of
+                           points at failure against the step
+  fe2_strength_reduction.png  strength-reduction runs: each trial factor, stable or not
+
+Needs python3-matplotlib and python3-numpy.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_curve(path):
+    """curve.csv as {column: list}; numbers as float, other cells as text."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"{path}: no rows")
+
+    def value(x):
+        try:
+            return float(x)
+        except ValueError:
+            return x
+    return {k: [value(r[k]) for r in rows] for k in rows[0]}
+
+
+def read_summary(directory):
+    """summary.json beside the curve, or {} (fe2 may write NaN: Python reads it)."""
+    try:
+        with open(os.path.join(directory, "summary.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def footing(ax, runs):
+    drawn = False
+    for label, c, summary in runs:
+        if "settlement_m" not in c:
+            continue
+        rows = [k for k, s in enumerate(c["stage"]) if s == "footing"]
+        if not rows:
+            continue
+        s = [1e3 * c["settlement_m"][k] for k in rows]
+        p = [c["pressure_Pa"][k] / 1e3 for k in rows]
+        line, = ax.plot([0.0] + s, [p[0] if s[0] == 0 else 0.0] + p, marker=".", label=label)
+        ref = summary.get("analytic")
+        if isinstance(ref, (int, float)) and ref > 0 and math.isfinite(ref):
+            name = (summary.get("analytic_name") or "analytic").split(" (")[0]
+            ax.axhline(ref / 1e3, ls="--", color=line.get_color(),
+                       label=f"{name} {ref / 1e3:.1f} kPa" + (f" ({label})" if label else ""))
+        peak = summary.get("limit_pressure_Pa")
+        if summary.get("limit_detected") and isinstance(peak, (int, float)):
+            ax.plot([s[p.index(max(p))]], [peak / 1e3], "v", color=line.get_color(),
+                    label=f"limit {peak / 1e3:.1f} kPa" + (f" ({label})" if label else ""))
+        drawn = True
+    ax.set_xlabel("settlement [mm]")
+    ax.set_ylabel("mean footing pressure [kPa]")
+    ax.set_title("load-settlement")
+    return drawn
+
+
+def gravity(ax, runs):
+    drawn = False
+    ax2 = None
+    for label, c, _ in runs:
+        if "gravity_factor" not in c:
+            continue
+        rows = [k for k, s in enumerate(c["stage"]) if s == "gravity"]
+        if not rows:
+            continue
+        steps = [c["step"][k] for k in rows]
+        line, = ax.plot(steps, [c["gravity_factor"][k] for k in rows], marker=".",
+                        label=(label + ": " if label else "") + "gravity factor")
+        ax2 = ax2 or ax.twinx()
+        ax2.plot(steps, [c["failed_share"][k] for k in rows], ":", color=line.get_color(),
+                 label=(label + ": " if label else "") + "share at failure")
+        drawn = True
+    ax.set_xlabel("step")
+    ax.set_ylabel("gravity factor [-]")
+    ax.set_title("gravity increase")
+    if ax2:
+        ax2.set_ylabel("share of points at failure [-]")
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, l1 + l2, fontsize="small")
+    return drawn
+
+
+def strength_reduction(ax, runs):
+    drawn = False
+    for label, c, _ in runs:
+        if "strength_reduction_factor" not in c:
+            continue
+        f, ok = c["strength_reduction_factor"], c["stable"]
+        ax.plot(c["trial"], f, "-", color="0.7")
+        ax.plot([t for t, s in zip(c["trial"], ok) if s == 1],
+                [x for x, s in zip(f, ok) if s == 1], "o", label=(label or "") + " stable")
+        ax.plot([t for t, s in zip(c["trial"], ok) if s != 1],
+                [x for x, s in zip(f, ok) if s != 1], "x", label=(label or "") + " unstable")
+        drawn = True
+    ax.set_xlabel("trial")
+    ax.set_ylabel("strength reduction factor F [-]")
+    ax.set_title("strength reduction")
+    return drawn
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("curves", nargs="+", help="curve.csv files or run directories")
+    ap.add_argument("--output", help="directory of the PNGs (default: the first run's)")
+    ap.add_argument("--dpi", type=int, default=100)
+    args = ap.parse_args()
+    paths = [os.path.join(p, "curve.csv") if os.path.isdir(p) else p for p in args.curves]
+    runs = []
+    for p in paths:
+        d = os.path.dirname(os.path.abspath(p))
+        runs.append((os.path.basename(d) if len(paths) > 1 else None, read_curve(p),
+                     read_summary(d)))
+    out = args.output or os.path.dirname(os.path.abspath(paths[0]))
+    os.makedirs(out, exist_ok=True)
+    written = []
+    for name, draw in (("fe2_load_settlement.png", footing), ("fe2_gravity.png", gravity),
+                       ("fe2_strength_reduction.png", strength_reduction)):
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        if draw(ax, runs):
+            if name == "fe2_load_settlement.png" or name == "fe2_strength_reduction.png":
+                ax.legend(fontsize="small")
+            ax.grid(alpha=0.3)
+            fig.tight_layout()
+            fig.savefig(os.path.join(out, name), dpi=args.dpi)
+            written.append(name)
+        plt.close(fig)
+    if not written:
+        sys.exit("plot_fe2: no footing, gravity or strength-reduction rows in "
+                 + ", ".join(paths))
+    print(f"plot_fe2: wrote {', '.join(written)} in {out}")
+
+
+if __name__ == "__main__":
+    main()
