@@ -148,6 +148,32 @@ void Cell<S>::derive_from_radii()
           "Cell: no effect defines a stiffness: give a time step");
     dt_ = parameters_.safety * dt_crit_;
   }
+  // The tangential springs: two touching equal spheres slipping and spinning
+  // together oscillate at omega^2 = 7 ks / m (translation 2/m and both spins
+  // 2 r^2 / I = 5/m), stiffer than the normal mode (2 kn / m) for ks/kn >
+  // 2/7. The limit has the margin sqrt(m/kn) has on the normal mode: sqrt(2)
+  // / omega, i.e. sqrt(2 m / (7 ks)); with a larger ks/kn, a time step that
+  // passes sqrt(m/k) grows without bound (stability/micro_dem_time_step_limit).
+  if constexpr (Pair::template contains<LinearContact>())
+  {
+    const auto &c = std::get<Pair::template index<LinearContact>()>(pair_params_);
+    double dt_t   = 1e300;
+    if (c.stiffness_ratio > 0.0)
+      for (const Sphere &s : spheres_)
+      {
+        const double ks =
+            c.stiffness_ratio * LinearContact::stiffness(c, s.radius, r_max_);
+        dt_t = std::min(dt_t, std::sqrt(2.0 / (7.0 * s.inv_mass * ks)));
+      }
+    if (dt_ > dt_t)
+      throw std::invalid_argument(
+          "Cell: time step " + std::to_string(dt_) +
+          " s is above the stability limit of the tangential springs min sqrt(2 m / (7 "
+          "ks)) = " +
+          std::to_string(dt_t) +
+          " s (contact stiffness ratio ks/kn = " + std::to_string(c.stiffness_ratio) +
+          "): lower the time step (or its safety factor) or the stiffness ratio");
+  }
 }
 
 template <typename S>
