@@ -144,6 +144,13 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "IMPL-EX); each further one follows a solve with the same committed "
                     "matrix for the out-of-balance force, until it is below IMPL-EX "
                     "tolerance / 2. What remains is carried into the next step.");
+  prm.declare_entry("IMPL-EX acceleration",
+                    "0",
+                    Integer(0, 20),
+                    "impl-ex with IMPL-EX iterations > 1: Anderson acceleration of the "
+                    "corrector over this many previous corrections (0: plain corrector "
+                    "with the committed matrix, which converges slowly once points "
+                    "soften).");
   prm.declare_entry("Explicit substeps",
                     "50",
                     Integer(1, 1000000),
@@ -199,6 +206,7 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   solution_strategy       = prm.get("Solution strategy");
   impl_ex_tolerance       = prm.get_double("IMPL-EX tolerance");
   impl_ex_iterations      = prm.get_integer("IMPL-EX iterations");
+  impl_ex_acceleration    = prm.get_integer("IMPL-EX acceleration");
   explicit_substeps       = prm.get_integer("Explicit substeps");
   explicit_mass_safety    = prm.get_double("Explicit mass safety");
   explicit_damping        = prm.get_double("Explicit damping");

@@ -43,6 +43,7 @@ struct MacroParameters
   std::string solution_strategy      = "newton"; ///< newton | impl-ex | explicit
   double impl_ex_tolerance           = 0.0; ///< see SolverSettings::impl_ex_tolerance
   unsigned int impl_ex_iterations    = 1;   ///< see SolverSettings::impl_ex_iterations
+  unsigned int impl_ex_acceleration  = 0;   ///< see SolverSettings::impl_ex_acceleration
   unsigned int explicit_substeps     = 50;  ///< see ExplicitSettings::substeps
   double explicit_mass_safety        = 2.0; ///< see ExplicitSettings::mass_safety
   double explicit_damping            = 0.8; ///< see ExplicitSettings::damping

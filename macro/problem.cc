@@ -12,10 +12,12 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/petsc_precondition.h>
 #include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 #include <fstream>
@@ -615,8 +617,16 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
   owned_solution_.add(1.0, du);
   solution_        = owned_solution_;
   const double tol = settings_.solver.impl_ex_tolerance;
-  // corrector iterations with the same (committed) matrix: assemble_system
-  // without a matrix leaves it as it is
+  // Corrector iterations with the same (committed) matrix K_n: the
+  // fixed-point map x <- x + g(x), g = K_n^{-1} r(x) (assemble_system without
+  // a matrix leaves K_n as it is). With impl_ex_acceleration = m > 0 the
+  // update mixes the last m corrections (Anderson, type II): with
+  // dG_j = g_{j+1} - g_j and dX_j = x_{j+1} - x_j, gamma minimises
+  // |g - dG gamma| and x <- x + g - (dX + dG) gamma.
+  const unsigned int depth = settings_.solver.impl_ex_acceleration;
+  std::vector<LA::MPI::Vector> dG, dX;
+  LA::MPI::Vector g_old(owned_, comm_), x_old(owned_, comm_);
+  double previous = -1.0;
   for (unsigned int it = 1;; ++it)
   {
     n = assemble_system(false, zero_constraints_, gravity);
@@ -625,6 +635,7 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
     residual_ratio = n.residual / std::max(n.scale, 1e-300);
     if (settings_.solver.verbose)
       pcout_ << "    impl-ex " << it << "  |r| " << n.residual << "  scale " << n.scale
+             << (depth > 0 ? "  mixing " + std::to_string(dG.size()) : std::string())
              << "\n";
     iterations = it;
     if (it >= settings_.solver.impl_ex_iterations || residual_ratio <= 0.5 * tol)
@@ -638,6 +649,55 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
     {
       pcout_ << "  linear solver failed: " << e.what() << "\n";
       return false;
+    }
+    if (depth > 0)
+    {
+      // a rising residual means the mixed directions no longer describe the
+      // map (DEM noise, a point that changed regime): start the history anew
+      if (previous > 0.0 && n.residual > previous)
+      {
+        dG.clear();
+        dX.clear();
+      }
+      else if (it > 1)
+      {
+        dG.emplace_back(du);
+        dG.back().add(-1.0, g_old);
+        dX.emplace_back(owned_solution_);
+        dX.back().add(-1.0, x_old);
+        if (dG.size() > depth)
+        {
+          dG.erase(dG.begin());
+          dX.erase(dX.begin());
+        }
+      }
+      g_old    = du;
+      x_old    = owned_solution_;
+      previous = n.residual;
+      if (!dG.empty())
+      {
+        const unsigned int k = dG.size();
+        FullMatrix<double> A(k, k);
+        Vector<double> b(k), gamma(k);
+        double trace = 0.0;
+        for (unsigned int i = 0; i < k; ++i)
+        {
+          for (unsigned int j = 0; j <= i; ++j)
+            A(i, j) = A(j, i) = dG[i] * dG[j];
+          b(i) = dG[i] * du;
+          trace += A(i, i);
+        }
+        // Tikhonov shift: nearly parallel corrections stay solvable
+        for (unsigned int i = 0; i < k; ++i)
+          A(i, i) += 1e-10 * trace + 1e-300;
+        A.gauss_jordan();
+        A.vmult(gamma, b);
+        for (unsigned int j = 0; j < k; ++j)
+        {
+          du.add(-gamma(j), dX[j]);
+          du.add(-gamma(j), dG[j]);
+        }
+      }
     }
     owned_solution_.add(1.0, du);
     solution_ = owned_solution_;

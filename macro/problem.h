@@ -97,6 +97,12 @@ struct SolverSettings
   /// out-of-balance force (a modified-Newton corrector), until that force is
   /// below impl_ex_tolerance / 2. 1: pure IMPL-EX.
   unsigned int impl_ex_iterations = 1;
+  /// IMPL-EX corrector: Anderson acceleration over this many previous
+  /// corrections (0: plain modified Newton with the committed matrix). The
+  /// corrector is a fixed-point iteration x <- x + K_n^{-1} r(x) that
+  /// converges linearly once points soften; mixing the last corrections
+  /// (Walker & Ni 2011, type II) takes the slow directions out.
+  unsigned int impl_ex_acceleration = 0;
   ExplicitSettings explicit_dynamics;
   unsigned int fe_degree = 2; ///< FE_Q degree, 1 or 2
   /// B-bar strain: volumetric strain projected onto P_{k-1} per cell

@@ -171,6 +171,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                           : macro::SolutionStrategy::newton;
   s.solver.impl_ex_tolerance             = m.impl_ex_tolerance;
   s.solver.impl_ex_iterations            = m.impl_ex_iterations;
+  s.solver.impl_ex_acceleration          = m.impl_ex_acceleration;
   s.solver.explicit_dynamics.substeps    = m.explicit_substeps;
   s.solver.explicit_dynamics.mass_safety = m.explicit_mass_safety;
   s.solver.explicit_dynamics.damping     = m.explicit_damping;

@@ -14,7 +14,9 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 namespace coupling
 {
@@ -50,7 +52,8 @@ bool all_finite(const macro::Tangent3 &c)
 }
 
 constexpr double save_tag     = 7401.0; // DemMaterialPoint record
-constexpr double save_version = 3.0;    // 3: past-peak flag after the suction
+constexpr double save_version = 4.0;    // 3: past-peak flag after the suction;
+                                        // 4: the last moduli with contacts after it
 
 const std::array<std::array<unsigned int, 2>, 6> voigt = {
     {{{0, 0}}, {{1, 1}}, {{2, 2}}, {{0, 1}}, {{0, 2}}, {{1, 2}}}};
@@ -270,7 +273,9 @@ numerical_tangent(const micro::Cell<Scene> &cell, const DemControl &c, TrialInfo
   return to_macro_tangent(C);
 }
 
-macro::Tangent3 isotropic_part(const macro::Tangent3 &c)
+/// Bulk and shear moduli of the isotropic part of `c` [Pa] (the projection
+/// onto 3K P_vol + 2G P_dev).
+std::pair<double, double> isotropic_moduli(const macro::Tangent3 &c)
 {
   double c_iijj = 0.0, c_ijij = 0.0;
   for (unsigned int i = 0; i < 3; ++i)
@@ -279,13 +284,23 @@ macro::Tangent3 isotropic_part(const macro::Tangent3 &c)
       c_iijj += c[i][i][j][j];
       c_ijij += c[i][j][i][j];
     }
-  const double K            = c_iijj / 9.0;
-  const double G            = (c_ijij - 3.0 * K) / 10.0;
+  const double K = c_iijj / 9.0;
+  return {K, (c_ijij - 3.0 * K) / 10.0};
+}
+
+macro::Tangent3 isotropic_tangent(const double K, const double G)
+{
   const macro::Tangent3 vol = dealii::outer_product(dealii::unit_symmetric_tensor<3>(),
                                                     dealii::unit_symmetric_tensor<3>()) /
                               3.0;
   const macro::Tangent3 dev = dealii::identity_tensor<3>() - vol;
   return 3.0 * K * vol + 2.0 * G * dev;
+}
+
+macro::Tangent3 isotropic_part(const macro::Tangent3 &c)
+{
+  const auto [K, G] = isotropic_moduli(c);
+  return isotropic_tangent(K, G);
 }
 
 // ------------------------------------------------------------ preparation ----
@@ -464,7 +479,9 @@ DemMaterialPoint<S>::DemMaterialPoint(const Cell &prepared,
   control_.validate();
   if (!(suction >= 0.0 && std::isfinite(suction)))
     throw std::invalid_argument("DemMaterialPoint: suction must be >= 0 [Pa]");
-  floor_ = control_.tangent_floor * isotropic_part(micromechanical_tangent(committed_));
+  const macro::Tangent3 c0                = micromechanical_tangent(committed_);
+  floor_                                  = control_.tangent_floor * isotropic_part(c0);
+  std::tie(contact_bulk_, contact_shear_) = isotropic_moduli(c0);
   if constexpr (!(Cell::vectorised_pairs && Cell::vectorised_integration))
   {
     // once per process and scene: a scene off the vectorised kernels
@@ -499,7 +516,7 @@ macro::Tangent3 DemMaterialPoint<S>::tangent_of(const Cell &c,
                                                 TrialInfo *info) const
 {
   if (c.measure().contacts == 0)
-    return floor_;
+    return contactless_tangent();
   switch (type)
   {
     case TangentType::micromechanical:
@@ -524,12 +541,20 @@ macro::Tangent3 DemMaterialPoint<S>::tangent_of(const Cell &c,
 }
 
 template <typename S>
+macro::Tangent3 DemMaterialPoint<S>::contactless_tangent() const
+{
+  if (control_.contactless_last_tangent && contact_bulk_ > 0.0 && contact_shear_ > 0.0)
+    return control_.tangent_scale * isotropic_tangent(contact_bulk_, contact_shear_);
+  return floor_;
+}
+
+template <typename S>
 macro::Tangent3 DemMaterialPoint<S>::algorithmic_tangent(const macro::Strain3 &d,
                                                          const macro::Stress3 &stress,
                                                          TrialInfo *info) const
 {
   if (trial_.measure().contacts == 0)
-    return floor_;
+    return contactless_tangent();
   const double h =
       std::max(control_.perturbation, control_.algorithmic_perturbation * frobenius(d));
   const double rate = bounded_strain_rate(committed_, control_);
@@ -658,13 +683,19 @@ void DemMaterialPoint<S>::commit()
   if (!has_trial_)
     return;
   const macro::Strain3 d = strain_t_ - strain_n_;
-  if (frobenius(d) > 0.0 && trial_.measure().contacts > 0)
+  if (trial_.measure().contacts > 0)
   {
-    const macro::Stress3 ds =
-        to_macro_stress(trial_.measure().stress) - committed_stress();
-    const double denom = d * (micromechanical_tangent(trial_) * d);
-    if (denom > 0.0)
-      secant_n_ = std::clamp((ds * d) / denom, 1e-3, 10.0);
+    const macro::Tangent3 ct = micromechanical_tangent(trial_);
+    if (control_.contactless_last_tangent)
+      std::tie(contact_bulk_, contact_shear_) = isotropic_moduli(ct);
+    if (frobenius(d) > 0.0)
+    {
+      const macro::Stress3 ds =
+          to_macro_stress(trial_.measure().stress) - committed_stress();
+      const double denom = d * (ct * d);
+      if (denom > 0.0)
+        secant_n_ = std::clamp((ds * d) / denom, 1e-3, 10.0);
+    }
   }
   committed_        = trial_;
   strain_n_         = strain_t_;
@@ -707,6 +738,8 @@ void DemMaterialPoint<S>::save(std::vector<double> &data) const
   data.push_back(secant_n_);
   data.push_back(suction_);
   data.push_back(past_peak_ ? 1.0 : 0.0);
+  data.push_back(contact_bulk_);
+  data.push_back(contact_shear_);
   append_cell_state(committed_.export_state(), data);
 }
 
@@ -715,12 +748,16 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
 {
   auto bad = [](const std::string &what)
   { throw std::invalid_argument("DemMaterialPoint::load: " + what); };
-  constexpr std::size_t header = 2 + 6 + 6 + 3;
-  if (data.size() < header || data[0] != save_tag)
+  if (data.size() < 2 || data[0] != save_tag)
     bad("not a DemMaterialPoint record (wrong tag)");
-  if (data[1] != save_version)
-    bad("record version " + std::to_string(data[1]) + " is not supported (expected " +
-        std::to_string(save_version) + ")");
+  if (data[1] != save_version && data[1] != 3.0)
+    bad("record version " + std::to_string(data[1]) +
+        " is not supported (expected 3 or " + std::to_string(save_version) + ")");
+  const bool has_moduli    = data[1] >= 4.0;
+  const std::size_t header = 2 + 6 + 6 + 3 + (has_moduli ? 2 : 0);
+  if (data.size() < header)
+    bad("record of " + std::to_string(data.size()) +
+        " numbers is shorter than its header");
   std::size_t k = 2;
   macro::Strain3 eps;
   for (const auto &v : voigt)
@@ -729,6 +766,14 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
   const double secant  = data[k++];
   const double suction = data[k++];
   const double peak    = data[k++];
+  double bulk = contact_bulk_, shear = contact_shear_;
+  if (has_moduli)
+  {
+    bulk  = data[k++];
+    shear = data[k++];
+    if (!std::isfinite(bulk) || !std::isfinite(shear))
+      bad("the last moduli with contacts are not finite");
+  }
   if (!(suction >= 0.0 && std::isfinite(suction)) || !std::isfinite(secant))
     bad("suction or secant ratio is not finite (or suction < 0)");
   if (peak != 0.0 && peak != 1.0)
@@ -758,14 +803,16 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
   {
     bad(e.what());
   }
-  committed_ = c;
-  trial_     = c;
-  has_trial_ = false;
-  strain_n_  = eps;
-  strain_t_  = eps;
-  secant_n_  = secant;
-  suction_   = suction;
-  past_peak_ = peak == 1.0;
+  committed_     = c;
+  trial_         = c;
+  has_trial_     = false;
+  strain_n_      = eps;
+  strain_t_      = eps;
+  secant_n_      = secant;
+  suction_       = suction;
+  past_peak_     = peak == 1.0;
+  contact_bulk_  = bulk;
+  contact_shear_ = shear;
   // the step tangent is recomputed from the loaded cell (the same numbers)
   has_step_tangent_ = false;
 }

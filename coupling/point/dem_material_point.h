@@ -245,6 +245,10 @@ class DemMaterialPoint : public DemPoint
   macro::Tangent3 algorithmic_tangent(const macro::Strain3 &d,
                                       const macro::Stress3 &stress,
                                       TrialInfo *info) const;
+  /// The tangent of a cell without contacts: the floor, or the isotropic
+  /// part of the last committed tangent with contacts
+  /// (DemControl::contactless_last_tangent).
+  macro::Tangent3 contactless_tangent() const;
   const DemControl &control() const { return control_; }
   void set_tangent_type(TangentType t) { control_.tangent = t; }
   /// Trials that ended with a warning since construction [-].
@@ -268,6 +272,9 @@ class DemMaterialPoint : public DemPoint
   double secant_n_ = 1.0;   // committed secant ratio [-]
   bool past_peak_  = false; // reached the peak envelope in a committed state
   macro::Tangent3 floor_;   // isotropic floor [Pa]
+  // isotropic moduli of the last committed cell with contacts [Pa]
+  // (DemControl::contactless_last_tangent)
+  double contact_bulk_ = 0.0, contact_shear_ = 0.0;
   TrialInfo info_;
   macro::Tangent3 step_tangent_;  // Tangent update = step: of the committed cell
   bool has_step_tangent_ = false; // computed since the last commit

@@ -307,6 +307,14 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 1.0),
                     "Isotropic stiffness returned by a cell without contacts, as a "
                     "fraction of the initial affine bulk and shear moduli [-].");
+  prm.declare_entry(
+      "Tangent without contacts",
+      "floor",
+      Selection("floor|last"),
+      "Tangent of a committed cell that has no contacts: floor (Tangent "
+      "floor x the initial moduli) or last (the isotropic part of the last "
+      "committed tangent with contacts, x Tangent scale; for Macro/Solution "
+      "strategy = impl-ex, whose matrix is the committed one).");
   prm.declare_entry("Initial stress tolerance",
                     "0.01",
                     Double(0.0, 1.0),
@@ -344,6 +352,7 @@ DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
   c.friction_angle            = prm.get_double("Friction angle") * deg;
   c.cohesion                  = prm.get_double("Cohesion");
   c.tangent_floor             = prm.get_double("Tangent floor");
+  c.contactless_last_tangent  = prm.get("Tangent without contacts") == "last";
   c.stress_tolerance          = prm.get_double("Initial stress tolerance");
   c.max_preparation_steps     = prm.get_integer("Max preparation steps");
   prm.leave_subsection();

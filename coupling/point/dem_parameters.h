@@ -103,7 +103,13 @@ struct DemControl
   double residual_cohesion       = 0.0;
   double tangent_floor           = 1e-3; ///< isotropic floor, fraction of the initial
                                          ///< affine bulk/shear moduli [-]
-  double stress_tolerance = 1e-2;        ///< preparation: |sigma - target| / |target| [-]
+  /// A committed cell without contacts returns the isotropic part of the
+  /// last committed tangent it had with contacts (x tangent_scale) instead
+  /// of the floor (Coupling/Tangent without contacts = last). For IMPL-EX,
+  /// whose matrix is the committed one: a floor there puts a huge strain on
+  /// the point in the next solve.
+  bool contactless_last_tangent = false;
+  double stress_tolerance       = 1e-2; ///< preparation: |sigma - target| / |target| [-]
   std::uint64_t max_preparation_steps = 500000; ///< preparation budget [-]
 
   /// Throws std::invalid_argument naming the entry and its allowed range.

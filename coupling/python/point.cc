@@ -82,6 +82,7 @@ void bind_control(py::module_ &m)
       .def_readwrite("friction_angle", &DemControl::friction_angle, "[rad]")
       .def_readwrite("cohesion", &DemControl::cohesion, "[Pa]")
       .def_readwrite("tangent_floor", &DemControl::tangent_floor, "[-]")
+      .def_readwrite("contactless_last_tangent", &DemControl::contactless_last_tangent)
       .def_readwrite("stress_tolerance", &DemControl::stress_tolerance, "[-]")
       .def_readwrite("max_preparation_steps", &DemControl::max_preparation_steps)
       .def("validate", &DemControl::validate);

@@ -91,3 +91,59 @@ TEST(DemLostContacts, VeryLowConfinementExtension)
               static_cast<unsigned long long>(p.last_trial().total_steps()),
               p.last_trial().warning.c_str());
 }
+
+TEST(DemLostContacts, LastTangentWithContactsKeepsTheCommittedStiffness)
+{
+  // Coupling/Tangent without contacts = last: a committed cell without
+  // contacts returns the isotropic part of the last committed tangent it had
+  // with contacts (x Tangent scale), not the floor. Reference: that isotropic
+  // part, computed here from the committed compressed cell, to 1e-12; it is
+  // 1/Tangent floor = 1000x the floor's moduli for the prepared cell. It
+  // survives a save/load of the point (record version 4).
+  DemControl ctl               = coupling_test::control();
+  ctl.contactless_last_tangent = true;
+  ctl.tangent_update           = TangentUpdate::step;
+  DryMaterialPoint p(coupling_test::prepared_cell(), ctl);
+  const macro::Strain3 comp = -1e-4 * dealii::unit_symmetric_tensor<3>();
+  ASSERT_TRUE(p.trial(comp).ok);
+  p.commit();
+  const macro::Tangent3 with_contacts = p.tangent(TangentType::micromechanical);
+  const macro::Strain3 ext            = 5e-3 * dealii::unit_symmetric_tensor<3>();
+  ASSERT_TRUE(p.trial(ext).ok);
+  ASSERT_EQ(p.last_trial().contacts, 0u);
+  p.commit();
+  const auto r = p.trial(1.01 * ext); // the step tangent: of the committed, empty cell
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(p.last_trial().floor_tangent) << "flag: no contacts";
+  macro::Strain3 v = dealii::unit_symmetric_tensor<3>(), d;
+  d[0][1]          = 1.0;
+  // isotropic part of the last tangent with contacts: v:C:v = 9 K,
+  // d:C:d = 2 G d:d = 4 G (d has d_01 = d_10 = 1)
+  double c_iijj = 0.0, c_ijij = 0.0;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      c_iijj += with_contacts[i][i][j][j];
+      c_ijij += with_contacts[i][j][i][j];
+    }
+  const double K = c_iijj / 9.0, G = (c_ijij - 3.0 * K) / 10.0;
+  EXPECT_NEAR(v * (r.tangent * v), 9.0 * K, 1e-12 * 9.0 * K);
+  EXPECT_NEAR(d * (r.tangent * d), 4.0 * G, 1e-12 * 4.0 * G);
+  // the floor would be ~1e-3 of that
+  ctl.contactless_last_tangent = false;
+  DryMaterialPoint f(coupling_test::prepared_cell(), ctl);
+  ASSERT_TRUE(f.trial(ext).ok);
+  f.commit();
+  const auto rf = f.trial(1.01 * ext);
+  EXPECT_LT(v * (rf.tangent * v), 1e-2 * 9.0 * K);
+  // save/load keeps the moduli
+  std::vector<double> data;
+  p.save(data);
+  DemControl c2               = coupling_test::control();
+  c2.contactless_last_tangent = true;
+  c2.tangent_update           = TangentUpdate::step;
+  DryMaterialPoint q2(coupling_test::prepared_cell(), c2);
+  q2.load(data);
+  const auto rq = q2.trial(1.01 * ext);
+  EXPECT_NEAR(v * (rq.tangent * v), 9.0 * K, 1e-12 * 9.0 * K);
+}

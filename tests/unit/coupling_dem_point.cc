@@ -213,12 +213,13 @@ TEST(DemPoint, SaveLoadRestartsExactly)
   bad[1] = 1.0;
   rejects(bad, "version");
   bad = data;
-  // header of record version 3: tag, version, strain (6), stress (6), secant,
-  // suction, past-peak flag; then the cell state's counts (5), the spheres
-  bad[17] = 199.5; // number of spheres
+  // header of record version 4: tag, version, strain (6), stress (6), secant,
+  // suction, past-peak flag, the last bulk and shear moduli with contacts;
+  // then the cell state's counts (5), the spheres
+  bad[19] = 199.5; // number of spheres
   rejects(bad, "number of spheres");
   bad     = data;
-  bad[22] = data[22 + 14]; // id of the first sphere record := the second's
+  bad[24] = data[24 + 14]; // id of the first sphere record := the second's
   rejects(bad, "permutation");
   q.revert();
   EXPECT_TRUE(q.committed_stress() == p.committed_stress()); // unchanged
