@@ -541,8 +541,17 @@ File File::create(const std::string &path,
   long pid  = ::getpid();
   if (comm != MPI_COMM_NULL)
     MPI_Bcast(&pid, 1, MPI_LONG, 0, comm);
-  const std::string written = temp.empty() ? path + ".tmp." + std::to_string(pid) : temp;
-  const Handle fapl         = file_access(comm);
+  // the default temporary is hidden (.NAME.tmp.PID beside NAME): a killed
+  // run leaves nothing a user takes for a result
+  std::string written = temp;
+  if (written.empty())
+  {
+    const std::filesystem::path p(path);
+    written =
+        (p.parent_path() / ("." + p.filename().string() + ".tmp." + std::to_string(pid)))
+            .string();
+  }
+  const Handle fapl = file_access(comm);
   Handle f(H5Fcreate(written.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
   if (!all_ok(f.valid(), comm))
     throw Error(message(*ctx, "cannot create " + written));

@@ -16,8 +16,8 @@
 
 namespace coupling
 {
-/// Write `p` to `file` (written under `temp`, default file.tmp.PID, then
-/// renamed). Throws std::runtime_error naming the file on failure.
+/// Write `p` to `file` (written under `temp`, default the hidden .NAME.tmp.PID beside
+/// file, then renamed). Throws std::runtime_error naming the file on failure.
 void save_packing(const micro::Packing &p,
                   const std::string &file,
                   const std::string &temp = "");
