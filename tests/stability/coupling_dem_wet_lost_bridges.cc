@@ -1,7 +1,7 @@
 // A wet DEM point (200 spheres, D50 1 mm, pendular bridges at s = 100 kPa,
 // approx model) pulled apart until every capillary bridge has ruptured and
-// every contact has opened: an isotropic extension of 3 % per axis (gaps grow
-// by ~30 um between 1 mm neighbours, beyond the rupture gap of the bridges at
+// every contact has opened: an isotropic extension of 20 % per axis (gaps grow
+// by ~200 um between 1 mm neighbours, far beyond the rupture gap of the bridges at
 // s* = s R / gamma ~ 690, a few um; checked: 0 bridges after the trial).
 // Quantities and references: before the extension the cell carries bridges
 // and S_r > 0 (checked, so the test can fail if the bridges were absent);
