@@ -59,10 +59,14 @@ double levelled_mean(const std::vector<double> &x,
 
 LimitFinding find_footing_limit(const std::vector<double> &x,
                                 const std::vector<double> &q,
-                                const LimitCriteria &c)
+                                const LimitCriteria &c,
+                                const std::vector<double> &out_of_balance)
 {
   if (x.size() != q.size())
     throw std::invalid_argument("find_footing_limit: abscissae and loads differ in size");
+  if (!out_of_balance.empty() && out_of_balance.size() != q.size())
+    throw std::invalid_argument(
+        "find_footing_limit: out-of-balance and loads differ in size");
   LimitFinding f;
   if (x.empty())
   {
@@ -73,10 +77,20 @@ LimitFinding find_footing_limit(const std::vector<double> &x,
   const auto peak_it  = std::max_element(q.begin(), q.end());
   const std::size_t p = peak_it - q.begin();
   const double q_max  = *peak_it;
-  const double q_min_after =
-      p + 1 < q.size() ? *std::min_element(q.begin() + p + 1, q.end()) : q_max;
+  auto error          = [&](const std::size_t k)
+  { return out_of_balance.empty() ? 0.0 : std::max(0.0, out_of_balance[k]); };
+  // a row after the peak has fallen when it lies more than the drop, plus
+  // the out-of-balance of the two steps, below the peak: a fall within the
+  // equilibrium error of an unconverged step is not a peak
+  double q_min_after = q_max, q_low = q_max;
+  for (std::size_t k = p + 1; k < q.size(); ++k)
+  {
+    q_low = std::min(q_low, q[k]);
+    if (q[k] < (1.0 - c.drop - std::max(error(p), error(k))) * q_max)
+      q_min_after = std::min(q_min_after, q[k]);
+  }
   std::ostringstream os;
-  if (q_max > 0.0 && q_min_after < (1.0 - c.drop) * q_max)
+  if (q_max > 0.0 && q_min_after < q_max)
   {
     f.kind  = LimitKind::peak;
     f.value = q_max;
@@ -85,7 +99,8 @@ LimitFinding find_footing_limit(const std::vector<double> &x,
     const double r = levelled_mean(xa, qa, c.window, c.plateau_tolerance);
     f.residual     = r > 0.0 ? r : 0.0;
     os << "peak " << q_max << " at " << x[p] << ", falling to " << q_min_after
-       << " (more than " << 100 * c.drop << " % below the peak)";
+       << " (more than " << 100 * c.drop << " % below the peak"
+       << (out_of_balance.empty() ? "" : ", plus the steps' out-of-balance") << ")";
     if (f.residual > 0.0)
       os << "; residual plateau " << f.residual << " over the last " << c.window;
     f.description = os.str();
@@ -102,8 +117,11 @@ LimitFinding find_footing_limit(const std::vector<double> &x,
     f.description = os.str();
     return f;
   }
-  os << "no limit reached at " << x.back() << " (largest load " << q_max << " at " << x[p]
-     << ")";
+  os << "no limit reached at " << x.back() << " (largest load " << q_max << " at "
+     << x[p];
+  if (q_low < (1.0 - c.drop) * q_max)
+    os << "; the fall to " << q_low << " lies within the steps' out-of-balance";
+  os << ")";
   f.description = os.str();
   return f;
 }

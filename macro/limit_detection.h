@@ -55,10 +55,16 @@ struct LimitFinding
 /// settlement [m]) and loads `q` (e.g. footing pressure [Pa]), equal sizes.
 /// A peak (largest q, later fall below (1 - drop) q_max) wins over a plateau;
 /// after a peak, `residual` is the mean over the last window when that window
-/// levels off. Throws std::invalid_argument on unequal sizes.
+/// levels off. `out_of_balance` (optional, one per row: the step's
+/// out-of-balance force / load scale, curve.csv residual_ratio) widens the
+/// drop: row k counts as fallen below the peak row p only when
+/// q_k < (1 - drop - max(e_p, e_k)) q_max, so that the scatter of steps left
+/// out of balance (IMPL-EX without a converged corrector) is not read as a
+/// peak. Throws std::invalid_argument on unequal sizes.
 LimitFinding find_footing_limit(const std::vector<double> &x,
                                 const std::vector<double> &q,
-                                const LimitCriteria &criteria);
+                                const LimitCriteria &criteria,
+                                const std::vector<double> &out_of_balance = {});
 
 /// Collapse from a load-displacement curve: load factors `lambda`
 /// (increasing) and a displacement measure `u` (e.g. the largest

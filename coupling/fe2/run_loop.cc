@@ -459,10 +459,11 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       res.settlement_at_end = last.settlement;
       res.band_to_surface   = last.band_to_surface;
       // the capacity is what the curve shows, whatever stopped the stage
-      const macro::LimitFinding f =
-          macro::find_footing_limit(curve_values(curve.str(), "footing", "settlement_m"),
-                                    curve_values(curve.str(), "footing", "pressure_Pa"),
-                                    criteria);
+      const macro::LimitFinding f = macro::find_footing_limit(
+          curve_values(curve.str(), "footing", "settlement_m"),
+          curve_values(curve.str(), "footing", "pressure_Pa"),
+          criteria,
+          curve_values(curve.str(), "footing", "residual_ratio"));
       res.limit_kind        = macro::to_string(f.kind);
       res.limit_detected    = f.kind != macro::LimitKind::none;
       res.limit_pressure    = res.limit_detected ? f.value : 0.0;

@@ -15,8 +15,9 @@
 #     ~94 %, see the note);
 #   - the headline is honest: the failure detection's verdict, read again here
 #     from curve.csv by its rule (macro/limit_detection.h: a fall of more than
-#     Limit drop 2 % after the largest pressure is a peak; a 2 cm plateau within
-#     +-1 %; else none), is summary.json's limit_kind, and limit_pressure_Pa and
+#     Limit drop 2 % plus the two steps' out-of-balance after the largest
+#     pressure is a peak; a 2 cm plateau within +-1 %; else none), is
+#     summary.json's limit_kind, and limit_pressure_Pa and
 #     relative_error are written exactly when a limit was found;
 #   - the envelope is the cells' own (Coupling/Envelope = calibrated): the
 #     analytic reference uses their plane-strain peak angle (37-40 deg for
@@ -52,8 +53,9 @@ worst = max(float(r["residual_ratio"]) for r in rows)
 check(worst <= 0.15, f"every step out of balance by at most 15 % of the load scale (largest {worst:.3g})")
 s = [float(r["settlement_m"]) for r in rows]
 q = [float(r["pressure_Pa"]) for r in rows]
+e = [float(r["residual_ratio"]) for r in rows]
 p = q.index(max(q))
-if min(q[p:]) < 0.98 * q[p]:
+if any(q[k] < (0.98 - max(e[p], e[k])) * q[p] for k in range(p + 1, len(q))):
     kind = "peak"
 else:
     tail = [v for x, v in zip(s, q) if x >= s[-1] - 0.02 - 1e-12]

@@ -94,6 +94,33 @@ TEST(LimitDetection, NoiseBelowTheDropToleranceIsNoPeak)
   EXPECT_DOUBLE_EQ(f.at, s[s.size() - 2]);
 }
 
+TEST(LimitDetection, AFallWithinTheOutOfBalanceIsNoPeak)
+{
+  // The same rising curve ending in a 3 % fall: a peak for converged steps,
+  // but not when the two steps are each 3.5 % out of balance (pure IMPL-EX
+  // on the DEM footing scatters like this: a 3 % "peak" at 2.9 cm on Dec 22).
+  // The fall must exceed drop + max(e_peak, e_fallen) = 2 + 3.5 = 5.5 %.
+  const auto s = grid(0.0, 0.05, 50);
+  std::vector<double> q;
+  for (const double x : s)
+    q.push_back(1e5 + 1e6 * x);
+  q.back() = 0.97 * q[q.size() - 2];
+  LimitCriteria c;
+  c.drop = 0.02;
+  std::vector<double> e(q.size(), 1e-3);
+  EXPECT_EQ(find_footing_limit(s, q, c, e).kind, LimitKind::peak);
+  e.assign(q.size(), 0.035);
+  const LimitFinding f = find_footing_limit(s, q, c, e);
+  EXPECT_EQ(f.kind, LimitKind::none);
+  EXPECT_NE(f.description.find("within the steps' out-of-balance"), std::string::npos)
+      << f.description;
+  // a 6 % fall is more than 5.5 %: a peak again
+  q.back() = 0.94 * q[q.size() - 2];
+  EXPECT_EQ(find_footing_limit(s, q, c, e).kind, LimitKind::peak);
+  EXPECT_THROW(find_footing_limit(s, q, c, std::vector<double>(3, 0.0)),
+               std::invalid_argument);
+}
+
 TEST(LimitDetection, SlopeCollapseWhereTheDisplacementRunsAway)
 {
   // u = a lambda / (1 - lambda / lc): the rate a / (1 - lambda / lc)^2 is 50
