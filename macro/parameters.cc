@@ -143,7 +143,9 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "impl-ex: evaluations of the points per step at most (1: pure "
                     "IMPL-EX); each further one follows a solve with the same committed "
                     "matrix for the out-of-balance force, until it is below IMPL-EX "
-                    "tolerance / 2. What remains is carried into the next step.");
+                    "tolerance / 2, or below the tolerance when an iteration gained "
+                    "less than 20 % (the points' noise floor). What remains is "
+                    "carried into the next step.");
   prm.declare_entry("IMPL-EX acceleration",
                     "0",
                     Integer(0, 20),

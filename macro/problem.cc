@@ -626,7 +626,7 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
   const unsigned int depth = settings_.solver.impl_ex_acceleration;
   std::vector<LA::MPI::Vector> dG, dX;
   LA::MPI::Vector g_old(owned_, comm_), x_old(owned_, comm_);
-  double previous = -1.0;
+  double previous = -1.0, last_residual = -1.0;
   for (unsigned int it = 1;; ++it)
   {
     n = assemble_system(false, zero_constraints_, gravity);
@@ -638,8 +638,14 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
              << (depth > 0 ? "  mixing " + std::to_string(dG.size()) : std::string())
              << "\n";
     iterations = it;
-    if (it >= settings_.solver.impl_ex_iterations || residual_ratio <= 0.5 * tol)
+    // Stop at half the tolerance, or inside it once an iteration gains less
+    // than 20 %: the corrector has reached the points' noise floor (the DEM
+    // cells relax to a force tolerance), and further solves only cost.
+    const bool stalled = last_residual > 0.0 && n.residual > 0.8 * last_residual;
+    if (it >= settings_.solver.impl_ex_iterations || residual_ratio <= 0.5 * tol ||
+        (stalled && residual_ratio <= tol))
       break;
+    last_residual = n.residual;
     try
     {
       du = 0.0;
@@ -1115,7 +1121,12 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
       res.message = "maximum number of steps reached";
       break;
     }
-    const double step               = std::min(dl, stage.end - lambda);
+    // a remainder of less than 1 % of a step joins this step: a step of
+    // round-off length (a step of 0.033333 ends 1e-5 short of the end) would
+    // only re-solve the carried out-of-balance of IMPL-EX or shake explicit
+    // dynamics, and put a spurious last row into the curve
+    const double rest               = stage.end - lambda;
+    const double step               = rest < 1.01 * dl ? rest : dl;
     const double lnew               = lambda + step;
     unsigned int its                = 0;
     bool at_floor                   = false;
