@@ -786,9 +786,12 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
           for (auto &d : qp_data_.get_data(cell))
             d->point->commit();
   }
+  // kinetic energy of the free dofs: the prescribed ones move at the loading
+  // rate by construction, and their lumped mass is a numerical device
   double ke = 0.0;
   for (const auto i : owned_)
-    ke += 0.5 * mass_(i) * velocity_(i) * velocity_(i);
+    if (!zero_constraints_.is_constrained(i))
+      ke += 0.5 * mass_(i) * velocity_(i) * velocity_(i);
   kinetic_energy_ = Utilities::MPI::sum(ke, comm_);
   residual_ratio  = n.residual / std::max(n.scale, 1e-300);
   if (settings_.solver.verbose)
