@@ -626,7 +626,7 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
   const unsigned int depth = settings_.solver.impl_ex_acceleration;
   std::vector<LA::MPI::Vector> dG, dX;
   LA::MPI::Vector g_old(owned_, comm_), x_old(owned_, comm_);
-  double previous = -1.0, last_residual = -1.0;
+  double last_residual = -1.0; // of the previous iteration
   for (unsigned int it = 1;; ++it)
   {
     n = assemble_system(false, zero_constraints_, gravity);
@@ -639,9 +639,9 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
              << "\n";
     iterations = it;
     // Stop at half the tolerance, or inside it once an iteration gains less
-    // than 20 %: the corrector has reached the points' noise floor (the DEM
-    // cells relax to a force tolerance), and further solves only cost.
+    // than 20 %: the corrector has stagnated, and further solves only cost.
     const bool stalled = last_residual > 0.0 && n.residual > 0.8 * last_residual;
+    const bool rising  = last_residual > 0.0 && n.residual > last_residual;
     if (it >= settings_.solver.impl_ex_iterations || residual_ratio <= 0.5 * tol ||
         (stalled && residual_ratio <= tol))
       break;
@@ -660,7 +660,7 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
     {
       // a rising residual means the mixed directions no longer describe the
       // map (DEM noise, a point that changed regime): start the history anew
-      if (previous > 0.0 && n.residual > previous)
+      if (rising)
       {
         dG.clear();
         dX.clear();
@@ -677,9 +677,8 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
           dX.erase(dX.begin());
         }
       }
-      g_old    = du;
-      x_old    = owned_solution_;
-      previous = n.residual;
+      g_old = du;
+      x_old = owned_solution_;
       if (!dG.empty())
       {
         const unsigned int k = dG.size();

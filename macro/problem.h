@@ -95,7 +95,8 @@ struct SolverSettings
   /// IMPL-EX: evaluations of the points per step at most; after the first,
   /// each further one follows a solve with the same committed matrix for the
   /// out-of-balance force (a modified-Newton corrector), until that force is
-  /// below impl_ex_tolerance / 2. 1: pure IMPL-EX.
+  /// below impl_ex_tolerance / 2, or below impl_ex_tolerance once an
+  /// iteration gains less than 20 %. 1: pure IMPL-EX.
   unsigned int impl_ex_iterations = 1;
   /// IMPL-EX corrector: Anderson acceleration over this many previous
   /// corrections (0: plain modified Newton with the committed matrix). The

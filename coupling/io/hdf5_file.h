@@ -202,7 +202,8 @@ class File : public Node
 {
  public:
   /// New file that appears as `path` at commit(); until then it is written
-  /// as `temp` (default: the hidden .NAME.tmp.PID beside path, PID of rank 0). Collective.
+  /// as `temp` (default: the hidden .NAME.tmp.PID beside path, PID of rank 0).
+  /// Collective.
   static File create(const std::string &path,
                      const std::string &kind,
                      MPI_Comm comm           = MPI_COMM_NULL,

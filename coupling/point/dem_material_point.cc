@@ -683,7 +683,8 @@ void DemMaterialPoint<S>::commit()
   if (!has_trial_)
     return;
   const macro::Strain3 d = strain_t_ - strain_n_;
-  if (trial_.measure().contacts > 0)
+  if (trial_.measure().contacts > 0 &&
+      (control_.contactless_last_tangent || frobenius(d) > 0.0))
   {
     const macro::Tangent3 ct = micromechanical_tangent(trial_);
     if (control_.contactless_last_tangent)
