@@ -170,6 +170,20 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 0.99),
                     "explicit: local non-viscous damping coefficient (force -d |r_i| "
                     "sign v_i per dof).");
+  prm.declare_entry("Explicit tolerance",
+                    "0",
+                    Double(0.0, 1.0),
+                    "explicit: a load step whose out-of-balance force after its "
+                    "substeps exceeds this share of |f_int| + |f_ext| continues with "
+                    "the boundary held (dynamic relaxation) until it is below, at most "
+                    "Explicit hold substeps time steps (0: no hold; the out-of-balance "
+                    "is whatever the loading rate leaves).");
+  prm.declare_entry("Explicit hold substeps",
+                    "1000",
+                    Integer(0, 1000000),
+                    "explicit with Explicit tolerance > 0: time steps of the hold at "
+                    "most; a step still above the tolerance is kept and its "
+                    "residual_ratio in curve.csv says so.");
   prm.leave_subsection();
 }
 
@@ -212,6 +226,8 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   explicit_substeps       = prm.get_integer("Explicit substeps");
   explicit_mass_safety    = prm.get_double("Explicit mass safety");
   explicit_damping        = prm.get_double("Explicit damping");
+  explicit_tolerance      = prm.get_double("Explicit tolerance");
+  explicit_hold_substeps  = prm.get_integer("Explicit hold substeps");
   prm.leave_subsection();
   if (geometry == "footing" && !(footing_width > 0.0 && footing_width / 2 < width))
     throw std::invalid_argument("Macro/Footing width = " + std::to_string(footing_width) +

@@ -38,15 +38,17 @@ struct MacroParameters
   double newton_noise_tolerance  = 0.0; ///< accept a stagnating |r| below this (0: off)
   double newton_stagnation_ratio = 0.5; ///< stagnating: |r_k| > this |r_{k-1}|
   unsigned int newton_patience   = 0;   ///< see SolverSettings::newton_patience
-  unsigned int max_newton_iterations = 15;
-  bool line_search                   = true;
-  std::string solution_strategy      = "newton"; ///< newton | impl-ex | explicit
-  double impl_ex_tolerance           = 0.0; ///< see SolverSettings::impl_ex_tolerance
-  unsigned int impl_ex_iterations    = 1;   ///< see SolverSettings::impl_ex_iterations
-  unsigned int impl_ex_acceleration  = 0;   ///< see SolverSettings::impl_ex_acceleration
-  unsigned int explicit_substeps     = 50;  ///< see ExplicitSettings::substeps
-  double explicit_mass_safety        = 2.0; ///< see ExplicitSettings::mass_safety
-  double explicit_damping            = 0.8; ///< see ExplicitSettings::damping
+  unsigned int max_newton_iterations  = 15;
+  bool line_search                    = true;
+  std::string solution_strategy       = "newton"; ///< newton | impl-ex | explicit
+  double impl_ex_tolerance            = 0.0; ///< see SolverSettings::impl_ex_tolerance
+  unsigned int impl_ex_iterations     = 1;   ///< see SolverSettings::impl_ex_iterations
+  unsigned int impl_ex_acceleration   = 0;   ///< see SolverSettings::impl_ex_acceleration
+  unsigned int explicit_substeps      = 50;  ///< see ExplicitSettings::substeps
+  double explicit_mass_safety         = 2.0; ///< see ExplicitSettings::mass_safety
+  double explicit_damping             = 0.8; ///< see ExplicitSettings::damping
+  double explicit_tolerance           = 0.0; ///< see ExplicitSettings::tolerance
+  unsigned int explicit_hold_substeps = 1000; ///< see ExplicitSettings::hold_substeps
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   void parse_parameters(dealii::ParameterHandler &prm);

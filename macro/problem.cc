@@ -720,7 +720,11 @@ void Problem<dim>::update_lumped_mass()
     double sum = 0.0;
     for (auto e = matrix_.begin(i); e != matrix_.end(i); ++e)
       sum += std::abs(e->value());
-    mass_(i) = factor * sum;
+    // never below an earlier mass of the stage: the committed tangent of a
+    // point past its peak is soft, but the point unloads (or regains
+    // contacts) along a stiff branch within the load step, and a mass from
+    // the soft tangent alone lets that branch oscillate unstably
+    mass_(i) = std::max(static_cast<double>(mass_(i)), factor * sum);
   }
   mass_.compress(VectorOperation::insert);
 }
@@ -729,10 +733,13 @@ template <int dim>
 bool Problem<dim>::explicit_step(const LoadStage &stage,
                                  const double lambda_old,
                                  const double lambda_new,
+                                 unsigned int &time_steps,
                                  double &residual_ratio)
 {
   const ExplicitSettings &ex = settings_.solver.explicit_dynamics;
   const unsigned int n_sub   = std::max(1u, ex.substeps);
+  const unsigned int n_hold  = ex.tolerance > 0.0 ? ex.hold_substeps : 0;
+  time_steps                 = 0;
   // The committed state: its tangent scales the mass, its residual drives the
   // first time step.
   Norms n =
@@ -747,9 +754,20 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
                    &stage,
                    lambda_old,
                    lambda_old + (lambda_new - lambda_old) / n_sub);
-  for (unsigned int k = 1; k <= n_sub; ++k)
+  // k <= n_sub: loading time steps; then the hold with the boundary fixed
+  // until the out-of-balance force is inside the tolerance
+  for (unsigned int k = 1; k <= n_sub + n_hold; ++k)
   {
-    const double l1 = lambda_old + (lambda_new - lambda_old) * k / n_sub;
+    const bool loading = k <= n_sub;
+    if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300))
+      break;
+    if (k > 1)
+      for (const auto &cell : tria_.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (auto &d : qp_data_.get_data(cell))
+            d->point->commit();
+    const double l1 =
+        loading ? lambda_old + (lambda_new - lambda_old) * k / n_sub : lambda_new;
     // v_{k+1/2} = v_{k-1/2} + dt M^{-1} (r - damping |r| sign v), dt = 1
     for (const auto i : owned_)
     {
@@ -766,7 +784,8 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
       du(i) = v + f / mass_(i);
     }
     du.compress(VectorOperation::insert);
-    step_constraints_.distribute(du); // prescribed increments, hanging nodes
+    // prescribed increments (none in the hold), hanging nodes
+    (loading ? step_constraints_ : zero_constraints_).distribute(du);
     velocity_ = du;
     // External work over the time step (forces at its start): the loads on
     // the free dofs and the reactions f_int at the prescribed ones.
@@ -777,13 +796,12 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
     owned_solution_.add(1.0, du);
     solution_ = owned_solution_;
     n         = assemble_system(false, zero_constraints_, eval(stage.gravity, l1, 0.0));
+    ++time_steps;
     if (!n.points_ok || !std::isfinite(n.residual))
       return false;
-    if (k < n_sub)
-      for (const auto &cell : tria_.active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (auto &d : qp_data_.get_data(cell))
-            d->point->commit();
+    if (settings_.solver.verbose && !loading && (k - n_sub) % 50 == 0)
+      pcout_ << "    explicit hold " << k - n_sub << "  |r|/scale "
+             << n.residual / std::max(n.scale, 1e-300) << "\n";
   }
   // kinetic energy of the free dofs: the prescribed ones move at the loading
   // rate by construction, and their lumped mass is a numerical device
@@ -795,8 +813,8 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   residual_ratio  = n.residual / std::max(n.scale, 1e-300);
   if (settings_.solver.verbose)
     pcout_ << "    explicit  |r| " << n.residual << "  scale " << n.scale
-           << "  kinetic energy " << kinetic_energy_ << "  external work "
-           << external_work_ << "\n";
+           << "  time steps " << time_steps << "  kinetic energy " << kinetic_energy_
+           << "  external work " << external_work_ << "\n";
   return true;
 }
 
@@ -1109,6 +1127,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
   }
   if (ss.finished)
     return ss.result;
+  mass_                 = 0.0; // explicit dynamics: the stage's lumped mass only grows
   StageResult &res      = ss.result;
   double &lambda        = ss.lambda;
   double &dl            = ss.step;
@@ -1141,7 +1160,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     }
     else if (strategy == SolutionStrategy::explicit_dynamics)
     {
-      converged = explicit_step(stage, lambda, lnew, ratio);
+      converged = explicit_step(stage, lambda, lnew, its, ratio);
       if (!converged)
       {
         // the points were committed at every time step: no step to cut

@@ -83,6 +83,14 @@ struct ExplicitSettings
   /// Local non-viscous damping (Cundall): the damping force on a dof is
   /// -damping |r_i| sign(v_i), in [0, 1).
   double damping = 0.8;
+  /// Equilibrium at the end of a load step: when the out-of-balance force
+  /// after the substeps exceeds this share of |f_int| + |f_ext|, further
+  /// time steps run with the boundary held (dynamic relaxation) until it is
+  /// below, at most hold_substeps of them (0: no hold).
+  double tolerance = 0.0;
+  /// Time steps of the hold at most; a step that ends above the tolerance is
+  /// kept (the points are committed) and its residual_ratio says so.
+  unsigned int hold_substeps = 0;
 };
 
 /// Linear solver and Newton settings.
@@ -437,13 +445,16 @@ class Problem
                     unsigned int &iterations,
                     double &residual_ratio);
   /// One load step of explicit dynamics (ExplicitSettings::substeps time
-  /// steps); the points are committed after every time step but the last
-  /// (run_stage commits that one). false when a point failed.
+  /// steps, then the hold to ExplicitSettings::tolerance); the points are
+  /// committed after every time step but the last (run_stage commits that
+  /// one). time_steps: the time steps taken. false when a point failed.
   bool explicit_step(const LoadStage &stage,
                      double lambda_old,
                      double lambda_new,
+                     unsigned int &time_steps,
                      double &residual_ratio);
-  /// Nodal masses of explicit dynamics from the matrix just assembled.
+  /// Nodal masses of explicit dynamics from the matrix just assembled, never
+  /// below the stage's earlier ones (run_stage zeroes them).
   void update_lumped_mass();
   void commit_points(double &failed_share, double &new_share, double &max_util);
   void revert_points();

@@ -1169,7 +1169,18 @@ Fe2Result run_dim(const Fe2Parameters &p, MPI_Comm comm, const std::string &used
     {
       Fe2Parameters q        = p;
       q.control.plane_strain = dim == 2; // the macro points are plane-strain states
-      auto d                 = make_fe2_dem_driver<dim>(q, comm);
+      if (p.macro.solution_strategy == "explicit" && q.control.tangent_scale != 1.0)
+      {
+        // explicit dynamics uses the tangent only for the lumped masses, whose
+        // stability bound needs the full (upper-bound) stiffness: a scaled
+        // tangent, a device of Newton, would make them too light
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          std::cerr << "[fe2] explicit dynamics: Coupling/Tangent scale = "
+                    << q.control.tangent_scale
+                    << " ignored (the masses need the unscaled tangent)\n";
+        q.control.tangent_scale = 1.0;
+      }
+      auto d = make_fe2_dem_driver<dim>(q, comm);
       return run_fe2_with<dim>(q, comm, used, d.get());
     }
   }

@@ -169,14 +169,16 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                       : m.solution_strategy == "explicit"
                           ? macro::SolutionStrategy::explicit_dynamics
                           : macro::SolutionStrategy::newton;
-  s.solver.impl_ex_tolerance             = m.impl_ex_tolerance;
-  s.solver.impl_ex_iterations            = m.impl_ex_iterations;
-  s.solver.impl_ex_acceleration          = m.impl_ex_acceleration;
-  s.solver.explicit_dynamics.substeps    = m.explicit_substeps;
-  s.solver.explicit_dynamics.mass_safety = m.explicit_mass_safety;
-  s.solver.explicit_dynamics.damping     = m.explicit_damping;
-  s.solver.verbose                       = p.dem.print_newton;
-  const bool footing                     = m.geometry == "footing";
+  s.solver.impl_ex_tolerance               = m.impl_ex_tolerance;
+  s.solver.impl_ex_iterations              = m.impl_ex_iterations;
+  s.solver.impl_ex_acceleration            = m.impl_ex_acceleration;
+  s.solver.explicit_dynamics.substeps      = m.explicit_substeps;
+  s.solver.explicit_dynamics.mass_safety   = m.explicit_mass_safety;
+  s.solver.explicit_dynamics.tolerance     = m.explicit_tolerance;
+  s.solver.explicit_dynamics.hold_substeps = m.explicit_hold_substeps;
+  s.solver.explicit_dynamics.damping       = m.explicit_damping;
+  s.solver.verbose                         = p.dem.print_newton;
+  const bool footing                       = m.geometry == "footing";
   if (footing)
   {
     s.footing.half_width = 0.5 * m.footing_width;
