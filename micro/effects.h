@@ -79,6 +79,14 @@
 //     static constexpr std::size_t accumulator_size = M;
 //     static void save_accumulator(const Accumulator &a, double *out);
 //     static void load_accumulator(const double *in, Accumulator &a);
+//
+//     // ---- optional: the effect's input entries, as data ----
+//     // An effect that a scene adds to the dry contacts (rolling resistance)
+//     // names the entries that set its Params in an input file; micro reads
+//     // no input file, coupling declares and reads them (coupling/point/
+//     // scenes.h). The first entry is the switch: 0 = the effect is off.
+//     static constexpr const char *name = "...";
+//     static constexpr std::array<ParameterEntry<Params>, K> entries = {...};
 //   };
 //
 // Per-pair state lifetime: the state of a pair (i, j) is kept, keyed by the
@@ -159,6 +167,21 @@ struct PairGeometry
   Vec3 w1;         ///< spin of sphere 1 [rad/s]
   Vec3 w2;         ///< spin of sphere 2 [rad/s]
   double dt;       ///< time step [s]
+};
+
+/// One input entry of an effect's Params (see "the effect's input entries"
+/// above): the value of `member` must lie in [lo, hi] ((lo, hi] when
+/// lo_open); `value` is its default.
+template <typename Params>
+struct ParameterEntry
+{
+  const char *name; ///< entry name in the input file
+  double Params::*member;
+  double value;     ///< default
+  double lo, hi;    ///< allowed range
+  bool lo_open;     ///< lo itself excluded
+  const char *unit; ///< e.g. "-", "Pa"
+  const char *doc;  ///< documentation of the entry
 };
 
 /// Scene of effects: a pair model and a body model.

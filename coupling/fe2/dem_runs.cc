@@ -398,7 +398,9 @@ void AdaptivePoint<S>::output_fields(std::vector<double> &values) const
   dem_.output_fields(values);
 }
 
-template class AdaptivePoint<micro::DryScene>;
+#define COUPLING_INSTANTIATE_ADAPTIVE(S) template class AdaptivePoint<S>;
+COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_ADAPTIVE)
+#undef COUPLING_INSTANTIATE_ADAPTIVE
 template class AdaptivePoint<micro::WetScene>;
 
 double point_suction_stress(const macro::MaterialPoint &p)
@@ -432,7 +434,8 @@ std::pair<double, double> radius_range(const micro::Packing &p)
 }
 
 /// The wet template of `dry` at suction s [Pa].
-micro::WetCell wet_template(micro::DryCell dry,
+template <typename S>
+micro::WetCell wet_template(micro::Cell<S> dry,
                             const micro::capillary::PendularBridge::Params &bridge,
                             const double suction)
 {
@@ -450,7 +453,9 @@ double max_suction(const macro::LoadingParameters &ld)
   return ld.suction_distribution == "uniform" ? ld.suction : ld.suction_cap;
 }
 
-template <int dim>
+/// The DEM fidelities; DryS: the contact scene of the points without
+/// bridges (coupling/point/scenes.h).
+template <int dim, typename DryS>
 class DemDriver : public Fe2Driver<dim>
 {
  public:
@@ -460,8 +465,8 @@ class DemDriver : public Fe2Driver<dim>
       , root_(dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
     const auto t0 = Clock::now();
-    dry_          = std::make_unique<micro::DryCell>(make_dry_template(p.micro));
-    dry_cells_    = std::make_shared<PreparedCells<micro::DryScene>>(*dry_, p.control);
+    dry_ = std::make_unique<micro::Cell<DryS>>(make_contact_template<DryS>(p.micro));
+    dry_cells_ = std::make_shared<PreparedCells<DryS>>(*dry_, p.control);
     if (p.bridges.enabled)
     {
       const auto [r_min, r_max] = radius_range(dry_->packing());
@@ -954,8 +959,8 @@ class DemDriver : public Fe2Driver<dim>
   CalibrationReport calibration_; // Coupling/Envelope = calibrated
   Fe2Context<dim> ctx_;
   double k0_ = 0.5;
-  std::unique_ptr<micro::DryCell> dry_;
-  std::shared_ptr<PreparedCells<micro::DryScene>> dry_cells_;
+  std::unique_ptr<micro::Cell<DryS>> dry_;
+  std::shared_ptr<PreparedCells<DryS>> dry_cells_;
   micro::capillary::PendularBridge::Params bridge_;
   std::map<double, std::shared_ptr<PreparedCells<micro::WetScene>>> wet_cells_;
   double template_seconds_ = 0.0, preparation_seconds_ = 0.0, initial_imbalance_ = 0.0;
@@ -1018,7 +1023,21 @@ class CalibratedDriver : public Fe2Driver<dim>
 template <int dim>
 std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p, MPI_Comm comm)
 {
-  return std::make_unique<DemDriver<dim>>(p, comm);
+  if (p.bridges.enabled)
+    require_no_extra_effects(p.micro.effects, "capillary bridges");
+  if (p.dem.calibrated_envelope)
+    require_no_extra_effects(p.micro.effects,
+                             "Coupling/Envelope = calibrated (its calibration runs "
+                             "dry cells)");
+  std::unique_ptr<Fe2Driver<dim>> d;
+  with_contact_scene(p.micro.effects,
+                     dealii::Utilities::MPI::this_mpi_process(comm) == 0,
+                     [&](auto scene)
+                     {
+                       using S = typename decltype(scene)::type;
+                       d       = std::make_unique<DemDriver<dim, S>>(p, comm);
+                     });
+  return d;
 }
 
 template std::unique_ptr<Fe2Driver<2>> make_fe2_dem_driver<2>(const Fe2Parameters &,
@@ -1031,6 +1050,9 @@ template std::unique_ptr<Fe2Driver<3>> make_fe2_dem_driver<3>(const Fe2Parameter
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
+  require_no_extra_effects(p.micro.effects,
+                           "the continuum calibration (Coupling/Fidelity = continuum; "
+                           "it runs dry cells)");
   const auto t0 = Clock::now();
   std::vector<double> v(5, 0.0); // phi, c, rms of the peak fit; phi, c of the residual
   std::vector<double> suctions;

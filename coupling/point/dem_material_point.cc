@@ -903,10 +903,7 @@ void DemMaterialPoint<S>::record(PointRecord &r) const
 
 micro::DryCell make_dry_template(const MicroParameters &m, micro::PackingReport *report)
 {
-  m.validate();
-  const micro::Packing p =
-      micro::generate_packing(m.packing, m.contact, m.damping, m.cell, report);
-  return micro::DryCell(p, {m.contact}, {m.damping}, m.cell);
+  return make_contact_template<micro::DryScene>(m, report);
 }
 
 micro::Mat3 round_stress(const micro::Mat3 &t, const double bin)
@@ -921,21 +918,21 @@ micro::Mat3 round_stress(const micro::Mat3 &t, const double bin)
 }
 
 // ----------------------------------------------------- instantiations -------
-// A wet scene adds its lines here.
-template double bounded_strain_rate(const micro::Cell<micro::DryScene> &,
-                                    const DemControl &);
-template RunReport impose_and_relax(micro::Cell<micro::DryScene> &,
-                                    const macro::Strain3 &,
-                                    double,
-                                    const DemControl &);
-template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::DryScene> &,
-                                                 bool);
-template macro::Tangent3
-numerical_tangent(const micro::Cell<micro::DryScene> &, const DemControl &, TrialInfo *);
-template PreparationReport
-prepare_cell(micro::Cell<micro::DryScene> &, const micro::Mat3 &, const DemControl &);
-template class PreparedCells<micro::DryScene>;
-template class DemMaterialPoint<micro::DryScene>;
+// The contact scenes follow their list (coupling/point/scenes.h); a wet
+// scene adds its lines here.
+#define COUPLING_INSTANTIATE_POINT(S)                                                    \
+  template double bounded_strain_rate(const micro::Cell<S> &, const DemControl &);       \
+  template RunReport impose_and_relax(                                                   \
+      micro::Cell<S> &, const macro::Strain3 &, double, const DemControl &);             \
+  template macro::Tangent3 micromechanical_tangent(const micro::Cell<S> &, bool);        \
+  template macro::Tangent3 numerical_tangent(                                            \
+      const micro::Cell<S> &, const DemControl &, TrialInfo *);                          \
+  template PreparationReport prepare_cell(                                               \
+      micro::Cell<S> &, const micro::Mat3 &, const DemControl &);                        \
+  template class PreparedCells<S>;                                                       \
+  template class DemMaterialPoint<S>;
+COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_POINT)
+#undef COUPLING_INSTANTIATE_POINT
 
 template double bounded_strain_rate(const micro::Cell<micro::WetScene> &,
                                     const DemControl &);

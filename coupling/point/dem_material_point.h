@@ -290,6 +290,17 @@ using WetMaterialPoint = DemMaterialPoint<micro::WetScene>;
 /// cell parameters. Throws std::invalid_argument on bad parameters.
 micro::DryCell make_dry_template(const MicroParameters &m,
                                  micro::PackingReport *report = nullptr);
+/// The same for contact scene S (coupling/point/scenes.h): the extra
+/// effects' parameters from m.effects.
+template <typename S>
+micro::Cell<S> make_contact_template(const MicroParameters &m,
+                                     micro::PackingReport *report = nullptr)
+{
+  m.validate();
+  const micro::Packing p =
+      micro::generate_packing(m.packing, m.contact, m.damping, m.cell, report);
+  return micro::Cell<S>(p, pair_params<S>(m.contact, m.effects), {m.damping}, m.cell);
+}
 
 /// Round every component of a target stress to the nearest multiple of
 /// `bin` [Pa] (bin <= 0: unchanged), so that nearby states share one
@@ -350,8 +361,11 @@ make_dry_point_factory(
   };
 }
 
-extern template class DemMaterialPoint<micro::DryScene>;
-extern template class PreparedCells<micro::DryScene>;
+#define COUPLING_EXTERN_POINT(S)                                                         \
+  extern template class DemMaterialPoint<S>;                                             \
+  extern template class PreparedCells<S>;
+COUPLING_CONTACT_SCENES(COUPLING_EXTERN_POINT)
+#undef COUPLING_EXTERN_POINT
 extern template class DemMaterialPoint<micro::WetScene>;
 extern template class PreparedCells<micro::WetScene>;
 

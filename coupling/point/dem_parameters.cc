@@ -415,6 +415,7 @@ void declare_micro_parameters(dealii::ParameterHandler &prm)
                     "1",
                     Integer(0, 2),
                     "Index of the vertical axis (0 x, 1 y, 2 z) [-].");
+  declare_effect_entries(prm);
   prm.leave_subsection();
 }
 
@@ -438,6 +439,7 @@ MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm)
   m.rotation                = rotation_mode(prm.get("Rotation"));
   m.rotation_seed           = prm.get_integer("Rotation seed");
   m.vertical_axis           = prm.get_integer("Vertical axis");
+  m.effects                 = parse_effect_entries(prm, "Micro");
   prm.leave_subsection();
   m.validate();
   return m;

@@ -12,6 +12,8 @@
 // there, and docs/coupling.md.
 #pragma once
 
+#include "coupling/point/scenes.h"
+
 #include <cstdint>
 #include <deal.II/base/parameter_handler.h>
 #include <micro/dry.h>
@@ -124,6 +126,7 @@ struct MicroParameters
   micro::LinearContact::Params contact;    ///< E or kn, ks/kn, friction
   micro::LocalDamping::Params damping;     ///< local damping coefficient
   micro::CellParameters cell;              ///< density, time-step safety
+  ExtraEffects effects; ///< extra contact effects (coupling/point/scenes.h)
   RotationMode rotation       = RotationMode::none;
   std::uint64_t rotation_seed = 1; ///< seed of the per-point rotations [-]
   unsigned int vertical_axis  = 1; ///< 0 x, 1 y, 2 z: the axis of a K0 state

@@ -5,6 +5,7 @@
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/hdf5_file.h"
 #include "coupling/io/packing_io.h"
+#include "coupling/point/scenes.h"
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
 #include "micro/packing.h"
@@ -95,6 +96,7 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     Double(0, 89),
                     "Inter-particle friction angle phi_mu [deg] (26.565 = tan^-1 0.5).");
   prm.declare_entry("Damping", "0.2", Double(0, 0.99), "Local non-viscous damping [-].");
+  declare_effect_entries(prm);
   prm.leave_subsection();
 
   prm.enter_subsection("Cell");
@@ -432,6 +434,7 @@ struct Settings
   bool progress                     = true;
   double density_nominal            = 0;
   BridgeParameters bridges;     ///< wet scene when bridges.enabled
+  ExtraEffects effects;         ///< extra contact effects (coupling/point/scenes.h)
   bool walls           = false; ///< Cell/Boundary = walls
   double host_factor   = 1.5;
   double wall_friction = -1; ///< Cell/Wall compaction friction
@@ -460,6 +463,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
   s.contact.friction        = std::tan(prm.get_double("Friction angle") * M_PI / 180.0);
   s.damping.coefficient     = prm.get_double("Damping");
+  s.effects                 = parse_effect_entries(prm, "Material");
   prm.leave_subsection();
   prm.enter_subsection("Cell");
   s.walls         = prm.get("Boundary") == "walls";
@@ -498,6 +502,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.progress            = prm.get_bool("Progress");
   prm.leave_subsection();
 
+  if (s.bridges.enabled)
+    require_no_extra_effects(s.effects, "capillary bridges");
+  if (s.walls)
+    require_no_extra_effects(s.effects, "Cell/Boundary = walls");
   if (s.walls && s.path == "simple shear")
     throw InputError("rve: Loading/Path = simple shear needs Cell/Boundary = periodic "
                      "(the wall box has no shear walls)");
@@ -650,7 +658,10 @@ void fill_wall_row(const CellT &cell, const micro::Vec3 &ref, const Mat3 &e0, Ro
     row.wet = wet_history_values(cell, wm.volume, wm.stress);
 }
 
-inline void fill_wet(const micro::DryCell &, const Mat3 &, Row &) {}
+template <typename S>
+void fill_wet(const micro::Cell<S> &, const Mat3 &, Row &)
+{
+}
 inline void fill_wet(const micro::WetCell &c, const Mat3 &L_last, Row &r)
 {
   r.wet = wet_history_values(c, L_last);
@@ -659,15 +670,8 @@ inline void fill_wet(const micro::WetCell &c, const Mat3 &L_last, Row &r)
 /// Advance n steps; L_last receives the velocity gradient of the last step
 /// (wet scenes only: the capillary identity needs the volume the last
 /// forces were evaluated in; the servo changes L after each step).
-inline void advance(micro::DryCell &c, std::uint64_t n, Mat3 &)
-{
-  c.step(n);
-}
-inline void advance(micro::DryWallCell &c, std::uint64_t n, Mat3 &)
-{
-  c.step(n);
-}
-inline void advance(micro::WetWallCell &c, std::uint64_t n, Mat3 &)
+template <typename S>
+void advance(micro::Cell<S> &c, std::uint64_t n, Mat3 &)
 {
   c.step(n);
 }
@@ -1738,10 +1742,17 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
     run_cell(base);
   }
   else
-  {
-    micro::DryCell base(packing, {s.contact}, {s.damping}, cp);
-    run_cell(base);
-  }
+    with_contact_scene(s.effects,
+                       true,
+                       [&](auto scene)
+                       {
+                         using S = typename decltype(scene)::type;
+                         micro::Cell<S> base(packing,
+                                             pair_params<S>(s.contact, s.effects),
+                                             {s.damping},
+                                             cp);
+                         run_cell(base);
+                       });
   const double wall = sim_seconds() + (resume ? resume->wall_before : 0.0);
   json << ",\n  \"wall_time\": " << json_number(wall)
        << ",\n  \"particle_steps_per_second\": " << json_number(particle_steps / wall)
