@@ -25,6 +25,7 @@
 #include "micro/damping.h"
 #include "micro/effects.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -54,6 +55,30 @@ struct RollingResistance
             std::to_string(stiffness_ratio) + ")");
     }
   };
+
+  // The input entries (micro/effects.h): mu_r = 0 switches the effect off.
+  static constexpr const char *name                              = "Rolling resistance";
+  static constexpr std::array<ParameterEntry<Params>, 2> entries = {
+      {{"Rolling resistance coefficient",
+        &Params::coefficient,
+        0.0,
+        0.0,
+        1.0,
+        false,
+        "-",
+        "Rolling resistance mu_r: limit couple M_max = mu_r R fn of a contact "
+        "(R = r1 r2 / (r1 + r2), fn its normal force; micro/rolling.h, Ai et "
+        "al. 2011 type C); 0: no rolling resistance (the dry scene). Typical "
+        "0.05-0.3 for sands."},
+       {"Rolling stiffness ratio",
+        &Params::stiffness_ratio,
+        1.0,
+        0.0,
+        1.0,
+        true,
+        "-",
+        "beta: rolling stiffness kr = beta kn R^2 of a contact [N m/rad] (<= 1 "
+        "keeps the time step set by kn). Used when the coefficient is > 0."}}};
 
   /// Rolling moment on sphere 2, in the contact plane [N m] (zero apart).
   struct State

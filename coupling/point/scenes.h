@@ -24,6 +24,7 @@
 
 #include "coupling/app/errors.h"
 #include "micro/dry.h"
+#include "micro/rolling.h"
 
 #include <cstdio>
 #include <deal.II/base/parameter_handler.h>
@@ -33,7 +34,8 @@
 
 // clang-format off
 #define COUPLING_CONTACT_SCENES(X) \
-  X(micro::DryScene)
+  X(micro::DryScene)               \
+  X(micro::RollingScene)
 // clang-format on
 
 namespace coupling
