@@ -1025,13 +1025,10 @@ std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p, MPI_
 {
   if (p.bridges.enabled)
     require_no_extra_effects(p.micro.effects, "capillary bridges");
-  if (p.dem.calibrated_envelope)
-    require_no_extra_effects(p.micro.effects,
-                             "Coupling/Envelope = calibrated (its calibration runs "
-                             "dry cells)");
   std::unique_ptr<Fe2Driver<dim>> d;
+  // the DEM points say once when their scene leaves the vectorised kernels
   with_contact_scene(p.micro.effects,
-                     dealii::Utilities::MPI::this_mpi_process(comm) == 0,
+                     false,
                      [&](auto scene)
                      {
                        using S = typename decltype(scene)::type;
@@ -1050,9 +1047,8 @@ template std::unique_ptr<Fe2Driver<3>> make_fe2_dem_driver<3>(const Fe2Parameter
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
-  require_no_extra_effects(p.micro.effects,
-                           "the continuum calibration (Coupling/Fidelity = continuum; "
-                           "it runs dry cells)");
+  if (p.bridges.enabled)
+    require_no_extra_effects(p.micro.effects, "capillary bridges");
   const auto t0 = Clock::now();
   std::vector<double> v(5, 0.0); // phi, c, rms of the peak fit; phi, c of the residual
   std::vector<double> suctions;
@@ -1072,47 +1068,55 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
           : calibration_test(p.dem.calibration_test);
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
-    const micro::DryCell dry = make_dry_template(p.micro);
-    std::fprintf(stderr,
-                 "[fe2] continuum: calibrating the dry friction angle (%zu %s "
-                 "tests, %zu spheres)\n",
-                 p.dem.calibration_pressures.size(),
-                 calibration_test_name(test).c_str(),
-                 dry.size());
-    const DryCalibration f = calibrate_dry(dry,
-                                           p.dem.calibration_pressures,
-                                           p.dem.calibration_inertial,
-                                           p.dem.calibration_strain,
-                                           test);
-    v                      = {f.peak.friction_angle,
-                              f.peak.cohesion,
-                              f.peak.rms_residual,
-                              f.residual.friction_angle,
-                              f.residual.cohesion};
-    for (const SecantStiffness &e : f.stiffness) // v[5 + 2k], v[6 + 2k]
-    {
-      v.push_back(e.youngs_modulus);
-      v.push_back(e.poisson_ratio);
-    }
-    if (!suctions.empty())
-    {
-      const auto [r_min, r_max] = radius_range(dry.packing());
-      BridgeParameters b        = p.bridges;
-      b.suction                 = *std::max_element(suctions.begin(), suctions.end());
-      const auto bridge         = make_pendular_params(b, r_min, r_max);
-      PreparedCells<micro::DryScene> lib(dry, p.control);
-      for (std::size_t k = 0; k < suctions.size(); ++k)
-      {
-        micro::WetCell c = wet_template(dry, bridge, suctions[k]);
-        prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
-        const WetMaterialPoint pt(c, p.control, suctions[k]);
-        ps[k] = pt.state().suction_stress;
-        std::fprintf(stderr,
-                     "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
-                     suctions[k] / 1e3,
-                     ps[k] / 1e3);
-      }
-    }
+    with_contact_scene(
+        p.micro.effects,
+        p.dem.fidelity == Fidelity::continuum, // a DEM driver's points say it
+        [&](auto scene)
+        {
+          using S                  = typename decltype(scene)::type;
+          const micro::Cell<S> dry = make_contact_template<S>(p.micro);
+          std::fprintf(stderr,
+                       "[fe2] continuum: calibrating the dry friction angle (%zu %s "
+                       "tests, %zu spheres)\n",
+                       p.dem.calibration_pressures.size(),
+                       calibration_test_name(test).c_str(),
+                       dry.size());
+          const DryCalibration f = calibrate_dry(dry,
+                                                 p.dem.calibration_pressures,
+                                                 p.dem.calibration_inertial,
+                                                 p.dem.calibration_strain,
+                                                 test);
+          v                      = {f.peak.friction_angle,
+                                    f.peak.cohesion,
+                                    f.peak.rms_residual,
+                                    f.residual.friction_angle,
+                                    f.residual.cohesion};
+          for (const SecantStiffness &e : f.stiffness) // v[5 + 2k], v[6 + 2k]
+          {
+            v.push_back(e.youngs_modulus);
+            v.push_back(e.poisson_ratio);
+          }
+          if (!suctions.empty())
+          {
+            const auto [r_min, r_max] = radius_range(dry.packing());
+            BridgeParameters b        = p.bridges;
+            b.suction         = *std::max_element(suctions.begin(), suctions.end());
+            const auto bridge = make_pendular_params(b, r_min, r_max);
+            PreparedCells<S> lib(dry, p.control);
+            for (std::size_t k = 0; k < suctions.size(); ++k)
+            {
+              micro::WetCell c = wet_template(dry, bridge, suctions[k]);
+              prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
+              const WetMaterialPoint pt(c, p.control, suctions[k]);
+              ps[k] = pt.state().suction_stress;
+              std::fprintf(
+                  stderr,
+                  "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
+                  suctions[k] / 1e3,
+                  ps[k] / 1e3);
+            }
+          }
+        });
   }
   v                             = dealii::Utilities::MPI::broadcast(comm, v, 0);
   ps                            = dealii::Utilities::MPI::broadcast(comm, ps, 0);

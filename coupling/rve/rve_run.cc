@@ -1356,7 +1356,8 @@ SecantStiffness secant_of(const std::vector<Row> &rows, const CalibrationTest te
 }
 } // namespace
 
-DryCalibration calibrate_dry(const micro::DryCell &base,
+template <typename S>
+DryCalibration calibrate_dry(const micro::Cell<S> &base,
                              const std::vector<double> &pressures,
                              const double inertial,
                              const double target_strain,
@@ -1373,7 +1374,7 @@ DryCalibration calibrate_dry(const micro::DryCell &base,
   std::vector<SecantStiffness> stiffness;
   for (const double pc : pressures)
   {
-    micro::DryCell cell = base;
+    micro::Cell<S> cell = base;
     consolidate(cell, pc, s, nullptr);
     const std::vector<Row> rows =
         run_path(cell, calibration_test_name(test), pc, s, nullptr).rows;
@@ -1382,6 +1383,14 @@ DryCalibration calibrate_dry(const micro::DryCell &base,
   }
   return {fit_states(peaks, test), fit_states(peaks, test, true), stiffness};
 }
+#define COUPLING_INSTANTIATE_CALIBRATION(S)                                              \
+  template DryCalibration calibrate_dry(const micro::Cell<S> &,                          \
+                                        const std::vector<double> &,                     \
+                                        double,                                          \
+                                        double,                                          \
+                                        CalibrationTest);
+COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_CALIBRATION)
+#undef COUPLING_INSTANTIATE_CALIBRATION
 
 SecantStiffness secant_stiffness(const std::vector<Mat3> &strain,
                                  const std::vector<Mat3> &stress,

@@ -106,8 +106,10 @@ struct DryCalibration
 /// `target_strain` at the inertial number `inertial`; fit_mohr_coulomb of the
 /// (p, q) or fit_mohr_coulomb_plane of the (s, t) of the peaks and of the
 /// residual states (the rows' mean over the last 10 % of each path). Throws
-/// std::runtime_error when a test does not finish.
-DryCalibration calibrate_dry(const micro::DryCell &cell,
+/// std::runtime_error when a test does not finish. S: a contact scene
+/// (coupling/point/scenes.h).
+template <typename S>
+DryCalibration calibrate_dry(const micro::Cell<S> &cell,
                              const std::vector<double> &pressures,
                              double inertial,
                              double target_strain,
