@@ -171,13 +171,12 @@ struct PairGeometry
 
 /// One input entry of an effect's Params (see "the effect's input entries"
 /// above): the value of `member` must lie in [lo, hi] ((lo, hi] when
-/// lo_open); `value` is its default.
+/// lo_open); its default is the member's in Params{}.
 template <typename Params>
 struct ParameterEntry
 {
   const char *name; ///< entry name in the input file
   double Params::*member;
-  double value;     ///< default
   double lo, hi;    ///< allowed range
   bool lo_open;     ///< lo itself excluded
   const char *unit; ///< e.g. "-", "Pa"

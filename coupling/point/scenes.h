@@ -182,7 +182,7 @@ inline void declare_effect_entries(dealii::ParameterHandler &prm)
         for (const auto &e : E::entries)
         {
           char value[32], range[96];
-          std::snprintf(value, sizeof value, "%.17g", e.value);
+          std::snprintf(value, sizeof value, "%.17g", typename E::Params{}.*(e.member));
           std::snprintf(
               range, sizeof range, "%s%g, %g]", e.lo_open ? "(" : "[", e.lo, e.hi);
           prm.declare_entry(e.name,

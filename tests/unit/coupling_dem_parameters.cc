@@ -90,6 +90,66 @@ TEST(DemParameters, EntriesAreRead)
   EXPECT_EQ(m.vertical_axis, 2u);
 }
 
+TEST(DemParameters, ExtraEffectEntries)
+{
+  // the extra effects of the contact scenes (coupling/point/scenes.h) in
+  // Micro: off by default with the Params defaults, read, the scene chosen
+  // from them, an out-of-range value an error naming the entry
+  dealii::ParameterHandler prm;
+  declare(prm);
+  using Rolling           = micro::RollingResistance;
+  const MicroParameters d = parse_micro_parameters(prm);
+  EXPECT_FALSE(d.effects.any_on());
+  EXPECT_DOUBLE_EQ(std::get<Rolling::Params>(d.effects.params).coefficient, 0.0);
+  EXPECT_DOUBLE_EQ(std::get<Rolling::Params>(d.effects.params).stiffness_ratio, 1.0);
+  const auto scene_of = [](const ExtraEffects &x)
+  {
+    std::string n;
+    with_contact_scene(x,
+                       false,
+                       [&](auto s)
+                       {
+                         using S = typename decltype(s)::type;
+                         n       = std::is_same_v<S, micro::DryScene>       ? "dry"
+                                   : std::is_same_v<S, micro::RollingScene> ? "rolling"
+                                                                            : "other";
+                       });
+    return n;
+  };
+  EXPECT_EQ(scene_of(d.effects), "dry");
+  prm.parse_input_from_string("subsection Micro\n"
+                              "  set Rolling resistance coefficient = 0.2\n"
+                              "  set Rolling stiffness ratio = 0.5\n"
+                              "end\n");
+  const MicroParameters m = parse_micro_parameters(prm);
+  EXPECT_TRUE(m.effects.on<Rolling>());
+  EXPECT_EQ(m.effects.names_on(), "Rolling resistance");
+  EXPECT_DOUBLE_EQ(std::get<Rolling::Params>(m.effects.params).coefficient, 0.2);
+  EXPECT_DOUBLE_EQ(std::get<Rolling::Params>(m.effects.params).stiffness_ratio, 0.5);
+  EXPECT_EQ(scene_of(m.effects), "rolling");
+  const auto pp = pair_params<micro::RollingScene>(m.contact, m.effects);
+  EXPECT_DOUBLE_EQ(std::get<1>(pp).coefficient, 0.2);
+  EXPECT_DOUBLE_EQ(std::get<0>(pp).friction, m.contact.friction);
+  EXPECT_ANY_THROW(
+      prm.parse_input_from_string("subsection Micro\n"
+                                  "  set Rolling resistance coefficient = 1.5\n"
+                                  "end\n"));
+  prm.parse_input_from_string("subsection Micro\n"
+                              "  set Rolling stiffness ratio = 0\n"
+                              "end\n");
+  try
+  {
+    (void)parse_micro_parameters(prm);
+    ADD_FAILURE() << "stiffness ratio 0 accepted";
+  }
+  catch (const InputError &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Micro/Rolling stiffness ratio"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DemParameters, BadValuesNameTheEntry)
 {
   dealii::ParameterHandler prm;
