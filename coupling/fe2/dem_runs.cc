@@ -398,7 +398,9 @@ void AdaptivePoint<S>::output_fields(std::vector<double> &values) const
   dem_.output_fields(values);
 }
 
-template class AdaptivePoint<micro::DryScene>;
+#define COUPLING_INSTANTIATE_ADAPTIVE(S) template class AdaptivePoint<S>;
+COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_ADAPTIVE)
+#undef COUPLING_INSTANTIATE_ADAPTIVE
 template class AdaptivePoint<micro::WetScene>;
 
 double point_suction_stress(const macro::MaterialPoint &p)
@@ -432,7 +434,8 @@ std::pair<double, double> radius_range(const micro::Packing &p)
 }
 
 /// The wet template of `dry` at suction s [Pa].
-micro::WetCell wet_template(micro::DryCell dry,
+template <typename S>
+micro::WetCell wet_template(micro::Cell<S> dry,
                             const micro::capillary::PendularBridge::Params &bridge,
                             const double suction)
 {
@@ -450,7 +453,9 @@ double max_suction(const macro::LoadingParameters &ld)
   return ld.suction_distribution == "uniform" ? ld.suction : ld.suction_cap;
 }
 
-template <int dim>
+/// The DEM fidelities; DryS: the contact scene of the points without
+/// bridges (coupling/point/scenes.h).
+template <int dim, typename DryS>
 class DemDriver : public Fe2Driver<dim>
 {
  public:
@@ -460,8 +465,8 @@ class DemDriver : public Fe2Driver<dim>
       , root_(dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
     const auto t0 = Clock::now();
-    dry_          = std::make_unique<micro::DryCell>(make_dry_template(p.micro));
-    dry_cells_    = std::make_shared<PreparedCells<micro::DryScene>>(*dry_, p.control);
+    dry_ = std::make_unique<micro::Cell<DryS>>(make_contact_template<DryS>(p.micro));
+    dry_cells_ = std::make_shared<PreparedCells<DryS>>(*dry_, p.control);
     if (p.bridges.enabled)
     {
       const auto [r_min, r_max] = radius_range(dry_->packing());
@@ -954,8 +959,8 @@ class DemDriver : public Fe2Driver<dim>
   CalibrationReport calibration_; // Coupling/Envelope = calibrated
   Fe2Context<dim> ctx_;
   double k0_ = 0.5;
-  std::unique_ptr<micro::DryCell> dry_;
-  std::shared_ptr<PreparedCells<micro::DryScene>> dry_cells_;
+  std::unique_ptr<micro::Cell<DryS>> dry_;
+  std::shared_ptr<PreparedCells<DryS>> dry_cells_;
   micro::capillary::PendularBridge::Params bridge_;
   std::map<double, std::shared_ptr<PreparedCells<micro::WetScene>>> wet_cells_;
   double template_seconds_ = 0.0, preparation_seconds_ = 0.0, initial_imbalance_ = 0.0;
@@ -1018,7 +1023,18 @@ class CalibratedDriver : public Fe2Driver<dim>
 template <int dim>
 std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p, MPI_Comm comm)
 {
-  return std::make_unique<DemDriver<dim>>(p, comm);
+  if (p.bridges.enabled)
+    require_no_extra_effects(p.micro.effects, "capillary bridges");
+  std::unique_ptr<Fe2Driver<dim>> d;
+  // the DEM points say once when their scene leaves the vectorised kernels
+  with_contact_scene(p.micro.effects,
+                     false,
+                     [&](auto scene)
+                     {
+                       using S = typename decltype(scene)::type;
+                       d       = std::make_unique<DemDriver<dim, S>>(p, comm);
+                     });
+  return d;
 }
 
 template std::unique_ptr<Fe2Driver<2>> make_fe2_dem_driver<2>(const Fe2Parameters &,
@@ -1031,6 +1047,8 @@ template std::unique_ptr<Fe2Driver<3>> make_fe2_dem_driver<3>(const Fe2Parameter
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
+  if (p.bridges.enabled)
+    require_no_extra_effects(p.micro.effects, "capillary bridges");
   const auto t0 = Clock::now();
   std::vector<double> v(5, 0.0); // phi, c, rms of the peak fit; phi, c of the residual
   std::vector<double> suctions;
@@ -1050,47 +1068,55 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
           : calibration_test(p.dem.calibration_test);
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
-    const micro::DryCell dry = make_dry_template(p.micro);
-    std::fprintf(stderr,
-                 "[fe2] continuum: calibrating the dry friction angle (%zu %s "
-                 "tests, %zu spheres)\n",
-                 p.dem.calibration_pressures.size(),
-                 calibration_test_name(test).c_str(),
-                 dry.size());
-    const DryCalibration f = calibrate_dry(dry,
-                                           p.dem.calibration_pressures,
-                                           p.dem.calibration_inertial,
-                                           p.dem.calibration_strain,
-                                           test);
-    v                      = {f.peak.friction_angle,
-                              f.peak.cohesion,
-                              f.peak.rms_residual,
-                              f.residual.friction_angle,
-                              f.residual.cohesion};
-    for (const SecantStiffness &e : f.stiffness) // v[5 + 2k], v[6 + 2k]
-    {
-      v.push_back(e.youngs_modulus);
-      v.push_back(e.poisson_ratio);
-    }
-    if (!suctions.empty())
-    {
-      const auto [r_min, r_max] = radius_range(dry.packing());
-      BridgeParameters b        = p.bridges;
-      b.suction                 = *std::max_element(suctions.begin(), suctions.end());
-      const auto bridge         = make_pendular_params(b, r_min, r_max);
-      PreparedCells<micro::DryScene> lib(dry, p.control);
-      for (std::size_t k = 0; k < suctions.size(); ++k)
-      {
-        micro::WetCell c = wet_template(dry, bridge, suctions[k]);
-        prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
-        const WetMaterialPoint pt(c, p.control, suctions[k]);
-        ps[k] = pt.state().suction_stress;
-        std::fprintf(stderr,
-                     "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
-                     suctions[k] / 1e3,
-                     ps[k] / 1e3);
-      }
-    }
+    with_contact_scene(
+        p.micro.effects,
+        p.dem.fidelity == Fidelity::continuum, // a DEM driver's points say it
+        [&](auto scene)
+        {
+          using S                  = typename decltype(scene)::type;
+          const micro::Cell<S> dry = make_contact_template<S>(p.micro);
+          std::fprintf(stderr,
+                       "[fe2] continuum: calibrating the dry friction angle (%zu %s "
+                       "tests, %zu spheres)\n",
+                       p.dem.calibration_pressures.size(),
+                       calibration_test_name(test).c_str(),
+                       dry.size());
+          const DryCalibration f = calibrate_dry(dry,
+                                                 p.dem.calibration_pressures,
+                                                 p.dem.calibration_inertial,
+                                                 p.dem.calibration_strain,
+                                                 test);
+          v                      = {f.peak.friction_angle,
+                                    f.peak.cohesion,
+                                    f.peak.rms_residual,
+                                    f.residual.friction_angle,
+                                    f.residual.cohesion};
+          for (const SecantStiffness &e : f.stiffness) // v[5 + 2k], v[6 + 2k]
+          {
+            v.push_back(e.youngs_modulus);
+            v.push_back(e.poisson_ratio);
+          }
+          if (!suctions.empty())
+          {
+            const auto [r_min, r_max] = radius_range(dry.packing());
+            BridgeParameters b        = p.bridges;
+            b.suction         = *std::max_element(suctions.begin(), suctions.end());
+            const auto bridge = make_pendular_params(b, r_min, r_max);
+            PreparedCells<S> lib(dry, p.control);
+            for (std::size_t k = 0; k < suctions.size(); ++k)
+            {
+              micro::WetCell c = wet_template(dry, bridge, suctions[k]);
+              prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
+              const WetMaterialPoint pt(c, p.control, suctions[k]);
+              ps[k] = pt.state().suction_stress;
+              std::fprintf(
+                  stderr,
+                  "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
+                  suctions[k] / 1e3,
+                  ps[k] / 1e3);
+            }
+          }
+        });
   }
   v                             = dealii::Utilities::MPI::broadcast(comm, v, 0);
   ps                            = dealii::Utilities::MPI::broadcast(comm, ps, 0);
