@@ -76,7 +76,9 @@ struct ExplicitSettings
   /// Time steps per load step: the loading rate (twice as many halve it).
   unsigned int substeps = 50;
   /// Mass scaling: nodal mass m_i = mass_safety sum_j |K_ij| dt^2 / 4 from the
-  /// committed tangent K at the start of each load step. By Gershgorin's
+  /// committed tangent K at the start of each load step, never below the
+  /// stage's earlier masses (a point past its peak unloads along a stiffer
+  /// branch than its committed tangent). By Gershgorin's
   /// theorem omega_max dt <= 2 / sqrt(mass_safety), so central differences
   /// are stable for mass_safety > 1.
   double mass_safety = 2.0;

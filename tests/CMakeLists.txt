@@ -58,8 +58,15 @@ function(unsat_add_test_folder folder)
     set(work ${CMAKE_BINARY_DIR}/tests/work/${folder}_${stem})
     add_test(NAME ${folder}/${stem}
       COMMAND bash ${src} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${work})
+    # a script that starts 2 ranks reserves 2 processors (ctest -j2 then
+    # runs it alone instead of beside another test on the 2 cores)
+    file(READ ${src} body)
+    set(np 1)
+    if(body MATCHES "mpiexec -n 2")
+      set(np 2)
+    endif()
     set_tests_properties(${folder}/${stem} PROPERTIES
-      LABELS "${label}" ENVIRONMENT "${UNSAT_MPI_ENV}" TIMEOUT 900)
+      LABELS "${label}" ENVIRONMENT "${UNSAT_MPI_ENV}" TIMEOUT 900 PROCESSORS ${np})
   endforeach()
 endfunction()
 
