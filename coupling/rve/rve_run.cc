@@ -5,6 +5,7 @@
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/hdf5_file.h"
 #include "coupling/io/packing_io.h"
+#include "coupling/io/particle_output.h"
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
 #include "micro/packing.h"
@@ -235,6 +236,14 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "Periodic cells and one loading path only (not Loading/Path = "
                     "calibration, not Cell/Boundary = walls); removed when the run "
                     "finishes.");
+  prm.declare_entry("Particle interval",
+                    "0",
+                    Integer(0),
+                    "0: off. N > 0: write the cell for ParaView (spheres, contacts "
+                    "and bridges as lines, the box; VTU files with .pvd time series) "
+                    "at every N-th history row (rows 0, N, 2N, ...) and the last, "
+                    "into Output/Directory/particles (calibration: particles_K, one "
+                    "per test). Files and arrays: docs/rve.md, Particle output.");
   prm.leave_subsection();
 }
 
@@ -429,6 +438,7 @@ struct Settings
   std::string dir;
   std::uint64_t checkpoint_interval = 0; ///< DEM steps between checkpoints (0: none)
   std::uint64_t rows                = 0;
+  std::uint64_t particle_interval   = 0; ///< rows between particle outputs (0: none)
   bool progress                     = true;
   double density_nominal            = 0;
   BridgeParameters bridges;     ///< wet scene when bridges.enabled
@@ -495,6 +505,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.dir                 = prm.get("Directory");
   s.rows                = prm.get_integer("History rows");
   s.checkpoint_interval = prm.get_integer("Checkpoint interval");
+  s.particle_interval   = prm.get_integer("Particle interval");
   s.progress            = prm.get_bool("Progress");
   prm.leave_subsection();
 
@@ -993,6 +1004,20 @@ PathCheckpoint read_path_checkpoint(const std::string &file,
   }
 }
 
+/// The particle snapshot of a cell; a wall box shows its walls as the box.
+template <typename CellT>
+ParticleSnapshot snapshot_of(const CellT &cell)
+{
+  ParticleSnapshot p = particle_snapshot(cell);
+  if constexpr (has_walls<CellT>)
+  {
+    const micro::Walls::Params &w = std::get<micro::Walls::Params>(cell.body_params());
+    p.origin                      = w.lo;
+    p.edges                       = (w.hi - w.lo).asDiagonal();
+  }
+  return p;
+}
+
 /// Checkpointing of one loading path: where to write, how often, and the
 /// parts of the checkpoint that are not the path's own.
 struct PathCheckpointing
@@ -1020,7 +1045,8 @@ PathResult run_path(CellT &cell,
                     double confining,
                     const Settings &s,
                     Progress *pr,
-                    PathCheckpointing *ckp = nullptr)
+                    PathCheckpointing *ckp    = nullptr,
+                    ParticleSeries *particles = nullptr)
 {
   PathResult r;
   const double rho = cell.parameters().density;
@@ -1087,6 +1113,11 @@ PathResult run_path(CellT &cell,
   const std::uint64_t every =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(total_steps / s.rows));
   Mat3 L_last = cell.velocity_gradient(); // of the next step
+  // particle output: the snapshot is taken just before the measured step of
+  // each row, so that its contacts, bridges and forces are that row's
+  std::optional<ParticleSnapshot> pending;
+  if (particles && !resume)
+    pending = snapshot_of(cell);
   if (!resume)
     cell.measure_step();
   const Mat3 e0                 = resume             ? resume->e0
@@ -1100,7 +1131,23 @@ PathResult run_path(CellT &cell,
   {
     r.rows = resume->rows;
     L_last = resume->L_last;
+    if (particles) // the outputs of the earlier invocations
+      for (std::size_t k = 0; k < r.rows.size(); k += s.particle_interval)
+        particles->adopt(k, r.rows[k].time);
   }
+  // n steps to the next row (the last one measured)
+  auto advance_row = [&](const std::uint64_t n)
+  {
+    if (!particles)
+    {
+      advance(cell, n, L_last);
+      return;
+    }
+    if (n > 1)
+      advance(cell, n - 1, L_last);
+    pending = snapshot_of(cell);
+    advance(cell, 1, L_last);
+  };
   auto progress_of = [&](const Mat3 &e)
   {
     if (path == "isotropic")
@@ -1120,7 +1167,7 @@ PathResult run_path(CellT &cell,
       std::uint64_t n        = every;
       if (remaining < every)
         n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
-      advance(cell, n, L_last);
+      advance_row(n);
       continue;
     }
     const micro::CellMeasure &m = cell.measure();
@@ -1143,7 +1190,16 @@ PathResult run_path(CellT &cell,
     else
       fill_wet(cell, L_last, row);
     r.rows.push_back(row);
-    const double f = progress_of(row.strain);
+    const double f          = progress_of(row.strain);
+    const std::size_t index = r.rows.size() - 1;
+    if (particles && pending && (index % s.particle_interval == 0 || f >= 1.0))
+    {
+      // the row's label: its measure is that of the forces at the start of its
+      // last step, the state the snapshot shows
+      pending->step = row.step;
+      pending->time = row.time;
+      particles->write(*pending, index, row.time);
+    }
     if (pr)
     {
       std::ostringstream i;
@@ -1179,7 +1235,7 @@ PathResult run_path(CellT &cell,
     const double remaining = (1.0 - f) * total_steps;
     if (remaining < every)
       n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
-    advance(cell, n, L_last);
+    advance_row(n);
   }
   r.steps = cell.steps() - n0;
   return r;
@@ -1473,6 +1529,16 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
     packing = read_packing_file(s);
   OutputDirectory directory(s.dir, "rve", {});
   OutputSet out(s.dir);
+  // particle series (kept at the end; a failing run removes what it wrote)
+  std::vector<std::unique_ptr<ParticleSeries>> particle_series;
+  auto new_series = [&](const std::string &name) -> ParticleSeries *
+  {
+    if (s.particle_interval == 0)
+      return nullptr;
+    particle_series.push_back(std::make_unique<ParticleSeries>(
+        (fs::path(s.dir) / name).string(), resume != nullptr));
+    return particle_series.back().get();
+  };
   if (!resume && s.source != "file")
   {
     micro::CellParameters gp = s.cell;
@@ -1575,7 +1641,8 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
         ckp.resume                     = resume;
       }
       Progress pl(s.progress, "rve:");
-      PathResult r = run_path(cell, s.path, s.confining, s, &pl, &ckp);
+      PathResult r =
+          run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
       pl.done();
       particle_steps += r.steps * cell.size();
       write_history(out.open("history.csv"), r.rows);
@@ -1606,8 +1673,13 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
                     "rve: calibration " + std::to_string(k + 1) + "/" +
                         std::to_string(s.calibration.size()));
         particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
-        PathResult r =
-            run_path(cell, calibration_test_name(s.calibration_test), pc, s, &pr);
+        PathResult r = run_path(cell,
+                                calibration_test_name(s.calibration_test),
+                                pc,
+                                s,
+                                &pr,
+                                nullptr,
+                                new_series("particles_" + std::to_string(k + 1)));
         pr.done();
         particle_steps += r.steps * cell.size();
         write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
@@ -1748,6 +1820,8 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
        << "\n}\n";
   prm.print_parameters(out.open("used.prm"), dealii::ParameterHandler::PRM);
   out.commit();
+  for (auto &p : particle_series)
+    p->keep();
   if (!s.save_as.empty())
     save_packing(packing, out.path(s.save_as).string(), out.tmp(s.save_as).string());
   directory.keep();
