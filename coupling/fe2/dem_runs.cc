@@ -1151,6 +1151,7 @@ namespace
 template <int dim>
 Fe2Result run_dim(const Fe2Parameters &p, MPI_Comm comm, const std::string &used)
 {
+  check_particle_points(p, comm); // input, before any work
   switch (p.dem.fidelity)
   {
     case Fidelity::material:

@@ -45,6 +45,8 @@ class AdaptivePoint : public DemPoint
   const PointCost &dem_cost() const override { return dem_.dem_cost(); }
   bool wet() const override { return dem_.wet(); }
   macro::MaterialState cell_state() const override { return dem_.state(); }
+  /// The cell at its last DEM update.
+  ParticleSnapshot particles() const override { return dem_.particles(); }
   const DemMaterialPoint<Scene> &dem() const { return dem_; }
   /// Trials that ran the cell / that were linearised [-].
   std::uint64_t dem_trials() const { return dem_trials_; }

@@ -1,5 +1,7 @@
 #include "coupling/fe2/run_loop.h"
 
+#include "coupling/app/errors.h"
+#include "coupling/fe2/particle_points.h"
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/histories.h"
 #include "macro/atomic_file.h"
@@ -322,6 +324,10 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
         dir, problem, resumed ? p.restart_dir : "", rs.history_rows);
+  std::unique_ptr<Fe2ParticleOutput<dim>> particles;
+  if (p.particle_interval > 0 && driver && !srm)
+    particles = std::make_unique<Fe2ParticleOutput<dim>>(
+        p, problem, dir, resumed, resumed ? problem.global_step() : 0);
   unsigned int field_index = resumed ? rs.field_index : 0;
   Timer wall;
   double last_written = resumed ? rs.last_written : -1.0;
@@ -405,6 +411,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       write_fields(i.global_step);
     if (histories)
       histories->append(i);
+    if (particles)
+      particles->after_step(i.global_step);
     const bool stop = p.stop_after > 0 && ++steps_this_run >= p.stop_after;
     if (!srm &&
         ((p.checkpoint_interval > 0 && i.global_step % p.checkpoint_interval == 0) ||
@@ -740,6 +748,23 @@ void Fe2Parameters::declare_parameters(dealii::ParameterHandler &prm)
                     Patterns::Bool(),
                     "Write histories.h5: stresses and state of every quadrature point "
                     "at every converged step (docs/fe2.md).");
+  prm.declare_entry("Particle interval",
+                    "0",
+                    Patterns::Integer(0),
+                    "0: off. N > 0: every N converged steps write the DEM cells of "
+                    "Output/Particle points for ParaView (spheres, contacts and "
+                    "bridges as lines, the box; VTU files with .pvd time series) into "
+                    "Output/Directory/particles (docs/fe2.md). Fidelities full and "
+                    "adaptive.");
+  prm.declare_entry("Particle points",
+                    "largest utilisation",
+                    Patterns::Anything(),
+                    "The points whose cells Particle interval writes: a comma-separated "
+                    "list of point indices (the histories.h5 numbering, 0 to the number "
+                    "of quadrature points - 1; each into particles/point_INDEX), or "
+                    "'largest utilisation' (at each output the point of the largest "
+                    "Mohr-Coulomb utilisation, into particles/largest_utilisation, its "
+                    "index in points.csv there).");
   prm.leave_subsection();
 }
 
@@ -757,6 +782,37 @@ void Fe2Parameters::parse_parameters(dealii::ParameterHandler &prm)
   checkpoint_interval = prm.get_integer("Checkpoint interval");
   stop_after          = prm.get_integer("Stop after steps");
   histories           = prm.get_bool("Histories");
+  particle_interval   = prm.get_integer("Particle interval");
+  {
+    const std::string v = dealii::Utilities::trim(prm.get("Particle points"));
+    particle_points.clear();
+    particle_largest_utilisation = v == "largest utilisation";
+    if (!particle_largest_utilisation)
+      for (const std::string &t : dealii::Utilities::split_string_list(v, ','))
+      {
+        std::size_t end      = 0;
+        unsigned long long k = 0;
+        try
+        {
+          if (t.empty() || t[0] == '-')
+            throw std::invalid_argument(t);
+          k = std::stoull(t, &end);
+        }
+        catch (const std::exception &)
+        {
+          end = 0;
+        }
+        if (end == 0 || end != t.size())
+          throw InputError("fe2: Output/Particle points: '" + t +
+                           "' is not a point index; allowed: a comma-separated list of "
+                           "point indices (0 to the number of quadrature points - 1) or "
+                           "'largest utilisation'");
+        particle_points.push_back(k);
+      }
+    if (!particle_largest_utilisation && particle_points.empty())
+      throw InputError("fe2: Output/Particle points is empty; allowed: a comma-separated "
+                       "list of point indices or 'largest utilisation'");
+  }
   prm.leave_subsection();
 }
 
@@ -766,6 +822,45 @@ run_fe2_continuum(const Fe2Parameters &p, MPI_Comm comm, const std::string &used
   if (p.macro.dimension == 2)
     return run_fe2_with<2>(p, comm, used_prm, nullptr);
   return run_fe2_with<3>(p, comm, used_prm, nullptr);
+}
+
+unsigned long long count_points(const Fe2Parameters &p, MPI_Comm comm)
+{
+  const unsigned int q1 = p.macro.fe_degree + (p.macro.reduced_integration ? 0 : 1);
+  auto count            = [&](auto d) -> unsigned long long
+  {
+    constexpr int dim = decltype(d)::value;
+    parallel::distributed::Triangulation<dim> tria(comm);
+    make_mesh<dim>(p.macro, tria);
+    unsigned long long n = tria.n_global_active_cells();
+    for (int k = 0; k < dim; ++k)
+      n *= q1;
+    return n;
+  };
+  return p.macro.dimension == 2 ? count(std::integral_constant<int, 2>())
+                                : count(std::integral_constant<int, 3>());
+}
+
+void check_particle_points(const Fe2Parameters &p, MPI_Comm comm)
+{
+  if (p.particle_interval == 0)
+    return;
+  if (p.dem.fidelity != Fidelity::full && p.dem.fidelity != Fidelity::adaptive)
+    throw InputError(
+        "fe2: Output/Particle interval = " + std::to_string(p.particle_interval) +
+        " needs DEM cells at the points: Coupling/Fidelity = full or "
+        "adaptive (is " +
+        to_string(p.dem.fidelity) + "); allowed otherwise: 0");
+  if (p.particle_largest_utilisation)
+    return;
+  const unsigned long long n = count_points(p, comm);
+  for (const unsigned long long k : p.particle_points)
+    if (k >= n)
+      throw InputError("fe2: Output/Particle points: point index " + std::to_string(k) +
+                       " is out of range; allowed: 0 to " + std::to_string(n - 1) +
+                       " (the mesh has " + std::to_string(n) +
+                       " quadrature points, numbered as in histories.h5) or 'largest "
+                       "utilisation'");
 }
 
 template Fe2Result

@@ -14,6 +14,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <string>
+#include <vector>
 
 namespace coupling
 {
@@ -38,6 +39,13 @@ struct Fe2Parameters
   unsigned int stop_after = 0;
   /// Output/Histories: write histories.h5 (per point, per step).
   bool histories = true;
+  /// Output/Particle interval: write the cells of the Particle points for
+  /// ParaView every this many converged steps (0: never).
+  unsigned int particle_interval = 0;
+  /// Output/Particle points: the point indices (histories.h5 numbering)...
+  std::vector<unsigned long long> particle_points;
+  /// ... or the point of the largest utilisation at each output.
+  bool particle_largest_utilisation = false;
   /// Directory of the checkpoint to continue from (fe2 --restart; not a .prm
   /// entry); empty: a fresh run.
   std::string restart_dir;
@@ -47,6 +55,14 @@ struct Fe2Parameters
   /// cannot check.
   void parse_parameters(dealii::ParameterHandler &prm);
 };
+
+/// Quadrature points of the run's mesh (cells x points per cell: the
+/// histories.h5 numbering), built as run_fe2 builds it.
+unsigned long long count_points(const Fe2Parameters &p, MPI_Comm comm);
+
+/// Output/Particle points against the mesh and the fidelity: throws
+/// InputError naming the entry and the allowed range (before any work).
+void check_particle_points(const Fe2Parameters &p, MPI_Comm comm);
 
 /// What a run found (also written to summary.json).
 struct Fe2Result

@@ -172,7 +172,7 @@ ParticleSeries::ParticleSeries(const std::string &directory, const bool resume)
 {
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec || !fs::is_directory(dir_))
+  if (!fs::is_directory(dir_)) // (another rank may have created it meanwhile)
     throw std::runtime_error("cannot create the particle output directory " + dir_ +
                              (ec ? ": " + ec.message() : std::string()));
   if (!resume)

@@ -69,6 +69,10 @@ struct ParticleSnapshot
   std::size_t contacts     = 0; ///< lines of kind contact
   std::size_t bridge_count = 0; ///< lines of kind bridge
   bool wet                 = false;
+  /// The cell's own count of the same state (micro::CellMeasure of a measured
+  /// step from these positions, and the bridge accumulator), when the caller
+  /// measured it (particle_snapshot_measured); -1: not measured.
+  long long measured_contacts = -1, measured_bridges = -1;
 };
 
 /// The snapshot of `cell` (any scene; contacts need LinearContact, bridges
@@ -160,6 +164,22 @@ ParticleSnapshot particle_snapshot(const CellT &cell)
     s.force[j] += total; // the pair's force on sphere 2
     s.force[i] -= total;
   }
+  return s;
+}
+
+/// particle_snapshot(cell), and micro's own count of its contacts and bridges:
+/// a copy of the cell takes one measured step from the same positions (the
+/// cell itself is not changed).
+template <typename CellT>
+ParticleSnapshot particle_snapshot_measured(const CellT &cell)
+{
+  ParticleSnapshot s  = particle_snapshot(cell);
+  CellT copy          = cell;
+  s.measured_contacts = static_cast<long long>(copy.measure_step().contacts);
+  s.measured_bridges  = 0;
+  if constexpr (CellT::Pair::template contains<micro::PendularBridge>())
+    s.measured_bridges = static_cast<long long>(
+        copy.template accumulator<micro::PendularBridge>().bridges);
   return s;
 }
 

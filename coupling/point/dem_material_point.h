@@ -225,6 +225,10 @@ class DemMaterialPoint : public DemPoint
   const PointCost &dem_cost() const override { return cost_; }
   bool wet() const override { return std::is_same_v<SceneT, micro::WetScene>; }
   macro::MaterialState cell_state() const override { return state(); }
+  ParticleSnapshot particles() const override
+  {
+    return particle_snapshot_measured(committed_);
+  }
 
   /// Committed total stress [Pa], tension positive.
   macro::Stress3 committed_stress() const;

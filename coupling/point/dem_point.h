@@ -8,6 +8,7 @@
 #pragma once
 
 #include "coupling/io/histories.h"
+#include "coupling/io/particle_snapshot.h"
 
 #include <cstdint>
 #include <macro/material_point.h>
@@ -33,6 +34,10 @@ class DemPoint : public macro::MaterialPoint, public RecordedPoint
   /// The committed state of the cell itself (an adaptive point's state() may
   /// be its linearised update instead).
   virtual macro::MaterialState cell_state() const = 0;
+  /// The committed cell as a picture (spheres, contacts, bridges, box) for
+  /// the particle output (docs/fe2.md, Output/Particle points), with the
+  /// cell's own count of its contacts and bridges in that state.
+  virtual ParticleSnapshot particles() const = 0;
 };
 
 /// Cost of a point of any DEM kind (nullptr for a continuum point).

@@ -26,11 +26,11 @@ run() { # name prm interval [args...]
     --set "Output/Particle interval=$every" "$@" > "$name.log" 2>&1
 }
 if run wet triaxial_wet 3; then
-  if python3 "$check" "$work/wet" --wet --interval 3; then echo "ok   wet"
+  if /usr/bin/python3 "$check" "$work/wet" --wet --interval 3; then echo "ok   wet"
   else echo "FAIL wet: particle files"; fail=1; fi
 else echo "FAIL wet: rve failed"; cat wet.log; fail=1; fi
 if run dry triaxial_dry 4; then
-  if python3 "$check" "$work/dry" --interval 4; then echo "ok   dry"
+  if /usr/bin/python3 "$check" "$work/dry" --interval 4; then echo "ok   dry"
   else echo "FAIL dry: particle files"; fail=1; fi
 else echo "FAIL dry: rve failed"; cat dry.log; fail=1; fi
 # the output does not change the run
