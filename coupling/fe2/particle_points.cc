@@ -4,6 +4,7 @@
 #include "macro/atomic_file.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/cell_id.h>
 #include <filesystem>
@@ -140,6 +141,8 @@ void Fe2ParticleOutput<dim>::after_step(const unsigned int step)
     for (const auto &[k, d] : local)
     {
       const double u = d->state().utilisation;
+      if (std::isnan(u))
+        continue;
       if (!point || u > mine_best.value)
       {
         mine_best.value = u;
