@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Particle output of rve (Output/Particle interval, docs/rve.md "Particle
-# output"): a wet and a dry triaxial of 120 spheres to 0.5 % strain write the
-# cell every few history rows; tests/support/check_particles.py parses every
+# output"): a wet and a dry triaxial of 120 spheres to 0.5 % strain and a wet
+# wall box (0.2 %) write the cell every few history rows; tests/support/check_particles.py parses every
 # .pvd and .vtu (xml.etree, the zlib arrays decoded) and checks, for each
 # output, that the spheres are the cell's (summary.json "spheres"), that the
 # lines are the row's contacts (coordination x N / 2 of history.csv) plus its
 # bridges (history.csv "bridges"; distant ones by state), that the file's
-# step is the row's, the force signs (compression positive) and the box
+# step is the row's, the VTK cell types, that each line runs from its
+# sphere's centre over r1 + r2 + gap, the force signs (compression positive), the box
 # volume (sum 4/3 pi r^3 / (1 - porosity), 1e-4). Also: history.csv is byte
 # for byte that of the run without particle output; a negative interval is
 # an input error naming the entry (exit 2); a failing run (Control/Max steps
@@ -33,6 +34,12 @@ if run dry triaxial_dry 4; then
   if /usr/bin/python3 "$check" "$work/dry" --interval 4; then echo "ok   dry"
   else echo "FAIL dry: particle files"; fail=1; fi
 else echo "FAIL dry: rve failed"; cat dry.log; fail=1; fi
+# a wet wall box: the box is the walls, the spheres inside the host cell
+if run walls triaxial_walls_wet 2 --set "Output/History rows=5" \
+     --set "Loading/Target strain=0.002"; then
+  if /usr/bin/python3 "$check" "$work/walls" --wet --interval 2; then echo "ok   walls"
+  else echo "FAIL walls: particle files"; fail=1; fi
+else echo "FAIL walls: rve failed"; cat walls.log; fail=1; fi
 # the output does not change the run
 if run dry_off triaxial_dry 0 && cmp -s dry/history.csv dry_off/history.csv &&
    [ ! -e dry_off/particles ]; then

@@ -12,6 +12,8 @@ parsed with xml.etree and the binary (zlib, base64) arrays decoded:
 - spheres: NumberOfPoints = NumberOfCells = summary.json "spheres"; the ids
   are 0..N-1; every radius > 0; the per-sphere coordination sums to twice the
   contacts of the row (contacts = coordination x N / 2 of history.csv);
+- VTK cell types: vertices (spheres), lines, one hexahedron (box); each line
+  starts at the centre of its sphere id1 and is r1 + r2 + gap long (1e-5);
 - interactions: NumberOfCells = contacts + bridges of the row (history.csv
   "bridges", 0 when dry), each line has 2 points; lines of kind 1 (contact)
   = contacts, of kind 2 (bridge) = bridges, bridges of state 1 (distant) =
@@ -80,9 +82,14 @@ def read_vtu(path):
         ncomp = int(a.get("NumberOfComponents", "1"))
         arrays[a.get("Name")] = (ncomp, decode(a, compressed))
     offsets = decode(piece.find("Cells/DataArray[@Name='offsets']"), compressed)
+    types = decode(piece.find("Cells/DataArray[@Name='types']"), compressed)
+    conn = decode(piece.find("Cells/DataArray[@Name='connectivity']"), compressed)
+    xyz = decode(piece.find("Points/DataArray"), compressed)
     return {"points": int(piece.get("NumberOfPoints")),
             "cells": int(piece.get("NumberOfCells")), "field": field,
-            "arrays": arrays, "offsets": offsets}
+            "arrays": arrays, "offsets": offsets, "types": types,
+            "connectivity": conn,
+            "xyz": [xyz[3 * i:3 * i + 3] for i in range(len(xyz) // 3)]}
 
 
 def per_cell(vtu, name):
@@ -145,6 +152,24 @@ def main():
         bsum = sum(sp["arrays"]["bridges"][1])
         if round(bsum) != 2 * bridges:
             fail("%s: bridges per sphere sum to %g, 2 x bridges = %d" % (sfile, bsum, 2 * bridges))
+        # VTK cell types: vertices, lines, one hexahedron
+        for v, t, name in ((sp, 1, "spheres"), (li, 3, "interactions"), (bx, 12, "box")):
+            if any(x != t for x in v["types"]):
+                fail("row %d: %s cells of VTK types %s, expected %d"
+                     % (expect[k], name, sorted(set(v["types"])), t))
+        # each line starts at the centre of id1 and is r1 + r2 + gap long
+        centre = {int(i): sp["xyz"][j] for j, i in enumerate(sp["arrays"]["id"][1])}
+        rad = {int(i): radii[j] for j, i in enumerate(sp["arrays"]["id"][1])}
+        id1, id2 = per_cell(li, "id1"), per_cell(li, "id2")
+        gap = per_cell(li, "gap")
+        for c in range(li["cells"]):
+            a = li["xyz"][int(li["connectivity"][2 * c])]
+            b = li["xyz"][int(li["connectivity"][2 * c + 1])]
+            length = math.dist(a, b)
+            want = rad[int(id1[c])] + rad[int(id2[c])] + gap[c]
+            if a != centre[int(id1[c])] or abs(length - want) > 1e-5 * want:
+                fail("row %d line %d: from %s (centre %s), length %g, r1 + r2 + gap %g"
+                     % (expect[k], c, a, centre[int(id1[c])], length, want))
         # interactions
         if li["cells"] != contacts + bridges or li["points"] != 2 * li["cells"]:
             fail("interactions of row %d: %d lines (%d points), history: %d contacts + %d bridges"
