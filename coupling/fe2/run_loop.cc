@@ -341,9 +341,12 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   };
   double stage_end = 1.0;
   macro::StepInfo last;
-  last.settlement            = rs.last_settlement;
-  last.band_to_surface       = rs.last_band;
-  last.global_step           = rs.last_global_step;
+  // explicit dynamics with a hold: steps that ended above Explicit tolerance
+  unsigned int unbalanced_steps = 0;
+  double worst_unbalance        = 0.0;
+  last.settlement               = rs.last_settlement;
+  last.band_to_surface          = rs.last_band;
+  last.global_step              = rs.last_global_step;
   unsigned int current_stage = 0, steps_this_run = 0;
   auto checkpoint = [&]()
   {
@@ -377,6 +380,13 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   auto on_step = [&](const macro::StepInfo &i)
   {
     last = i;
+    if (s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
+        s.solver.explicit_dynamics.tolerance > 0.0 &&
+        i.residual_ratio > s.solver.explicit_dynamics.tolerance * (1.0 + 1e-9))
+    {
+      ++unbalanced_steps;
+      worst_unbalance = std::max(worst_unbalance, i.residual_ratio);
+    }
     curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
           << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
           << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ','
@@ -642,6 +652,15 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                  "external work = %.3g > 1e-3 at the last step; raise Macro/Explicit "
                  "substeps (a slower loading rate)\n",
                  last.kinetic_energy_ratio);
+  if (root && unbalanced_steps > 0)
+    std::fprintf(
+        stderr,
+        "[fe2] warning: explicit dynamics: %u step(s) ended above Macro/Explicit "
+        "tolerance = %g (largest out-of-balance %.3g of the load scale; "
+        "curve.csv residual_ratio): raise Macro/Explicit hold substeps\n",
+        unbalanced_steps,
+        s.solver.explicit_dynamics.tolerance,
+        worst_unbalance);
   if (res.stopped)
   {
     problem.timer().print_summary();
