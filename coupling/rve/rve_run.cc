@@ -9,6 +9,7 @@
 #include "coupling/point/scenes.h"
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
+#include "micro/capillary/suction.h"
 #include "micro/packing.h"
 
 #include <Eigen/Eigenvalues>
@@ -129,15 +130,21 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
   prm.leave_subsection();
 
   prm.enter_subsection("Loading");
-  prm.declare_entry("Path",
-                    "triaxial",
-                    Selection("isotropic|triaxial|plane strain|simple shear|calibration"),
-                    "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
-                    "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
-                    "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
-                    "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
-                    "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
-                    "each 'Calibration pressures' and a Mohr-Coulomb fit.");
+  prm.declare_entry(
+      "Path",
+      "triaxial",
+      Selection("isotropic|triaxial|plane strain|simple shear|calibration|suction"),
+      "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
+      "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
+      "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
+      "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
+      "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
+      "each 'Calibration pressures' and a Mohr-Coulomb fit; suction: "
+      "the suction goes from Capillary bridges/Suction through each "
+      "'Suction path' value in 'Suction steps' equal steps per leg, "
+      "at the constant total isotropic stress 'Confining pressure' "
+      "(the consolidation servo), relaxed at every step (wet periodic "
+      "cells only).");
   prm.declare_entry(
       "Confining pressure",
       "100e3",
@@ -159,6 +166,21 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "End of the path: eps_yy (triaxial, plane strain), volumetric strain "
                     "(isotropic), "
                     "gamma (simple shear) [-].");
+  prm.declare_entry("Suction path",
+                    "",
+                    List(Double(0), 0, 1000),
+                    "Path = suction: the suctions reached in turn from Capillary "
+                    "bridges/Suction, e.g. '10e3, 100e3' for a wetting-drying cycle "
+                    "from 100 kPa [Pa]. Each must be covered by the bridge table (s* = "
+                    "s R / gamma in its range for every radius), checked before any "
+                    "work.");
+  prm.declare_entry("Suction steps",
+                    "10",
+                    Integer(1, 100000),
+                    "Path = suction: equal suction steps per leg of 'Suction path'; "
+                    "the cell is relaxed at the held stress after each (every "
+                    "|sigma_ii - p*|/p* and the unbalanced force ratio below "
+                    "Control/Consolidation tolerance) and writes one history row [-].");
   prm.declare_entry("Calibration pressures",
                     "50e3, 100e3, 200e3",
                     List(Double(1e-3), 2, 20),
@@ -432,6 +454,8 @@ struct Settings
   std::string path;
   double confining = 0, rate = 0, inertial = 0, target = 0;
   std::vector<double> calibration;
+  std::vector<double> suction_path;      ///< Path = suction: the suctions reached [Pa]
+  unsigned suction_steps           = 10; ///< Path = suction: steps per leg
   CalibrationTest calibration_test = CalibrationTest::triaxial;
   double gain = 0, max_rate = 0, tol = 0;
   unsigned servo_interval         = 1; ///< steps between servo updates
@@ -449,6 +473,31 @@ struct Settings
   double host_factor   = 1.5;
   double wall_friction = -1; ///< Cell/Wall compaction friction
 };
+
+/// Path = suction: every suction of Loading/Suction path must be one the
+/// bridge model takes for radii in [r_min, r_max] (the table's s* range);
+/// an InputError names the entry, the suction and both ranges.
+void check_suction_path(const Settings &s, double r_min, double r_max)
+{
+  if (s.path != "suction" || !s.bridges.enabled)
+    return;
+  for (const double v : s.suction_path)
+  {
+    BridgeParameters b = s.bridges;
+    b.suction          = v;
+    try
+    {
+      check_bridge_parameters(b, r_min, r_max);
+    }
+    catch (const InputError &e)
+    {
+      std::ostringstream m;
+      m << "rve: Loading/Suction path: the suction " << v
+        << " Pa is not covered: " << e.what();
+      throw InputError(m.str());
+    }
+  }
+}
 
 Settings read_settings(const dealii::ParameterHandler &prm_in)
 {
@@ -490,6 +539,9 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
        dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
     s.calibration.push_back(dealii::Utilities::string_to_double(v));
   s.calibration_test = calibration_test(prm.get("Calibration test"));
+  for (const auto &v : dealii::Utilities::split_string_list(prm.get("Suction path")))
+    s.suction_path.push_back(dealii::Utilities::string_to_double(v));
+  s.suction_steps = prm.get_integer("Suction steps");
   prm.leave_subsection();
   prm.enter_subsection("Control");
   s.gain           = prm.get_double("Servo gain");
@@ -520,6 +572,17 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   if (s.walls && s.path == "simple shear")
     throw InputError("rve: Loading/Path = simple shear needs Cell/Boundary = periodic "
                      "(the wall box has no shear walls)");
+  if (s.path == "suction")
+  {
+    if (!s.bridges.enabled)
+      throw InputError("rve: Loading/Path = suction needs Capillary bridges/Enabled = "
+                       "true");
+    if (s.walls)
+      throw InputError("rve: Loading/Path = suction needs Cell/Boundary = periodic");
+    if (s.suction_path.empty())
+      throw InputError("rve: Loading/Path = suction needs Loading/Suction path (the "
+                       "suctions to reach, Pa)");
+  }
   if (s.source == "file" && s.file.empty())
     throw InputError("rve: Packing/Source = file needs Packing/File");
   if (s.source == "file" && !fs::exists(s.file))
@@ -538,7 +601,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   // median D50 (a packing file is checked when it is loaded)
   const double d_min = 2.0 * s.packing.d50 / (1.0 + s.packing.size_ratio);
   if (s.source == "generate")
+  {
     check_bridge_settings(s.bridges, 0.5 * d_min, 0.5 * d_min * s.packing.size_ratio);
+    check_suction_path(s, 0.5 * d_min, 0.5 * d_min * s.packing.size_ratio);
+  }
   else
     check_bridge_settings(s.bridges, 0, 0);
   return s;
@@ -1245,6 +1311,117 @@ PathResult run_path(CellT &cell,
   return r;
 }
 
+/// The suctions of Loading/Path = suction, in order: each leg from the
+/// previous suction to the next in `steps` equal steps (the last exact).
+std::vector<double>
+suction_levels(double start, const std::vector<double> &path, unsigned steps)
+{
+  std::vector<double> out;
+  double from = start;
+  for (const double to : path)
+  {
+    for (unsigned k = 1; k < steps; ++k)
+      out.push_back(from + (to - from) * k / steps);
+    out.push_back(to);
+    from = to;
+  }
+  return out;
+}
+
+/// Loading/Path = suction on a wet periodic cell: after each suction step
+/// (micro::capillary::set_suction) the cell is relaxed under the isotropic
+/// servo at `confining` (Control/Servo stress) until every normal component
+/// is within Control/Consolidation tolerance of it and the unbalanced force
+/// ratio below it; one history row per step (row 0: the state before the
+/// path). Strain and time since the start of the path.
+PathResult run_suction_path(micro::WetCell &cell,
+                            const Settings &s,
+                            const double confining,
+                            Progress *pr,
+                            std::vector<std::uint64_t> *steps_per_level)
+{
+  PathResult r;
+  const double cap         = s.max_rate > 0 ? s.max_rate : 1e-4 / cell.time_step();
+  micro::BoundaryControl c = micro::BoundaryControl::isotropic(confining, cap);
+  c.gain                   = s.gain;
+  c.servo_interval         = s.servo_interval;
+  c.servo_stress           = s.servo_stress;
+  cell.set_control(c);
+  Mat3 L_last = cell.velocity_gradient();
+  advance(cell, 1, L_last);
+  const Mat3 e0          = cell.measure().strain;
+  const double t0        = cell.time();
+  const std::uint64_t n0 = cell.steps();
+  auto push_row          = [&]()
+  {
+    const micro::CellMeasure &m = cell.measure();
+    Row row;
+    row.step         = m.step - n0;
+    row.time         = m.time - t0;
+    row.strain       = m.strain - e0;
+    row.stress       = m.stress;
+    row.p            = m.inv.p;
+    row.q            = m.inv.q;
+    row.lode         = m.inv.lode;
+    row.porosity     = m.porosity;
+    row.coordination = m.coordination;
+    row.unbalanced   = m.unbalanced;
+    row.kinetic      = m.kinetic_energy;
+    row.inertial     = m.inertial_number;
+    row.phi          = mobilised_friction_angle(m.stress);
+    fill_wet(cell, L_last, row);
+    r.rows.push_back(row);
+  };
+  push_row();
+  const double s0 = std::get<micro::PendularBridge::Params>(cell.pair_params()).suction;
+  const std::vector<double> levels = suction_levels(s0, s.suction_path, s.suction_steps);
+  for (std::size_t k = 0; k < levels.size(); ++k)
+  {
+    try
+    {
+      micro::capillary::set_suction(cell, levels[k]);
+    }
+    catch (const std::exception &e)
+    {
+      throw std::runtime_error("rve: suction path, step to " + std::to_string(levels[k]) +
+                               " Pa: " + e.what());
+    }
+    std::uint64_t n = 0;
+    while (true)
+    {
+      advance(cell, 100, L_last);
+      n += 100;
+      const micro::CellMeasure &m = cell.measure();
+      const Mat3 held             = held_stress(cell, s.servo_stress);
+      double err                  = 0.0;
+      for (int i = 0; i < 3; ++i)
+        err = std::max(err, std::abs(held(i, i) - confining));
+      if (err < s.tol * confining && m.unbalanced < s.tol)
+        break;
+      if (n > s.max_steps)
+      {
+        std::ostringstream e;
+        e << "rve: suction path: the cell at " << levels[k]
+          << " Pa did not relax within Control/Max steps = " << s.max_steps
+          << " steps (p = " << m.inv.p << " Pa, unbalanced " << m.unbalanced << ")";
+        throw std::runtime_error(e.str());
+      }
+    }
+    if (steps_per_level)
+      steps_per_level->push_back(n);
+    push_row();
+    if (pr)
+    {
+      std::ostringstream i;
+      i << "suction " << std::setprecision(4) << levels[k] << " Pa, S_r "
+        << r.rows.back().wet[wet_history_column("Sr")];
+      pr->update(double(k + 1) / levels.size(), i.str());
+    }
+  }
+  r.steps = cell.steps() - n0;
+  return r;
+}
+
 struct PathSummary
 {
   Row peak, residual;
@@ -1345,6 +1522,46 @@ void write_wet_json(std::ostream &o,
     << "\", \"initial_saturation\": " << json_number(rows.front().wet[sr])
     << ", \"final_saturation\": " << json_number(rows.back().wet[sr])
     << ", \"max_identity_residual\": " << json_number(res) << "}";
+}
+
+/// summary.json "suction_path" of Loading/Path = suction: the path entries,
+/// the DEM steps of each suction step, and per row (row 0 the start) the
+/// suction, S_r, the suction stress p_s = sigc_p - sigtot_p and the
+/// volumetric strain since the start of the path (compression positive).
+void write_suction_json(std::ostream &o,
+                        const std::vector<Row> &rows,
+                        const Settings &s,
+                        const std::vector<std::uint64_t> &level_steps,
+                        const std::string &indent)
+{
+  auto list = [&](auto value)
+  {
+    std::string t;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      t += (k ? ", " : "") + json_number(value(rows[k]));
+    return "[" + t + "]";
+  };
+  const std::size_t su = wet_history_column("suction"), sr = wet_history_column("Sr");
+  const std::size_t sc = wet_history_column("sigc_p"),
+                    st = wet_history_column("sigtot_p");
+  std::string path, steps;
+  for (std::size_t k = 0; k < s.suction_path.size(); ++k)
+    path += (k ? ", " : "") + json_number(s.suction_path[k]);
+  for (std::size_t k = 0; k < level_steps.size(); ++k)
+    steps += (k ? ", " : "") + std::to_string(level_steps[k]);
+  o << ",\n"
+    << indent << "\"suction_path\": {\"start\": " << json_number(s.bridges.suction)
+    << ", \"path\": [" << path << "], \"steps_per_leg\": " << s.suction_steps << ",\n"
+    << indent << "  \"dem_steps\": [" << steps << "],\n"
+    << indent << "  \"suction\": " << list([&](const Row &r) { return r.wet[su]; })
+    << ",\n"
+    << indent << "  \"saturation\": " << list([&](const Row &r) { return r.wet[sr]; })
+    << ",\n"
+    << indent << "  \"suction_stress\": "
+    << list([&](const Row &r) { return r.wet[sc] - r.wet[st]; }) << ",\n"
+    << indent
+    << "  \"volumetric_strain\": " << list([&](const Row &r) { return r.strain.trace(); })
+    << "}";
 }
 
 /// The stress measures of a path for summary.json "lode_limit_states"
@@ -1513,9 +1730,9 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
   std::optional<PathCheckpoint> resumed;
   if (!restart_dir.empty())
   {
-    if (s.path == "calibration" || s.walls)
-      throw InputError("rve --restart: Loading/Path = calibration and Cell/Boundary = "
-                       "walls write no checkpoints");
+    if (s.path == "calibration" || s.path == "suction" || s.walls)
+      throw InputError("rve --restart: Loading/Path = calibration or suction and "
+                       "Cell/Boundary = walls write no checkpoints");
     const fs::path file = fs::path(restart_dir) / "checkpoint.h5";
     if (!fs::exists(file) && fs::exists(fs::path(restart_dir) / "summary.json"))
     {
@@ -1654,8 +1871,15 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
         ckp.resume                     = resume;
       }
       Progress pl(s.progress, "rve:");
-      PathResult r =
-          run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
+      PathResult r;
+      std::vector<std::uint64_t> level_steps;
+      if constexpr (std::is_same_v<std::decay_t<decltype(base)>, micro::WetCell>)
+      {
+        if (s.path == "suction")
+          r = run_suction_path(cell, s, s.confining, &pl, &level_steps);
+      }
+      if (s.path != "suction")
+        r = run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
       pl.done();
       particle_steps += r.steps * cell.size();
       write_history(out.open("history.csv"), r.rows);
@@ -1667,6 +1891,8 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
            << ",\n";
       write_path_json(json, ps, "  ", s.path == "plane strain");
       write_wet_json(json, r.rows, s.bridges, "  ");
+      if (s.path == "suction")
+        write_suction_json(json, r.rows, s, level_steps, "  ");
       write_lode_limit_states(json, lode_series(r.rows), "  ");
       if (!s.save_as.empty())
         packing = base.packing();
@@ -1803,6 +2029,7 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
   };
   if (s.bridges.enabled)
   {
+    check_suction_path(s, r_min, r_max); // a loaded packing's radii
     const auto bp = make_pendular_params(s.bridges, r_min, r_max);
     if (s.walls)
     {
