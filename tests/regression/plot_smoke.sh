@@ -2,7 +2,9 @@
 # Smoke test of the plot scripts on short real runs: examples/plot/plot_rve.py on
 # a dry and a wet rve history (120 spheres, 0.5 % strain) and on a calibration's
 # three histories, examples/plot/plot_fe2.py on the continuum footing pushed 6 mm
-# (one rank). Each writes its PNG files (checked by their 8-byte signature); the
+# (one rank), and examples/plot/plot_fields.py on that run's last fields (the
+# DEM-only field dem_past_peak reported absent; a directory without fields is an
+# error). Each writes its PNG files (checked by their 8-byte signature); the
 # dry history gives no decomposition figure; a CSV that is not a history is an
 # error naming the missing column (exit != 0). About 15 s.
 # Usage: plot_smoke.sh BIN_DIR SOURCE_DIR WORK_DIR
@@ -32,10 +34,20 @@ $py "$src/examples/plot/plot_rve.py" calibration/history_1.csv calibration/histo
   --output calibration_figs || { echo "FAIL plot_rve.py on two histories"; fail=1; }
 png calibration_figs/rve_overview.png || { echo "FAIL calibration overview"; fail=1; }
 "$bin/fe2" "$src/examples/footing/footing_continuum.prm" --output footing \
-  --set "Loading/Maximum settlement=0.006" --set "Output/Write fields=false" > fe2.log 2>&1 \
+  --set "Loading/Maximum settlement=0.006" > fe2.log 2>&1 \
   || { echo "FAIL fe2"; tail -20 fe2.log; fail=1; }
 $py "$src/examples/plot/plot_fe2.py" footing || { echo "FAIL plot_fe2.py"; fail=1; }
 png footing/fe2_load_settlement.png || { echo "FAIL footing/fe2_load_settlement.png"; fail=1; }
+$py "$src/examples/plot/plot_fields.py" footing --output fields_figs > fields.log 2>&1 \
+  || { echo "FAIL plot_fields.py"; cat fields.log; fail=1; }
+for f in deviatoric_strain mc_utilisation u; do
+  png "fields_figs/fields_$f.png" || { echo "FAIL fields_figs/fields_$f.png"; fail=1; }
+done
+grep -q "no field dem_past_peak" fields.log || { echo "FAIL continuum: dem_past_peak not reported as absent"; fail=1; }
+if $py "$src/examples/plot/plot_fields.py" calibration > bad_fields.log 2>&1 \
+   || ! grep -q "no fields_" bad_fields.log; then
+  echo "FAIL plot_fields.py on a directory without fields"; cat bad_fields.log; fail=1
+fi
 if $py "$src/examples/plot/plot_rve.py" footing/curve.csv > bad.log 2>&1; then
   echo "FAIL plot_rve.py accepted a curve.csv"; fail=1
 elif ! grep -q "column p missing" bad.log; then
