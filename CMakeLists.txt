@@ -24,6 +24,7 @@ set(UNSAT_WARNINGS -Wall -Wextra)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
 include(${DEAL_II_TARGET_CONFIG}) # imported targets deal.ii and deal.ii.g
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.2 REQUIRED) # summary.json (coupling/app/json.h)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
 # One HDF5 per process: the OpenMPI build that deal.II links (DESIGN.md).

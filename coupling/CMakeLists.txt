@@ -6,7 +6,8 @@ list(FILTER COUPLING_SOURCES EXCLUDE REGEX "^(apps|python)/")
 add_library(coupling STATIC ${COUPLING_SOURCES})
 target_include_directories(coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(coupling PRIVATE UNSAT_FE2_VERSION="${PROJECT_VERSION}")
-target_link_libraries(coupling PUBLIC micro macro MPI::MPI_CXX PkgConfig::HDF5)
+target_link_libraries(coupling PUBLIC micro macro MPI::MPI_CXX PkgConfig::HDF5
+                                      nlohmann_json::nlohmann_json)
 unsat_use_dealii(coupling)
 unsat_warnings(coupling)
 

@@ -656,38 +656,47 @@ class DemDriver : public Fe2Driver<dim>
     restored_ = true;
   }
 
-  void summary(macro::Problem<dim> &, std::ostream &js) override
+  void summary(macro::Problem<dim> &, Json &js) override
   {
     const double n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm_);
     const Counters c     = run_counters();
     const double trials = c[0], steps = c[1], warn = c[2], secs = c[3];
-    js << std::setprecision(10) << "  \"dem\": {\"spheres_per_cell\": " << dry_->size()
-       << ", \"wet\": " << (p_.bridges.enabled ? "true" : "false")
-       << ", \"preparations\": " << prep_summary_[0]
-       << ", \"preparation_steps\": " << prep_summary_[1]
-       << ", \"preparation_s_max_rank\": " << prep_summary_[2]
-       << ", \"template_s\": " << template_seconds_
-       << ", \"initial_out_of_balance_N\": " << initial_imbalance_
-       << ", \"trials\": " << trials << ", \"steps\": " << steps
-       << ", \"warnings\": " << warn << ", \"seconds_all_ranks\": " << secs
-       << ", \"seconds_max_rank\": " << c[4] << ", \"particle_steps_per_s_per_rank\": "
-       << (secs > 0.0 ? steps * dry_->size() / secs : 0.0)
-       << ", \"imbalance_max\": " << c[5]
-       << ", \"imbalance_weighted_mean\": " << (c[7] > 0.0 ? c[6] / c[7] : 1.0)
-       << ", \"ranks\": " << n_ranks << ", \"repartitions\": " << c[8]
-       << ", \"repartition_moved_cells\": " << c[9]
-       << ", \"repartition_s_max_rank\": " << c[10] << "},\n";
-    js << "  \"envelope\": {\"source\": \""
-       << (p_.dem.calibrated_envelope ? "calibrated" : "hand-set")
-       << "\", \"friction_angle_deg\": " << control_.friction_angle * 180.0 / M_PI
-       << ", \"cohesion_Pa\": " << control_.cohesion
-       << ", \"residual_friction_angle_deg\": "
-       << control_.residual_friction_angle * 180.0 / M_PI;
+    auto num = [](const double v) { return json_number(v); };
+    Json d;
+    d["spheres_per_cell"]         = dry_->size();
+    d["wet"]                      = p_.bridges.enabled;
+    d["preparations"]             = num(prep_summary_[0]);
+    d["preparation_steps"]        = num(prep_summary_[1]);
+    d["preparation_s_max_rank"]   = num(prep_summary_[2]);
+    d["template_s"]               = num(template_seconds_);
+    d["initial_out_of_balance_N"] = num(initial_imbalance_);
+    d["trials"]                   = num(trials);
+    d["steps"]                    = num(steps);
+    d["warnings"]                 = num(warn);
+    d["seconds_all_ranks"]        = num(secs);
+    d["seconds_max_rank"]         = num(c[4]);
+    d["particle_steps_per_s_per_rank"] =
+        num(secs > 0.0 ? steps * dry_->size() / secs : 0.0);
+    d["imbalance_max"]           = num(c[5]);
+    d["imbalance_weighted_mean"] = num(c[7] > 0.0 ? c[6] / c[7] : 1.0);
+    d["ranks"]                   = num(n_ranks);
+    d["repartitions"]            = num(c[8]);
+    d["repartition_moved_cells"] = num(c[9]);
+    d["repartition_s_max_rank"]  = num(c[10]);
+    js["dem"]                    = d;
+    Json e;
+    e["source"]             = p_.dem.calibrated_envelope ? "calibrated" : "hand-set";
+    e["friction_angle_deg"] = num(control_.friction_angle * 180.0 / M_PI);
+    e["cohesion_Pa"]        = num(control_.cohesion);
+    e["residual_friction_angle_deg"] =
+        num(control_.residual_friction_angle * 180.0 / M_PI);
     if (p_.dem.calibrated_envelope)
-      js << ", \"test\": \"" << calibration_.test
-         << "\", \"rms_residual_Pa\": " << calibration_.rms_residual
-         << ", \"seconds\": " << calibration_.seconds;
-    js << "},\n";
+    {
+      e["test"]            = calibration_.test;
+      e["rms_residual_Pa"] = num(calibration_.rms_residual);
+      e["seconds"]         = num(calibration_.seconds);
+    }
+    js["envelope"] = e;
   }
 
  private:
@@ -993,26 +1002,32 @@ class CalibratedDriver : public Fe2Driver<dim>
   {
     return {};
   }
-  void summary(macro::Problem<dim> &, std::ostream &js) override
+  void summary(macro::Problem<dim> &, Json &js) override
   {
-    js << std::setprecision(10) << "  \"calibration\": {\"test\": \"" << r_.test
-       << "\", \"friction_angle_deg\": " << r_.friction_angle_deg
-       << ", \"cohesion\": " << r_.cohesion << ", \"rms_residual\": " << r_.rms_residual
-       << ", \"residual_friction_angle_deg\": " << r_.residual_friction_angle_deg
-       << ", \"residual_cohesion\": " << r_.residual_cohesion
-       << ", \"softening_plastic_strain\": " << r_.softening_plastic_strain
-       << ", \"stiffness_calibrated\": " << (r_.stiffness_calibrated ? "true" : "false")
-       << ", \"youngs_modulus\": " << r_.youngs_modulus
-       << ", \"poisson_ratio\": " << r_.poisson_ratio << ", \"secant_50\": [";
+    auto num = [](const double v) { return json_number(v); };
+    Json c;
+    c["test"]                        = r_.test;
+    c["friction_angle_deg"]          = num(r_.friction_angle_deg);
+    c["cohesion"]                    = num(r_.cohesion);
+    c["rms_residual"]                = num(r_.rms_residual);
+    c["residual_friction_angle_deg"] = num(r_.residual_friction_angle_deg);
+    c["residual_cohesion"]           = num(r_.residual_cohesion);
+    c["softening_plastic_strain"]    = num(r_.softening_plastic_strain);
+    c["stiffness_calibrated"]        = r_.stiffness_calibrated;
+    c["youngs_modulus"]              = num(r_.youngs_modulus);
+    c["poisson_ratio"]               = num(r_.poisson_ratio);
+    Json &secants = c["secant_50"] = Json::array();
     for (std::size_t k = 0; k < r_.secants.size(); ++k)
-      js << (k ? ", " : "") << "{\"pressure\": " << r_.pressures[k]
-         << ", \"youngs_modulus\": " << r_.secants[k].youngs_modulus
-         << ", \"poisson_ratio\": " << r_.secants[k].poisson_ratio << "}";
-    js << "]"
-       << ", \"suction_stress_table\": \"";
+      secants.push_back({{"pressure", num(r_.pressures[k])},
+                         {"youngs_modulus", num(r_.secants[k].youngs_modulus)},
+                         {"poisson_ratio", num(r_.secants[k].poisson_ratio)}});
+    std::ostringstream table; // "s:p_s, ..." [Pa], 10 digits
+    table << std::setprecision(10);
     for (std::size_t k = 0; k < r_.suctions.size(); ++k)
-      js << (k ? ", " : "") << r_.suctions[k] << ':' << r_.suction_stresses[k];
-    js << "\", \"seconds\": " << r_.seconds << "},\n";
+      table << (k ? ", " : "") << r_.suctions[k] << ':' << r_.suction_stresses[k];
+    c["suction_stress_table"] = table.str();
+    c["seconds"]              = num(r_.seconds);
+    js["calibration"]         = c;
   }
 
  private:

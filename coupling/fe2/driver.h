@@ -7,6 +7,7 @@
 // have committed and before curve.csv is written.
 #pragma once
 
+#include "coupling/app/json.h"
 #include "macro/problem.h"
 
 #include <deal.II/base/point.h>
@@ -84,8 +85,9 @@ class Fe2Driver
   /// The cells' calibrated envelope, when the run uses one (the analytic
   /// reference then takes its angles instead of Material's).
   virtual std::optional<CellEnvelope> envelope() const { return std::nullopt; }
-  /// Extra summary.json members, each written as `  "key": value,\n`.
-  virtual void summary(macro::Problem<dim> &, std::ostream &) {}
+  /// Extra summary.json members, added to `summary` (called on all ranks;
+  /// rank 0's is written).
+  virtual void summary(macro::Problem<dim> &, Json & /*summary*/) {}
   /// Restart: the counters behind summary() of the run so far (all
   /// invocations), the same on all ranks (collective; stored in the
   /// checkpoint).

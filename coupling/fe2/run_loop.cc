@@ -1,6 +1,7 @@
 #include "coupling/fe2/run_loop.h"
 
 #include "coupling/app/errors.h"
+#include "coupling/app/json.h"
 #include "coupling/fe2/particle_points.h"
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/histories.h"
@@ -31,14 +32,6 @@ using namespace dealii;
 void write_atomically(const std::string &name, const std::string &text)
 {
   macro::write_file_atomically(name, text);
-}
-
-std::string json_escape(const std::string &s)
-{
-  std::string r;
-  for (const char c : s)
-    r += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return r;
 }
 
 /// The values of `column` in the rows of `stage` of a curve.csv text (its
@@ -666,7 +659,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     res.split.solve    = get("linear solver");
     res.split.output   = get("output");
   }
-  std::ostringstream driver_json;
+  Json driver_json; // its members (collective: computed on all ranks)
   if (driver)
     driver->summary(problem, driver_json);
 
@@ -676,49 +669,50 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     const double measured = srm                       ? res.factor_of_safety
                             : ld.type == "settlement" ? res.limit_pressure
                                                       : res.limit_gravity_factor;
-    std::ostringstream js;
-    js << std::setprecision(10) << "{\n"
-       << "  \"type\": \"" << res.type << "\",\n"
-       << "  \"geometry\": \"" << m.geometry << "\",\n"
-       << "  \"dimension\": " << dim << ",\n"
-       << "  \"cells\": " << problem.triangulation().n_global_active_cells() << ",\n"
-       << "  \"dofs\": " << problem.dof_handler().n_dofs() << ",\n"
-       << "  \"quadrature_points\": " << problem.n_quadrature_points() << ",\n"
-       << "  \"mpi_ranks\": " << Utilities::MPI::n_mpi_processes(comm) << ",\n"
-       << "  \"limit_detected\": " << (res.limit_detected ? "true" : "false") << ",\n"
-       << "  \"limit_kind\": \"" << res.limit_kind << "\",\n"
-       << "  \"limit_description\": \"" << json_escape(res.limit_description) << "\",\n"
-       << "  \"message\": \"" << json_escape(res.message) << "\",\n";
+    auto num              = [](const double v) { return json_number(v); };
+    Json js;
+    js["type"]              = res.type;
+    js["geometry"]          = m.geometry;
+    js["dimension"]         = dim;
+    js["cells"]             = problem.triangulation().n_global_active_cells();
+    js["dofs"]              = problem.dof_handler().n_dofs();
+    js["quadrature_points"] = problem.n_quadrature_points();
+    js["mpi_ranks"]         = Utilities::MPI::n_mpi_processes(comm);
+    js["limit_detected"]    = res.limit_detected;
+    js["limit_kind"]        = res.limit_kind;
+    js["limit_description"] = res.limit_description;
+    js["message"]           = res.message;
     if (ld.type == "settlement" && res.limit_detected)
-      js << "  \"limit_pressure_Pa\": " << res.limit_pressure << ",\n";
-    js << "  \"peak_pressure_Pa\": " << res.peak_pressure << ",\n"
-       << "  \"residual_pressure_Pa\": " << res.residual_pressure << ",\n"
-       << "  \"limit_reaction\": " << res.limit_reaction << ",\n"
-       << "  \"footing_area\": " << problem.footing_area() << ",\n"
-       << "  \"settlement_at_end_m\": " << res.settlement_at_end << ",\n"
-       << "  \"limit_gravity_factor\": " << res.limit_gravity_factor << ",\n"
-       << "  \"factor_of_safety\": " << res.factor_of_safety << ",\n"
-       << "  \"band_to_surface\": " << (res.band_to_surface ? "true" : "false") << ",\n"
-       << "  \"analytic\": " << res.analytic << ",\n"
-       << "  \"analytic_name\": \"" << json_escape(res.analytic_name) << "\",\n"
-       << "  \"analytic_cohesion_Pa\": " << res.analytic_cohesion << ",\n"
-       << "  \"analytic_residual\": " << res.analytic_residual << ",\n"
-       << "  \"analytic_friction_angle_deg\": " << res.analytic_friction_angle_deg
-       << ",\n";
+      js["limit_pressure_Pa"] = num(res.limit_pressure);
+    js["peak_pressure_Pa"]            = num(res.peak_pressure);
+    js["residual_pressure_Pa"]        = num(res.residual_pressure);
+    js["limit_reaction"]              = num(res.limit_reaction);
+    js["footing_area"]                = num(problem.footing_area());
+    js["settlement_at_end_m"]         = num(res.settlement_at_end);
+    js["limit_gravity_factor"]        = num(res.limit_gravity_factor);
+    js["factor_of_safety"]            = num(res.factor_of_safety);
+    js["band_to_surface"]             = res.band_to_surface;
+    js["analytic"]                    = num(res.analytic);
+    js["analytic_name"]               = res.analytic_name;
+    js["analytic_cohesion_Pa"]        = num(res.analytic_cohesion);
+    js["analytic_residual"]           = num(res.analytic_residual);
+    js["analytic_friction_angle_deg"] = num(res.analytic_friction_angle_deg);
     // a relative error only of a limit that was found
     if (res.analytic > 0.0 && res.limit_detected)
-      js << "  \"relative_error\": " << measured / res.analytic - 1.0 << ",\n";
-    js << "  \"steps\": " << res.steps << ",\n"
-       << "  \"newton_iterations\": " << res.newton_iterations << ",\n"
-       << "  \"fidelity\": \"" << to_string(p.dem.fidelity) << "\",\n"
-       << driver_json.str() << "  \"wall_time_split_s\": {\"dem\": " << res.split.dem
-       << ", \"assembly_without_dem\": " << res.split.assembly
-       << ", \"linear_solver\": " << res.split.solve
-       << ", \"output\": " << res.split.output << ", \"setup\": " << res.split.setup
-       << "},\n"
-       << "  \"wall_time_s\": " << res.wall_time << "\n"
-       << "}\n";
-    write_atomically(dir + "/summary.json", js.str());
+      js["relative_error"] = num(measured / res.analytic - 1.0);
+    js["steps"]             = res.steps;
+    js["newton_iterations"] = res.newton_iterations;
+    js["fidelity"]          = to_string(p.dem.fidelity);
+    for (const auto &[key, value] : driver_json.items())
+      js[key] = value;
+    Json &split                   = js["wall_time_split_s"];
+    split["dem"]                  = num(res.split.dem);
+    split["assembly_without_dem"] = num(res.split.assembly);
+    split["linear_solver"]        = num(res.split.solve);
+    split["output"]               = num(res.split.output);
+    split["setup"]                = num(res.split.setup);
+    js["wall_time_s"]             = num(res.wall_time);
+    write_atomically(dir + "/summary.json", json_text(js));
   }
   return res;
 }

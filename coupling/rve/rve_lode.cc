@@ -4,29 +4,16 @@
 #include "macro/lode_criteria.h"
 
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 
 namespace coupling
 {
 namespace
 {
-std::string number(const double v)
-{
-  if (!std::isfinite(v))
-    return "null";
-  std::ostringstream o;
-  o << std::setprecision(10) << v;
-  return o.str();
-}
-
-/// `"name": {...}` of the row of the largest `angle` [rad] (NaN rows skipped).
+/// {friction_angle_deg, ...} of the row of the largest `angle` [rad] (NaN rows
+/// skipped).
 template <typename Angle>
-void write_entry(std::ostream &o,
-                 const char *name,
-                 const std::vector<micro::Invariants> &inv,
-                 Angle angle)
+Json entry(const std::vector<micro::Invariants> &inv, Angle angle)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::size_t best = 0;
@@ -41,13 +28,15 @@ void write_entry(std::ostream &o,
     }
   }
   const bool ok = std::isfinite(phi_best);
-  o << "\"" << name
-    << "\": {\"friction_angle_deg\": " << number(ok ? phi_best * 180.0 / M_PI : nan)
-    << ", \"stress_ratio_tc\": "
-    << number(ok ? macro::triaxial_compression_ratio(phi_best) : nan)
-    << ", \"p\": " << number(inv[best].p) << ", \"q\": " << number(inv[best].q)
-    << ", \"theta_deg\": " << number(inv[best].lode * 180.0 / M_PI)
-    << ", \"row\": " << best << "}";
+  Json e;
+  e["friction_angle_deg"] = json_number(ok ? phi_best * 180.0 / M_PI : nan);
+  e["stress_ratio_tc"] =
+      json_number(ok ? macro::triaxial_compression_ratio(phi_best) : nan);
+  e["p"]         = json_number(inv[best].p);
+  e["q"]         = json_number(inv[best].q);
+  e["theta_deg"] = json_number(inv[best].lode * 180.0 / M_PI);
+  e["row"]       = best;
+  return e;
 }
 } // namespace
 
@@ -62,39 +51,31 @@ micro::Mat3 wet_tensor(const std::vector<double> &wet, const std::string &name)
   return t;
 }
 
-void write_lode_limit_states(std::ostream &o,
-                             const std::vector<StressSeries> &series,
-                             const std::string &indent)
+void add_lode_limit_states(Json &summary, const std::vector<StressSeries> &series)
 {
   if (series.empty() || series.front().stress.empty())
     return;
-  o << ",\n" << indent << "\"lode_limit_states\": {";
-  for (std::size_t m = 0; m < series.size(); ++m)
+  Json all = Json::object();
+  for (const StressSeries &m : series)
   {
     std::vector<micro::Invariants> inv;
-    for (const micro::Mat3 &s : series[m].stress)
+    for (const micro::Mat3 &s : m.stress)
       inv.push_back(micro::invariants(s));
-    const std::string in = "\n" + indent + "    ";
-    o << (m ? "," : "") << "\n" << indent << "  \"" << series[m].name << "\": {" << in;
-    write_entry(o,
-                "none",
-                inv,
-                [](const micro::Invariants &i)
-                {
-                  const double eta = i.p > 0 ? i.q / i.p : std::nan("");
-                  return eta < 3 ? std::asin(3.0 * eta / (6.0 + eta)) : std::nan("");
-                });
+    Json j;
+    j["none"] =
+        entry(inv,
+              [](const micro::Invariants &i)
+              {
+                const double eta = i.p > 0 ? i.q / i.p : std::nan("");
+                return eta < 3 ? std::asin(3.0 * eta / (6.0 + eta)) : std::nan("");
+              });
     for (const macro::LodeCriterion c : macro::lode_criteria)
-    {
-      o << "," << in;
-      write_entry(o,
-                  macro::lode_criterion_name(c),
-                  inv,
-                  [c](const micro::Invariants &i)
-                  { return macro::mobilised_friction_angle(c, i.p, i.q, i.lode); });
-    }
-    o << "\n" << indent << "  }";
+      j[macro::lode_criterion_name(c)] =
+          entry(inv,
+                [c](const micro::Invariants &i)
+                { return macro::mobilised_friction_angle(c, i.p, i.q, i.lode); });
+    all[m.name] = j;
   }
-  o << "\n" << indent << "}";
+  summary["lode_limit_states"] = all;
 }
 } // namespace coupling

@@ -5,9 +5,9 @@
 // Matsuoka-Nakai, Lade-Duncan).
 #pragma once
 
+#include "coupling/app/json.h"
 #include "micro/tensor.h"
 
-#include <ostream>
 #include <string>
 #include <vector>
 
@@ -25,13 +25,11 @@ struct StressSeries
 /// (wet_history_values, coupling/rve/rve_wet.h).
 micro::Mat3 wet_tensor(const std::vector<double> &wet, const std::string &name);
 
-/// Writes `,\n<indent>"lode_limit_states": {...}`: per series an object per
+/// Adds the member "lode_limit_states" to `summary`: per series an object per
 /// criterion, "none" (the largest q/p, with the triaxial-compression angle
 /// asin(3 eta/(6 + eta))), "mohr_coulomb", "matsuoka_nakai", "lade_duncan" (the
 /// largest mobilised angle), each {friction_angle_deg, stress_ratio_tc
 /// (6 sin phi/(3 - sin phi)), p, q [Pa], theta_deg, row (0-based)}. Nothing for
 /// empty series.
-void write_lode_limit_states(std::ostream &o,
-                             const std::vector<StressSeries> &series,
-                             const std::string &indent);
+void add_lode_limit_states(Json &summary, const std::vector<StressSeries> &series);
 } // namespace coupling

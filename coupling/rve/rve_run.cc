@@ -1283,54 +1283,39 @@ PathSummary summarise(const std::vector<Row> &rows)
   return s;
 }
 
-std::string json_number(double v)
-{
-  if (!std::isfinite(v))
-    return "null";
-  std::ostringstream o;
-  o << std::setprecision(10) << v;
-  return o.str();
-}
-
-void write_path_json(std::ostream &o,
-                     const PathSummary &ps,
-                     const std::string &indent,
-                     const bool plane)
+/// The members of a loading path's summary (peak, residual; in-plane for
+/// `plane` strain), added to `o`.
+void add_path(Json &o, const PathSummary &ps, const bool plane)
 {
   const Row &pk = ps.peak;
   if (plane)
   {
     const auto [sp, tp] = inplane_circle(ps.peak_plane.stress);
-    o << indent << "\"peak_inplane_s\": " << json_number(sp) << ",\n"
-      << indent << "\"peak_inplane_t\": " << json_number(tp) << ",\n"
-      << indent << "\"peak_inplane_friction_angle_deg\": "
-      << json_number(sp > 0 ? std::asin(std::min(1.0, tp / sp)) * 180.0 / M_PI : 0.0)
-      << ",\n";
+    o["peak_inplane_s"] = json_number(sp);
+    o["peak_inplane_t"] = json_number(tp);
+    o["peak_inplane_friction_angle_deg"] =
+        json_number(sp > 0 ? std::asin(std::min(1.0, tp / sp)) * 180.0 / M_PI : 0.0);
   }
-  o << indent << "\"peak_q\": " << json_number(pk.q) << ",\n"
-    << indent << "\"p_at_peak\": " << json_number(pk.p) << ",\n"
-    << indent << "\"q_over_p_at_peak\": " << json_number(pk.p > 0 ? pk.q / pk.p : 0)
-    << ",\n"
-    << indent << "\"strain_at_peak\": [" << json_number(pk.strain(0, 0)) << ", "
-    << json_number(pk.strain(1, 1)) << ", " << json_number(pk.strain(2, 2)) << ", "
-    << json_number(pk.strain(0, 1)) << "],\n"
-    << indent << "\"peak_friction_angle_deg\": " << json_number(ps.peak_phi) << ",\n"
-    << indent << "\"residual_q\": " << json_number(ps.residual.q) << ",\n"
-    << indent << "\"residual_p\": " << json_number(ps.residual.p) << ",\n"
-    << indent << "\"residual_q_over_p\": "
-    << json_number(ps.residual.p > 0 ? ps.residual.q / ps.residual.p : 0) << ",\n"
-    << indent << "\"residual_friction_angle_deg\": " << json_number(ps.residual.phi)
-    << ",\n"
-    << indent << "\"residual_porosity\": " << json_number(ps.residual.porosity) << ",\n"
-    << indent << "\"residual_coordination\": " << json_number(ps.residual.coordination);
+  o["peak_q"]                  = json_number(pk.q);
+  o["p_at_peak"]               = json_number(pk.p);
+  o["q_over_p_at_peak"]        = json_number(pk.p > 0 ? pk.q / pk.p : 0);
+  o["strain_at_peak"]          = {json_number(pk.strain(0, 0)),
+                                  json_number(pk.strain(1, 1)),
+                                  json_number(pk.strain(2, 2)),
+                                  json_number(pk.strain(0, 1))};
+  o["peak_friction_angle_deg"] = json_number(ps.peak_phi);
+  o["residual_q"]              = json_number(ps.residual.q);
+  o["residual_p"]              = json_number(ps.residual.p);
+  o["residual_q_over_p"] =
+      json_number(ps.residual.p > 0 ? ps.residual.q / ps.residual.p : 0);
+  o["residual_friction_angle_deg"] = json_number(ps.residual.phi);
+  o["residual_porosity"]           = json_number(ps.residual.porosity);
+  o["residual_coordination"]       = json_number(ps.residual.coordination);
 }
 /// Capillary summary of a wet path (nothing for a dry one): S_r at the start
 /// of the loading path (after consolidation) and at its end, the largest
 /// identity residual.
-void write_wet_json(std::ostream &o,
-                    const std::vector<Row> &rows,
-                    const BridgeParameters &b,
-                    const std::string &indent)
+void add_wet(Json &o, const std::vector<Row> &rows, const BridgeParameters &b)
 {
   if (rows.empty() || rows.front().wet.empty())
     return;
@@ -1339,12 +1324,27 @@ void write_wet_json(std::ostream &o,
   double res           = 0;
   for (const Row &r : rows)
     res = std::max(res, r.wet[ir]);
-  o << ",\n"
-    << indent << "\"capillary\": {\"suction\": " << json_number(b.suction)
-    << ", \"model\": \"" << b.model
-    << "\", \"initial_saturation\": " << json_number(rows.front().wet[sr])
-    << ", \"final_saturation\": " << json_number(rows.back().wet[sr])
-    << ", \"max_identity_residual\": " << json_number(res) << "}";
+  Json c;
+  c["suction"]               = json_number(b.suction);
+  c["model"]                 = b.model;
+  c["initial_saturation"]    = json_number(rows.front().wet[sr]);
+  c["final_saturation"]      = json_number(rows.back().wet[sr]);
+  c["max_identity_residual"] = json_number(res);
+  o["capillary"]             = c;
+}
+
+/// The summary written before a loading path, as a checkpoint holds it: a
+/// JSON object; or, in a checkpoint of an earlier version, the text of the
+/// hand-written summary up to there (its closing brace missing).
+Json parse_summary_head(const std::string &head)
+{
+  const Json j = Json::parse(head, nullptr, false);
+  if (!j.is_discarded())
+    return j;
+  const Json old = Json::parse(head + "\n}", nullptr, false);
+  if (old.is_discarded() || !old.is_object())
+    throw InputError("rve --restart: the checkpoint's summary_head is not JSON");
+  return old;
 }
 
 /// The stress measures of a path for summary.json "lode_limit_states"
@@ -1580,8 +1580,8 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
     double core_porosity = 0;   ///< porosity away from the walls (micro::core_porosity)
     double core_inset    = 0;   ///< distance of that core from every wall [m]
   } wall_info;
-  std::ostream &json = out.open("summary.json");
-  auto run_cell      = [&](auto &base)
+  Json summary; // summary.json, written at the end
+  auto run_cell = [&](auto &base)
   {
     std::fprintf(
         stderr,
@@ -1592,34 +1592,39 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
         base.skin());
 
     // the summary up to the loading path (a restart writes the checkpoint's)
-    std::ostringstream hj;
-    hj << std::setprecision(10);
-    hj << "{\n  \"path\": \"" << s.path << "\",\n  \"spheres\": " << base.size()
-       << ",\n  \"time_step\": " << json_number(base.time_step())
-       << ",\n  \"density_scaled\": " << json_number(s.cell.density)
-       << ",\n  \"initial_porosity\": " << json_number(1.0 - packing.solid_fraction());
+    Json hj;
+    hj["path"]             = s.path;
+    hj["spheres"]          = base.size();
+    hj["time_step"]        = json_number(base.time_step());
+    hj["density_scaled"]   = json_number(s.cell.density);
+    hj["initial_porosity"] = json_number(1.0 - packing.solid_fraction());
     if constexpr (has_walls<std::decay_t<decltype(base)>>)
     {
       const micro::WallMeasure &wm = wall_info.measure;
-      hj << ",\n  \"boundary\": \"walls\""
-         << ",\n  \"wall_box\": {\"porosity\": " << json_number(wm.porosity)
-         << ", \"pressure\": " << json_number(wm.stress.trace() / 3.0)
-         << ", \"compaction_friction\": " << json_number(wall_info.friction)
-         << ", \"core_porosity\": " << json_number(wall_info.core_porosity)
-         << ", \"core_inset\": " << json_number(wall_info.core_inset)
-         << ", \"lengths\": [" << json_number(wm.lengths[0]) << ", "
-         << json_number(wm.lengths[1]) << ", " << json_number(wm.lengths[2]) << "]}";
+      hj["boundary"]               = "walls";
+      Json &w                      = hj["wall_box"];
+      w["porosity"]                = json_number(wm.porosity);
+      w["pressure"]                = json_number(wm.stress.trace() / 3.0);
+      w["compaction_friction"]     = json_number(wall_info.friction);
+      w["core_porosity"]           = json_number(wall_info.core_porosity);
+      w["core_inset"]              = json_number(wall_info.core_inset);
+      w["lengths"]                 = {json_number(wm.lengths[0]),
+                                      json_number(wm.lengths[1]),
+                                      json_number(wm.lengths[2])};
     }
     else
-      hj << ",\n  \"boundary\": \"periodic\"";
+      hj["boundary"] = "periodic";
     if (generated)
-      hj << ",\n  \"generation\": {\"porosity\": " << json_number(rep.porosity)
-         << ", \"pressure\": " << json_number(rep.pressure)
-         << ", \"coordination\": " << json_number(rep.coordination)
-         << ", \"friction_during_compression\": " << json_number(rep.friction_used)
-         << ", \"steps\": " << rep.steps << "}";
-
-    json << (resume ? resume->head : hj.str());
+    {
+      Json &g                          = hj["generation"];
+      g["porosity"]                    = json_number(rep.porosity);
+      g["pressure"]                    = json_number(rep.pressure);
+      g["coordination"]                = json_number(rep.coordination);
+      g["friction_during_compression"] = json_number(rep.friction_used);
+      g["steps"]                       = rep.steps;
+    }
+    summary                = resume ? parse_summary_head(resume->head) : hj;
+    const std::string head = summary.dump(); // what a checkpoint holds
     if (s.path != "calibration")
     {
       auto cell        = base;
@@ -1645,7 +1650,7 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
         ckp.file                       = out.path("checkpoint.h5").string();
         ckp.temp                       = out.tmp("checkpoint.h5").string();
         ckp.fingerprint                = fingerprint;
-        ckp.fixed.head                 = resume ? resume->head : hj.str();
+        ckp.fixed.head                 = head;
         ckp.fixed.base                 = packing;
         ckp.fixed.porosity0            = porosity0;
         ckp.fixed.wall_before          = resume ? resume->wall_before : 0.0;
@@ -1659,15 +1664,15 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
       pl.done();
       particle_steps += r.steps * cell.size();
       write_history(out.open("history.csv"), r.rows);
-      const PathSummary ps = summarise(r.rows);
-      json << ",\n  \"confining_pressure\": " << json_number(s.confining)
-           << ",\n  \"strain_rate\": " << json_number(r.rate)
-           << ",\n  \"porosity_after_consolidation\": " << json_number(porosity0)
-           << ",\n  \"steps\": " << r.steps << ",\n  \"remaps\": " << cell.remaps()
-           << ",\n";
-      write_path_json(json, ps, "  ", s.path == "plane strain");
-      write_wet_json(json, r.rows, s.bridges, "  ");
-      write_lode_limit_states(json, lode_series(r.rows), "  ");
+      const PathSummary ps                    = summarise(r.rows);
+      summary["confining_pressure"]           = json_number(s.confining);
+      summary["strain_rate"]                  = json_number(r.rate);
+      summary["porosity_after_consolidation"] = json_number(porosity0);
+      summary["steps"]                        = r.steps;
+      summary["remaps"]                       = cell.remaps();
+      add_path(summary, ps, s.path == "plane strain");
+      add_wet(summary, r.rows, s.bridges);
+      add_lode_limit_states(summary, lode_series(r.rows));
       if (!s.save_as.empty())
         packing = base.packing();
     }
@@ -1675,9 +1680,9 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
     {
       std::vector<PathSummary> peaks;
       std::vector<SecantStiffness> secants;
-      const bool plane = s.calibration_test == CalibrationTest::plane_strain;
-      json << ",\n  \"calibration_test\": \"" << calibration_test_name(s.calibration_test)
-           << "\",\n  \"tests\": [";
+      const bool plane            = s.calibration_test == CalibrationTest::plane_strain;
+      summary["calibration_test"] = calibration_test_name(s.calibration_test);
+      Json &tests = summary["tests"] = Json::array();
       for (std::size_t k = 0; k < s.calibration.size(); ++k)
       {
         auto cell       = base;
@@ -1699,55 +1704,51 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
         const PathSummary sm = summarise(r.rows);
         peaks.push_back(sm);
         secants.push_back(secant_of(r.rows, s.calibration_test));
-        json << (k ? ",\n" : "\n")
-             << "    {\n      \"confining_pressure\": " << json_number(pc)
-             << ",\n      \"history\": \"history_" << k + 1 << ".csv\",\n"
-             << "      \"secant_youngs_modulus\": "
-             << json_number(secants.back().youngs_modulus)
-             << ",\n      \"secant_poisson_ratio\": "
-             << json_number(secants.back().poisson_ratio) << ",\n";
-        write_path_json(json, sm, "      ", plane);
-        write_wet_json(json, r.rows, s.bridges, "      ");
-        json << "\n    }";
+        Json t;
+        t["confining_pressure"]    = json_number(pc);
+        t["history"]               = "history_" + std::to_string(k + 1) + ".csv";
+        t["secant_youngs_modulus"] = json_number(secants.back().youngs_modulus);
+        t["secant_poisson_ratio"]  = json_number(secants.back().poisson_ratio);
+        add_path(t, sm, plane);
+        add_wet(t, r.rows, s.bridges);
+        tests.push_back(t);
       }
-      json << "\n  ]";
       const MohrCoulombFit f     = fit_states(peaks, s.calibration_test);
       const MohrCoulombFit fr    = fit_states(peaks, s.calibration_test, true);
       const SecantStiffness mean = mean_secant(secants);
-      std::ostream &cj           = out.open("calibration.json");
-      cj << "{\n  \"model\": \""
-         << (plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
-                   : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression")
-         << "\",\n"
-         << "  \"friction_angle_deg\": " << json_number(f.friction_angle) << ",\n"
-         << "  \"cohesion\": " << json_number(f.cohesion) << ",\n"
-         << (plane ? "  \"slope_sin_phi\": " : "  \"slope_M\": ") << json_number(f.slope)
-         << ",\n"
-         << (plane ? "  \"intercept_t\": " : "  \"intercept_q\": ")
-         << json_number(f.intercept) << ",\n"
-         << "  \"rms_residual\": " << json_number(f.rms_residual) << ",\n"
-         << "  \"residual_friction_angle_deg\": " << json_number(fr.friction_angle)
-         << ",\n"
-         << "  \"residual_cohesion\": " << json_number(fr.cohesion) << ",\n"
-         << "  \"residual_rms_residual\": " << json_number(fr.rms_residual) << ",\n"
-         << "  \"secant_youngs_modulus\": " << json_number(mean.youngs_modulus) << ",\n"
-         << "  \"secant_poisson_ratio\": " << json_number(mean.poisson_ratio) << ",\n"
-         << "  \"limit_states\": [";
+      Json cj;
+      cj["model"] = plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
+                          : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression";
+      cj["friction_angle_deg"]                  = json_number(f.friction_angle);
+      cj["cohesion"]                            = json_number(f.cohesion);
+      cj[plane ? "slope_sin_phi" : "slope_M"]   = json_number(f.slope);
+      cj[plane ? "intercept_t" : "intercept_q"] = json_number(f.intercept);
+      cj["rms_residual"]                        = json_number(f.rms_residual);
+      cj["residual_friction_angle_deg"]         = json_number(fr.friction_angle);
+      cj["residual_cohesion"]                   = json_number(fr.cohesion);
+      cj["residual_rms_residual"]               = json_number(fr.rms_residual);
+      cj["secant_youngs_modulus"]               = json_number(mean.youngs_modulus);
+      cj["secant_poisson_ratio"]                = json_number(mean.poisson_ratio);
+      Json &states = cj["limit_states"] = Json::array();
       for (std::size_t k = 0; k < peaks.size(); ++k)
       {
         const Row &pk       = peaks[k].peak;
         const auto [sp, tp] = inplane_circle(peaks[k].peak_plane.stress);
-        cj << (k ? ", " : "") << "{\"p\": " << json_number(pk.p)
-           << ", \"q\": " << json_number(pk.q);
+        Json st;
+        st["p"] = json_number(pk.p);
+        st["q"] = json_number(pk.q);
         if (plane)
-          cj << ", \"s\": " << json_number(sp) << ", \"t\": " << json_number(tp);
-        cj << "}";
+        {
+          st["s"] = json_number(sp);
+          st["t"] = json_number(tp);
+        }
+        states.push_back(st);
       }
-      cj << "]\n}\n";
-      json << ",\n  \"mohr_coulomb\": {\"friction_angle_deg\": "
-           << json_number(f.friction_angle)
-           << ", \"cohesion\": " << json_number(f.cohesion)
-           << ", \"rms_residual\": " << json_number(f.rms_residual) << "}";
+      out.open("calibration.json") << json_text(cj);
+      Json &mc                 = summary["mohr_coulomb"];
+      mc["friction_angle_deg"] = json_number(f.friction_angle);
+      mc["cohesion"]           = json_number(f.cohesion);
+      mc["rms_residual"]       = json_number(f.rms_residual);
     }
   };
   double r_min = packing.radius.front(), r_max = r_min;
@@ -1834,10 +1835,10 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
                                              cp);
                          run_cell(base);
                        });
-  const double wall = sim_seconds() + (resume ? resume->wall_before : 0.0);
-  json << ",\n  \"wall_time\": " << json_number(wall)
-       << ",\n  \"particle_steps_per_second\": " << json_number(particle_steps / wall)
-       << "\n}\n";
+  const double wall    = sim_seconds() + (resume ? resume->wall_before : 0.0);
+  summary["wall_time"] = json_number(wall);
+  summary["particle_steps_per_second"] = json_number(particle_steps / wall);
+  out.open("summary.json") << json_text(summary);
   prm.print_parameters(out.open("used.prm"), dealii::ParameterHandler::PRM);
   out.commit();
   for (auto &p : particle_series)
