@@ -7,6 +7,7 @@
 //   fe2 FILE.prm [--output DIR] [--set "Sub/Entry=value"]... [--restart DIR]
 //   fe2 --help
 #include "coupling/app/cli.h"
+#include "coupling/app/provenance.h"
 #include "coupling/fe2/dem_runs.h"
 #include "coupling/io/checkpoint.h"
 
@@ -33,6 +34,7 @@ int main(int argc, char **argv)
 {
   if (unsat_fe2::print_version_if_asked("fe2", argc, argv))
     return 0;
+  coupling::record_run_start(argc, argv, unsat_fe2::version, unsat_fe2::git_describe);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const MPI_Comm comm = MPI_COMM_WORLD;
   const bool root     = dealii::Utilities::MPI::this_mpi_process(comm) == 0;

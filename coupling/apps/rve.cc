@@ -5,6 +5,7 @@
 //   rve bridge ...        (capillary bridge sub-command, when built)
 //   rve --help
 #include "coupling/app/cli.h"
+#include "coupling/app/provenance.h"
 #include "coupling/rve/rve_run.h"
 
 #if __has_include("coupling/rve/bridge_command.h")
@@ -51,6 +52,7 @@ int main(int argc, char **argv)
 {
   if (unsat_fe2::print_version_if_asked("rve", argc, argv))
     return 0;
+  coupling::record_run_start(argc, argv, unsat_fe2::version, unsat_fe2::git_describe);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const char *word = first_positional(argc, argv);
   if (word && std::strcmp(word, "bridge") == 0)

@@ -2,6 +2,7 @@
 
 #include "coupling/app/errors.h"
 #include "coupling/app/json.h"
+#include "coupling/app/provenance.h"
 #include "coupling/fe2/particle_points.h"
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/histories.h"
@@ -662,6 +663,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   Json driver_json; // its members (collective: computed on all ranks)
   if (driver)
     driver->summary(problem, driver_json);
+  const Json run_provenance = provenance(comm); // collective
 
   if (root)
   {
@@ -712,6 +714,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     split["output"]               = num(res.split.output);
     split["setup"]                = num(res.split.setup);
     js["wall_time_s"]             = num(res.wall_time);
+    js["provenance"]              = run_provenance;
     write_atomically(dir + "/summary.json", json_text(js));
   }
   return res;

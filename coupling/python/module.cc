@@ -2,6 +2,7 @@
 // version, packings (generate, save, load), one capillary bridge and whole
 // rve runs from a .prm file. Cells: cells.cc; DEM material points: point.cc.
 #include "coupling/app/cli.h"
+#include "coupling/app/provenance.h"
 #include "coupling/io/packing_io.h"
 #include "coupling/python/bindings.h"
 #include "coupling/rve/bridge_command.h"
@@ -237,6 +238,9 @@ void bind_run_rve(py::module_ &m)
         dealii::ParameterHandler prm;
         coupling::declare_rve_parameters(prm);
         coupling::read_parameters(prm, prm_file, cl);
+        // summary.json "provenance": this call, in this Python process
+        coupling::record_run_start(
+            0, nullptr, unsat_fe2::version, unsat_fe2::git_describe);
         py::gil_scoped_release release;
         coupling::run_rve(prm);
       },

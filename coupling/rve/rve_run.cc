@@ -1,6 +1,7 @@
 #include "coupling/rve/rve_run.h"
 
 #include "coupling/app/cli.h"
+#include "coupling/app/provenance.h"
 #include "coupling/io/cell_state_io.h"
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/hdf5_file.h"
@@ -1838,6 +1839,7 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
   const double wall    = sim_seconds() + (resume ? resume->wall_before : 0.0);
   summary["wall_time"] = json_number(wall);
   summary["particle_steps_per_second"] = json_number(particle_steps / wall);
+  summary["provenance"]                = provenance(MPI_COMM_WORLD);
   out.open("summary.json") << json_text(summary);
   prm.print_parameters(out.open("used.prm"), dealii::ParameterHandler::PRM);
   out.commit();

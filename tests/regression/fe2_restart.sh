@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Restart equals an uninterrupted run (issue 6). Quantity: every column of
-# curve.csv except wall_time_s, and summary.json except wall_time_s and wall_time_split_s, of the
+# curve.csv except wall_time_s, and summary.json except wall_time_s, wall_time_split_s and provenance, of the
 # continuum footing (self weight: a geostatic stage, then a short settlement
 # ramp). Reference: the same run uninterrupted on 2 ranks. Tolerances: the
 # same text (bit for bit at the printed 10 digits) for a restart on the same
@@ -38,7 +38,7 @@ import csv, json
 def curve(d):
     return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(open(d + "/curve.csv"))]
 def summary(d):
-    j = json.load(open(d + "/summary.json")); j.pop("wall_time_s"); j.pop("wall_time_split_s", None); return j
+    j = json.load(open(d + "/summary.json")); j.pop("wall_time_s"); j.pop("wall_time_split_s", None); j.pop("provenance"); return j
 ref, refs = curve("full"), summary("full")
 assert len(ref) >= 5 and ref[0]["stage"] == "geostatic", ref
 for d in ["s1", "s3"]:

@@ -11,7 +11,7 @@
 # start-up; seeded: the trials are reproducible up to the machine's timing).
 # Asserted after every kill: no visible *.tmp file; every result file is
 # either absent or complete: rve's history.csv, used.prm and summary.json are
-# the reference's (summary.json without its wall time members, which differ
+# the reference's (summary.json without its wall time and provenance members, which differ
 # run to run), so a kill never damages the previous results in the
 # directory, and a checkpoint.h5 the killed rve left (Output/Checkpoint
 # interval = 3000 DEM steps) restarts with rve --restart DIR to the
@@ -68,7 +68,7 @@ no_visible_tmp() { # DIR
 }
 summary_py='
 import json, sys
-def summary(d, drop=("wall_time", "particle_steps_per_second", "wall_time_s", "wall_time_split_s")):
+def summary(d, drop=("wall_time", "particle_steps_per_second", "wall_time_s", "wall_time_split_s", "provenance")):
     j = json.load(open(d + "/summary.json"))
     for k in drop: j.pop(k, None)
     return j

@@ -12,7 +12,7 @@
 #     run's (integers: exact); preparations too.
 #  4. a bad checkpoint (missing, truncated, other parameters) being found only
 #     after the set-up: exit 2 naming the file, no output directory made.
-# Quantities: summary.json without its wall times, curve.csv without the
+# Quantities: summary.json without its wall times and provenance, curve.csv without the
 # timing columns. Reference: the same run uninterrupted (same rank count: the
 # restart is exact, regression/fe2_restart, regression/fe2_dem_restart).
 # Usage: fe2_restart_faults.sh BIN_DIR SOURCE_DIR WORK_DIR
@@ -74,7 +74,7 @@ timing = {"wall_time_s", "dem_s_max", "dem_s_mean", "imbalance", "particle_steps
           "weight_imbalance_before", "weight_imbalance_after", "weight_cell_max"}
 def summary(d):
     j = json.load(open(d + "/summary.json"))
-    for k in ["wall_time_s", "wall_time_split_s"]:
+    for k in ["wall_time_s", "wall_time_split_s", "provenance"]:
         j.pop(k)
     for k in [] if "dem" not in j else ["seconds_all_ranks", "seconds_max_rank", "particle_steps_per_s_per_rank",
               "preparation_s_max_rank", "template_s", "imbalance_max",

@@ -9,7 +9,7 @@
 # rve FILE --restart DIR (no --output: it writes into DIR).
 # Quantities and tolerances: history.csv identical to the uninterrupted run's
 # (text at the printed 10 digits, bit for bit: micro::CellState restores the
-# cell exactly), summary.json identical but for its wall time and speed; the
+# cell exactly), summary.json identical but for its wall time, speed and provenance; the
 # restart starts after at least one history row (work kept), no
 # checkpoint.h5 is left at the end. A restart of the finished run exits 0
 # saying so and writes nothing; a truncated checkpoint and one of other
@@ -47,7 +47,7 @@ import json, sys
 c = sys.argv[1]
 def s(d):
     j = json.load(open(d + "/summary.json"))
-    for k in ["wall_time", "particle_steps_per_second"]: j.pop(k)
+    for k in ["wall_time", "particle_steps_per_second", "provenance"]: j.pop(k)
     return j
 a, b = s(c + ".full"), s(c + ".k")
 assert a == b, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
