@@ -8,6 +8,7 @@
 //   fe2 --help
 #include "coupling/app/cli.h"
 #include "coupling/app/provenance.h"
+#include "coupling/app/run_log.h"
 #include "coupling/fe2/dem_runs.h"
 #include "coupling/io/checkpoint.h"
 
@@ -38,6 +39,8 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const MPI_Comm comm = MPI_COMM_WORLD;
   const bool root     = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  // log.txt: what rank 0 writes (held until the output directory is ready)
+  coupling::run_log::Scope log(root);
   coupling::Fe2Parameters params;
   std::string used;
   // the output directory, made ready (root) before any work; a failed run
@@ -115,8 +118,11 @@ int main(int argc, char **argv)
     if (root)
       try
       {
-        directory =
-            std::make_unique<coupling::OutputDirectory>(params.output.directory, "fe2");
+        directory = std::make_unique<coupling::OutputDirectory>(
+            params.output.directory,
+            "fe2",
+            std::vector<std::string>{"used.prm", "log.txt"});
+        coupling::run_log::open(params.output.directory, !params.restart_dir.empty());
         coupling::remove_stale_temporaries(
             params.output.directory,
             {"curve.csv", "summary.json", "used.prm", "checkpoint.h5"});

@@ -6,6 +6,7 @@
 //   rve --help
 #include "coupling/app/cli.h"
 #include "coupling/app/provenance.h"
+#include "coupling/app/run_log.h"
 #include "coupling/rve/rve_run.h"
 
 #if __has_include("coupling/rve/bridge_command.h")
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <deal.II/base/mpi.h>
 #include <iostream>
+#include <optional>
 #include <unsat_fe2_version.h>
 
 namespace
@@ -64,6 +66,7 @@ int main(int argc, char **argv)
     return 2;
 #endif
   }
+  std::optional<coupling::run_log::Scope> log;
   try
   {
     const auto cl = coupling::parse_command_line(argc, argv);
@@ -89,6 +92,9 @@ int main(int argc, char **argv)
       prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       return 0;
     }
+    // log.txt: what rank 0 writes from here on (its file opens with the
+    // output directory)
+    log.emplace(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
     coupling::run_rve(prm, cl.restart_dir);
   }
   catch (const coupling::InputError &e)

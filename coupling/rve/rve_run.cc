@@ -2,6 +2,7 @@
 
 #include "coupling/app/cli.h"
 #include "coupling/app/provenance.h"
+#include "coupling/app/run_log.h"
 #include "coupling/io/cell_state_io.h"
 #include "coupling/io/checkpoint.h"
 #include "coupling/io/hdf5_file.h"
@@ -1541,7 +1542,9 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
     packing = resume->base;
   else if (s.source == "file")
     packing = read_packing_file(s);
-  OutputDirectory directory(s.dir, "rve", {});
+  // log.txt (a failed run's goes with the directory it made, as the rest)
+  OutputDirectory directory(s.dir, "rve", {"log.txt"});
+  run_log::open(s.dir, resume != nullptr); // a restart appends
   OutputSet out(s.dir);
   // particle series (kept at the end; a failing run removes what it wrote)
   std::vector<std::unique_ptr<ParticleSeries>> particle_series;
