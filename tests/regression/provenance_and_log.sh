@@ -81,15 +81,17 @@ else
   [ $bad -eq 0 ] || fail=1
 fi
 
-# --- kill -9 leaves the log written so far
+# --- kill -9 leaves the log written so far (a run far longer than the wait:
+# 400 spheres to 8 of strain; its first lines come within a few seconds)
 ( exec "$bin/rve" "$src/examples/rve/triaxial_dry.prm" --output killed --set "Packing/Number of spheres=400" \
-    --set "Loading/Target strain=0.5" --set "Output/Progress=false" > killed.err 2>&1 ) &
+    --set "Loading/Target strain=8" --set "Output/Progress=false" > killed.err 2>&1 ) &
 pid=$!
-for _ in $(seq 1 600); do grep -q "spheres, time step" killed/log.txt 2>/dev/null && break; sleep 0.1; done
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-if grep -q "^micro::Cell: time step" killed/log.txt 2>/dev/null && grep -q "^rve: 400 spheres" killed/log.txt &&
-   cmp -s killed/log.txt killed.err; then echo "ok   rve killed: log.txt holds the lines before the kill"
-else echo "FAIL rve killed: log.txt"; cat killed/log.txt; fail=1; fi
+for _ in $(seq 1 300); do grep -q "spheres, time step" killed/log.txt 2>/dev/null && break; sleep 0.1; done
+if kill -9 $pid 2>/dev/null; then wait $pid 2>/dev/null
+  if grep -q "^micro::Cell: time step" killed/log.txt 2>/dev/null && grep -q "^rve: 400 spheres" killed/log.txt &&
+     cmp -s killed/log.txt killed.err; then echo "ok   rve killed: log.txt holds the lines before the kill"
+  else echo "FAIL rve killed: log.txt"; cat killed/log.txt 2> /dev/null; fail=1; fi
+else echo "FAIL rve killed: the run ended before the kill"; cat killed.err; fail=1; fi
 
 # --- fe2 on 2 ranks, stopped and restarted
 fe2_args=("$src/examples/footing/footing_continuum.prm" --set "Loading/Maximum settlement=0.004"
