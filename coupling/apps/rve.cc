@@ -5,6 +5,8 @@
 //   rve bridge ...        (capillary bridge sub-command, when built)
 //   rve --help
 #include "coupling/app/cli.h"
+#include "coupling/app/provenance.h"
+#include "coupling/app/run_log.h"
 #include "coupling/rve/rve_run.h"
 
 #if __has_include("coupling/rve/bridge_command.h")
@@ -15,6 +17,7 @@
 #include <cstring>
 #include <deal.II/base/mpi.h>
 #include <iostream>
+#include <optional>
 #include <unsat_fe2_version.h>
 
 namespace
@@ -51,6 +54,7 @@ int main(int argc, char **argv)
 {
   if (unsat_fe2::print_version_if_asked("rve", argc, argv))
     return 0;
+  coupling::record_run_start(argc, argv, unsat_fe2::version, unsat_fe2::git_describe);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const char *word = first_positional(argc, argv);
   if (word && std::strcmp(word, "bridge") == 0)
@@ -62,6 +66,7 @@ int main(int argc, char **argv)
     return 2;
 #endif
   }
+  std::optional<coupling::run_log::Scope> log;
   try
   {
     const auto cl = coupling::parse_command_line(argc, argv);
@@ -87,6 +92,9 @@ int main(int argc, char **argv)
       prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       return 0;
     }
+    // log.txt: what rank 0 writes from here on (its file opens with the
+    // output directory)
+    log.emplace(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
     coupling::run_rve(prm, cl.restart_dir);
   }
   catch (const coupling::InputError &e)
