@@ -144,10 +144,14 @@ def main():
     written = []
     for name, draw in (("fe2_load_settlement.png", footing), ("fe2_gravity.png", gravity),
                        ("fe2_strength_reduction.png", strength_reduction)):
-        fig, ax = plt.subplots(figsize=(6, 4.5))
+        many = len(runs) > 1  # several runs: the legend beside the axes
+        fig, ax = plt.subplots(figsize=(10, 4.5) if many else (6, 4.5))
         if draw(ax, runs):
             if name == "fe2_load_settlement.png" or name == "fe2_strength_reduction.png":
-                ax.legend(fontsize="small")
+                if many:
+                    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1))
+                else:
+                    ax.legend(fontsize="small")
             ax.grid(alpha=0.3)
             fig.tight_layout()
             fig.savefig(os.path.join(out, name), dpi=args.dpi)
