@@ -1,5 +1,6 @@
 #include "coupling/fe2/particle_points.h"
 
+#include "coupling/io/histories.h"
 #include "coupling/point/dem_point.h"
 #include "macro/atomic_file.h"
 
@@ -74,29 +75,10 @@ void Fe2ParticleOutput<dim>::after_step(const unsigned int step)
   if (p_.particle_interval == 0 || step % p_.particle_interval != 0)
     return;
   const MPI_Comm comm = problem_.communicator();
-  // this rank's DEM points in the histories.h5 numbering: cells sorted by id
-  // (all ranks' ids), then the quadrature index
-  using Id = dealii::CellId::binary_type;
-  std::vector<std::pair<Id, typename dealii::DoFHandler<dim>::active_cell_iterator>> mine;
-  for (const auto &cell : problem_.dof_handler().active_cell_iterators())
-    if (cell->is_locally_owned())
-      mine.emplace_back(cell->id().template to_binary<dim>(), cell);
-  std::sort(mine.begin(),
-            mine.end(),
-            [](const auto &a, const auto &b) { return a.first < b.first; });
-  std::vector<Id> local_ids;
-  for (const auto &m : mine)
-    local_ids.push_back(m.first);
-  std::vector<Id> all;
-  for (const auto &v : dealii::Utilities::MPI::all_gather(comm, local_ids))
-    all.insert(all.end(), v.begin(), v.end());
-  std::sort(all.begin(), all.end());
-  const unsigned long long n_q = problem_.quadrature().size();
+  // this rank's DEM points in the histories.h5 numbering
   std::vector<std::pair<unsigned long long, const DemPoint *>> local;
-  for (const auto &[id, cell] : mine)
+  for (const auto &[id, cell, first] : number_owned_cells(problem_))
   {
-    const unsigned long long first =
-        (std::lower_bound(all.begin(), all.end(), id) - all.begin()) * n_q;
     const auto data = problem_.point_data(cell);
     for (unsigned int q = 0; q < data.size(); ++q)
       if (const auto *d = dynamic_cast<const DemPoint *>(data[q]->point.get()))

@@ -81,29 +81,40 @@ void HistoryWriter<dim>::blocks(const long long row,
 }
 
 template <int dim>
+std::vector<NumberedCell<dim>> number_owned_cells(const macro::Problem<dim> &problem,
+                                                  unsigned long long *total)
+{
+  using Id = CellId::binary_type;
+  std::vector<NumberedCell<dim>> mine;
+  for (const auto &cell : problem.dof_handler().active_cell_iterators())
+    if (cell->is_locally_owned())
+      mine.push_back({cell->id().template to_binary<dim>(), cell, 0});
+  std::sort(
+      mine.begin(), mine.end(), [](const auto &a, const auto &b) { return a.id < b.id; });
+  std::vector<Id> local_ids;
+  for (const auto &m : mine)
+    local_ids.push_back(m.id);
+  std::vector<Id> all;
+  for (const auto &v : Utilities::MPI::all_gather(problem.communicator(), local_ids))
+    all.insert(all.end(), v.begin(), v.end());
+  std::sort(all.begin(), all.end());
+  const unsigned long long n_q = problem.quadrature().size();
+  for (auto &m : mine)
+    m.first = (std::lower_bound(all.begin(), all.end(), m.id) - all.begin()) * n_q;
+  if (total)
+    *total = all.size() * n_q;
+  return mine;
+}
+
+template <int dim>
 void HistoryWriter<dim>::index_points(std::vector<unsigned int> &ids,
                                       std::vector<unsigned int> &qs,
                                       std::vector<double> &xs)
 {
-  const MPI_Comm comm = problem_.communicator();
-  const unsigned n_q  = problem_.quadrature().size();
-  // Point order: cells sorted by id (all ranks' ids gathered), then q.
-  using Id = CellId::binary_type;
-  std::vector<std::pair<Id, typename DoFHandler<dim>::active_cell_iterator>> mine;
-  for (const auto &cell : problem_.dof_handler().active_cell_iterators())
-    if (cell->is_locally_owned())
-      mine.emplace_back(cell->id().template to_binary<dim>(), cell);
-  std::sort(mine.begin(),
-            mine.end(),
-            [](const auto &a, const auto &b) { return a.first < b.first; });
-  std::vector<Id> local_ids;
-  for (const auto &m : mine)
-    local_ids.push_back(m.first);
-  std::vector<Id> all;
-  for (const auto &v : Utilities::MPI::all_gather(comm, local_ids))
-    all.insert(all.end(), v.begin(), v.end());
-  std::sort(all.begin(), all.end());
-  total_ = all.size() * n_q;
+  const unsigned n_q                        = problem_.quadrature().size();
+  unsigned long long total                  = 0;
+  const std::vector<NumberedCell<dim>> mine = number_owned_cells(problem_, &total);
+  total_                                    = total;
   ids.clear();
   qs.clear();
   xs.clear();
@@ -111,11 +122,10 @@ void HistoryWriter<dim>::index_points(std::vector<unsigned int> &ids,
   runs_.clear();
   FEValues<dim> fv(
       problem_.dof_handler().get_fe(), problem_.quadrature(), update_quadrature_points);
-  for (const auto &[id, cell] : mine)
+  for (const auto &[id, cell, first] : mine)
   {
     cells_.push_back(cell);
-    const hsize_t pos =
-        (std::lower_bound(all.begin(), all.end(), id) - all.begin()) * n_q;
+    const hsize_t pos = first;
     if (!runs_.empty() && runs_.back().first + runs_.back().second == pos)
       runs_.back().second += n_q;
     else
@@ -295,4 +305,8 @@ void HistoryWriter<dim>::finish()
 
 template class HistoryWriter<2>;
 template class HistoryWriter<3>;
+template std::vector<NumberedCell<2>> number_owned_cells(const macro::Problem<2> &,
+                                                         unsigned long long *);
+template std::vector<NumberedCell<3>> number_owned_cells(const macro::Problem<3> &,
+                                                         unsigned long long *);
 } // namespace coupling

@@ -47,6 +47,23 @@ class RecordedPoint
 /// type; otherwise RecordedPoint::record or the continuum record applies.
 using PointRecorder = std::function<bool(const macro::MaterialPoint &, PointRecord &)>;
 
+/// One locally owned cell in the histories.h5 point numbering: its points
+/// are first .. first + n_q - 1.
+template <int dim>
+struct NumberedCell
+{
+  dealii::CellId::binary_type id;
+  typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+  unsigned long long first = 0;
+};
+
+/// This rank's cells, sorted by id, numbered over all ranks' cells (sorted by
+/// id) times the quadrature points per cell; `total` (optional) receives the
+/// number of points of all ranks. Collective.
+template <int dim>
+std::vector<NumberedCell<dim>> number_owned_cells(const macro::Problem<dim> &problem,
+                                                  unsigned long long *total = nullptr);
+
 template <int dim>
 class HistoryWriter
 {

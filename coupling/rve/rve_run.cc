@@ -709,6 +709,30 @@ struct Row
   std::vector<double> wall; ///< wall_columns values (empty in a periodic cell)
 };
 
+/// The columns of a history row that every cell measures, relative to the
+/// path's start (step n0, time t0, strain e0).
+Row measured_row(const micro::CellMeasure &m,
+                 const std::uint64_t n0,
+                 const double t0,
+                 const Mat3 &e0)
+{
+  Row row;
+  row.step         = m.step - n0;
+  row.time         = m.time - t0;
+  row.strain       = m.strain - e0;
+  row.stress       = m.stress;
+  row.p            = m.inv.p;
+  row.q            = m.inv.q;
+  row.lode         = m.inv.lode;
+  row.porosity     = m.porosity;
+  row.coordination = m.coordination;
+  row.unbalanced   = m.unbalanced;
+  row.kinetic      = m.kinetic_energy;
+  row.inertial     = m.inertial_number;
+  row.phi          = mobilised_friction_angle(m.stress);
+  return row;
+}
+
 /// Extra history columns of a wall box (docs/rve.md).
 const char *const wall_columns[] = {"lw_xx",
                                     "lw_yy",
@@ -1273,20 +1297,7 @@ PathResult run_path(CellT &cell,
       continue;
     }
     const micro::CellMeasure &m = cell.measure();
-    Row row;
-    row.step         = m.step - n0;
-    row.time         = m.time - t0;
-    row.strain       = m.strain - e0;
-    row.stress       = m.stress;
-    row.p            = m.inv.p;
-    row.q            = m.inv.q;
-    row.lode         = m.inv.lode;
-    row.porosity     = m.porosity;
-    row.coordination = m.coordination;
-    row.unbalanced   = m.unbalanced;
-    row.kinetic      = m.kinetic_energy;
-    row.inertial     = m.inertial_number;
-    row.phi          = mobilised_friction_angle(m.stress);
+    Row row                     = measured_row(m, n0, t0, e0);
     if constexpr (has_walls<CellT>)
       fill_wall_row(cell, ref, e0, row);
     else
@@ -1387,20 +1398,7 @@ PathResult run_suction_path(micro::WetCell &cell,
   auto push_row          = [&]()
   {
     const micro::CellMeasure &m = cell.measure();
-    Row row;
-    row.step         = m.step - n0;
-    row.time         = m.time - t0;
-    row.strain       = m.strain - e0;
-    row.stress       = m.stress;
-    row.p            = m.inv.p;
-    row.q            = m.inv.q;
-    row.lode         = m.inv.lode;
-    row.porosity     = m.porosity;
-    row.coordination = m.coordination;
-    row.unbalanced   = m.unbalanced;
-    row.kinetic      = m.kinetic_energy;
-    row.inertial     = m.inertial_number;
-    row.phi          = mobilised_friction_angle(m.stress);
+    Row row                     = measured_row(m, n0, t0, e0);
     fill_wet(cell, L_last, row);
     r.rows.push_back(row);
   };
