@@ -16,10 +16,30 @@ namespace
 {
 bool started = false;
 int log_fd   = -1;
-std::string held;                        // what was teed before open()
+std::string held; // what was teed before open()
+// A new log is written under a hidden name and renamed to log.txt once its
+// first bytes are in it (or at stop()): until then the directory keeps the
+// previous run's log.txt, and a run killed in between never leaves a 0-byte
+// log.txt behind (stability/fault_kill9).
+std::string pending_tmp, pending_final;
 FILE *c_out = nullptr, *c_err = nullptr; // the original stdout, stderr
 FILE *tee_out = nullptr, *tee_err = nullptr;
 std::streambuf *cpp_out = nullptr, *cpp_err = nullptr; // std::cout's, std::cerr's
+
+/// Rename the hidden new log to log.txt (once; nothing when appending).
+void publish()
+{
+  if (pending_tmp.empty())
+    return;
+  // (ENOENT: a failed run's output directory took its files back)
+  if (std::rename(pending_tmp.c_str(), pending_final.c_str()) != 0 && errno != ENOENT)
+    std::fprintf(c_err ? c_err : stderr,
+                 "warning: cannot rename %s to %s: %s\n",
+                 pending_tmp.c_str(),
+                 pending_final.c_str(),
+                 std::strerror(errno));
+  pending_tmp.clear();
+}
 
 void to_log(const char *s, std::size_t n)
 {
@@ -29,6 +49,8 @@ void to_log(const char *s, std::size_t n)
       held.append(s, n);
     return;
   }
+  if (n == 0)
+    return;
   while (n > 0)
   {
     const ssize_t w = ::write(log_fd, s, n);
@@ -39,6 +61,7 @@ void to_log(const char *s, std::size_t n)
     s += w;
     n -= static_cast<std::size_t>(w);
   }
+  publish();
 }
 
 /// A streambuf without a buffer of its own: each write goes to the original
@@ -116,14 +139,23 @@ void open(const std::string &dir, const bool append)
   if (!started)
     return;
   const std::string file = dir + "/log.txt";
+  const std::string tmp  = dir + "/.log.txt.tmp";
+  const std::string name = append ? file : tmp;
   const int fd           = ::open(
-      file.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
+      name.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
   if (fd < 0)
-    throw InputError("cannot write " + file + ": " + std::strerror(errno));
+    throw InputError("cannot write " + name + ": " + std::strerror(errno));
+  publish(); // an earlier open()'s log, if it is still hidden
   if (log_fd >= 0)
     ::close(log_fd);
   log_fd = fd;
-  to_log(held.data(), held.size());
+  if (!append)
+  {
+    pending_tmp   = tmp;
+    pending_final = file;
+  }
+  if (!held.empty())
+    to_log(held.data(), held.size());
   held.clear();
 }
 
@@ -140,6 +172,7 @@ void stop()
   stderr = c_err;
   std::fclose(tee_out);
   std::fclose(tee_err);
+  publish(); // a run that wrote nothing still replaces the previous log
   if (log_fd >= 0)
     ::close(log_fd);
   log_fd  = -1;

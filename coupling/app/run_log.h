@@ -2,7 +2,9 @@
 // stdout and stderr, through C stdio (printf) and C++ streams (std::cout,
 // std::cerr) alike. Held in memory until the output directory is known, then
 // written to DIR/log.txt as it comes (no buffer of its own: a killed run
-// leaves the log up to its last write).
+// leaves the log up to its last write). A new log replaces the previous
+// run's log.txt when its first bytes are written (hidden .log.txt.tmp until
+// then), so a run killed before it printed anything leaves the old log whole.
 #pragma once
 
 #include <string>

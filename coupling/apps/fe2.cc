@@ -121,7 +121,7 @@ int main(int argc, char **argv)
         directory = std::make_unique<coupling::OutputDirectory>(
             params.output.directory,
             "fe2",
-            std::vector<std::string>{"used.prm", "log.txt"});
+            std::vector<std::string>{"used.prm", "log.txt", ".log.txt.tmp"});
         coupling::run_log::open(params.output.directory, !params.restart_dir.empty());
         coupling::remove_stale_temporaries(
             params.output.directory,

@@ -1784,7 +1784,7 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
   else if (s.source == "file")
     packing = read_packing_file(s);
   // log.txt (a failed run's goes with the directory it made, as the rest)
-  OutputDirectory directory(s.dir, "rve", {"log.txt"});
+  OutputDirectory directory(s.dir, "rve", {"log.txt", ".log.txt.tmp"});
   run_log::open(s.dir, resume != nullptr); // a restart appends
   OutputSet out(s.dir);
   // particle series (kept at the end; a failing run removes what it wrote)

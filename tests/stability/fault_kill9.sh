@@ -9,8 +9,10 @@
 # first run to completion as the reference, then killed TRIALS times at a
 # moment uniform in [0.4, 1.1] x the reference's wall time (the first part is
 # start-up; seeded: the trials are reproducible up to the machine's timing).
-# Asserted after every kill: no visible *.tmp file; every result file is
-# either absent or complete: rve's history.csv, used.prm and summary.json are
+# Asserted after every kill: no visible *.tmp file and no visible 0-byte file
+# (log.txt included: a new log replaces the old one at its first write; a
+# hidden temporary in flight may be empty); every result file is either
+# absent or complete: rve's history.csv, used.prm and summary.json are
 # the reference's (summary.json without its wall time and provenance members, which differ
 # run to run), so a kill never damages the previous results in the
 # directory, and a checkpoint.h5 the killed rve left (Output/Checkpoint
@@ -88,7 +90,7 @@ for k in $(seq 1 "$trials"); do
   done
   python3 -c "$summary_py
 assert summary('o') == summary('ref')" || { echo "FAIL rve kill $k: o/summary.json"; fail=1; }
-  [ -n "$(find o -maxdepth 1 -empty -type f)" ] && { echo "FAIL rve kill $k: 0-byte file"; fail=1; zero=1; }
+  [ -n "$(find o -maxdepth 1 -empty -type f ! -name '.*')" ] && { echo "FAIL rve kill $k: 0-byte file: $(find o -maxdepth 1 -empty -type f ! -name '.*')"; fail=1; zero=1; }
   grep -q "rve: done" kill.log && complete=$((complete + 1))
   # a checkpoint left by the kill: the restart ends as the uninterrupted run
   if [ -e o/checkpoint.h5 ]; then
@@ -137,7 +139,7 @@ for k in $(seq 1 "$trials"); do
   r=$RANDOM; kill_after_curve "$(python3 -c "print('%.3f' % (1.1 * $T * $r / 32767))")" --output f
   [ -d f ] || continue
   no_visible_tmp f
-  [ -n "$(find f -maxdepth 1 -empty -type f)" ] && { echo "FAIL fe2 kill $k: 0-byte file: $(find f -maxdepth 1 -empty -type f)"; fail=1; }
+  [ -n "$(find f -maxdepth 1 -empty -type f ! -name '.*')" ] && { echo "FAIL fe2 kill $k: 0-byte file: $(find f -maxdepth 1 -empty -type f ! -name '.*')"; fail=1; }
   n=0
   if [ -e f/curve.csv ]; then
     n=$(python3 -c "$curve_py
