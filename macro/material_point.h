@@ -10,6 +10,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace macro
@@ -65,5 +66,7 @@ class MaterialPoint
   /// of ProblemSettings::point_field_names (default: none; values missing at
   /// the end are written as 0).
   virtual void output_fields(std::vector<double> &values) const { values.clear(); }
+  /// Why the last trial was not ok, in words (default: nothing known).
+  virtual std::string last_trial_problem() const { return {}; }
 };
 } // namespace macro

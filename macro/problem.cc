@@ -346,6 +346,7 @@ Problem<dim>::assemble_system(const bool with_matrix,
   const bool use_bbar = settings_.solver.b_bar;
   const Strain3 I3    = unit_symmetric_tensor<3>();
   bool ok             = true;
+  point_failure_.clear();
 
   for (const auto &cell : dof_handler_.active_cell_iterators())
     if (cell->is_locally_owned())
@@ -369,17 +370,33 @@ Problem<dim>::assemble_system(const bool with_matrix,
         if (use_bbar)
           e += (theta_bar[q] - theta[q]) / 3.0 * I3;
         MaterialResponse r;
+        std::string why;
         try
         {
           r = data[q]->point->trial(e);
         }
-        catch (const std::exception &)
+        catch (const std::exception &x)
         {
           r.ok = false; // e.g. no convergence of a local iteration: cut the step
+          why  = x.what();
         }
         ok = ok && r.ok;
         if (!r.ok)
+        {
+          if (point_failure_.empty()) // the first of this assembly on this rank
+          {
+            if (why.empty())
+              why = data[q]->point->last_trial_problem();
+            const Point<dim> x = fv.quadrature_point(q);
+            std::ostringstream os;
+            os << "point " << q << " of cell " << cell->id() << " at (";
+            for (unsigned int d = 0; d < dim; ++d)
+              os << (d ? ", " : "") << x[d];
+            os << ") m" << (why.empty() ? "" : ": " + why);
+            point_failure_ = os.str();
+          }
           continue;
+        }
         const double jxw = fv.JxW(q);
         Tensor<1, dim> b;
         if (settings_.body_force && gravity != 0.0)
@@ -950,6 +967,15 @@ double Problem<dim>::balance_initial_state(const double gravity)
 }
 
 template <int dim>
+std::string Problem<dim>::point_failure() const
+{
+  for (const std::string &f : Utilities::MPI::all_gather(comm_, point_failure_))
+    if (!f.empty())
+      return f;
+  return "no point failed";
+}
+
+template <int dim>
 void Problem<dim>::restore(const LA::MPI::Vector &displacement,
                            const unsigned int global_step,
                            const double reaction)
@@ -1164,9 +1190,16 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
       if (!converged)
       {
         // the points were committed at every time step: no step to cut
-        res.message =
-            "explicit dynamics: a point could not be evaluated at load factor " +
-            std::to_string(lnew);
+        // how far the state ran within the failed step: a point that fails
+        // while the displacement runs away marks a collapse (docs/fe2.md)
+        const double u_committed = committed_.linfty_norm();
+        const double u_failed    = owned_solution_.linfty_norm();
+        std::ostringstream os;
+        os << "explicit dynamics: a point could not be evaluated at load factor " << lnew
+           << " after " << its << " time steps of the step from " << lambda << " ("
+           << point_failure() << "); the largest displacement component went from "
+           << u_committed << " m to " << u_failed << " m in that step";
+        res.message = os.str();
         break;
       }
     }

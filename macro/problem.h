@@ -345,6 +345,11 @@ class Problem
   restore(const LA::MPI::Vector &displacement, unsigned int global_step, double reaction);
   unsigned int global_step() const { return global_step_; }
 
+  /// The first point (lowest rank) of the last assembly whose trial was not
+  /// ok: its cell, position and, when known, why ("no equilibrium: ...", an
+  /// exception's message). Collective; "no point failed" when none did.
+  std::string point_failure() const;
+
   /// Weight of a locally owned active cell for repartition() (> 0).
   using CellWeight = std::function<unsigned int(
       const typename dealii::Triangulation<dim>::cell_iterator &)>;
@@ -488,6 +493,9 @@ class Problem
   LA::MPI::Vector committed_; // owned, last converged displacement
   // explicit dynamics: velocity (pseudo-time, dt = 1), lumped mass, energies
   LA::MPI::Vector velocity_, mass_;
+  // the first point of the last assembly on this rank whose trial was not ok
+  // (which point, where, why; empty: none)
+  std::string point_failure_;
   double kinetic_energy_ = 0.0, external_work_ = 0.0;
 
   dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,

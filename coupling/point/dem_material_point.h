@@ -238,6 +238,7 @@ class DemMaterialPoint : public DemPoint
   /// The cell of the last trial (the committed cell if none since commit).
   const Cell &trial_cell() const { return has_trial_ ? trial_ : committed_; }
   const TrialInfo &last_trial() const { return info_; }
+  std::string last_trial_problem() const override { return info_.warning; }
   /// A tangent of the given type at the last trial cell (for studies).
   macro::Tangent3 tangent(TangentType type, TrialInfo *info = nullptr) const;
   /// A tangent of the given type at `c` (Coupling/Tangent scale and Tangent
