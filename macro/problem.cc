@@ -1186,6 +1186,15 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     }
     else if (strategy == SolutionStrategy::explicit_dynamics)
     {
+      // its time steps commit the points: keep the step's start
+      step_start_points_.clear();
+      for (const auto &cell : tria_.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const auto &d : qp_data_.get_data(cell))
+          {
+            step_start_points_.emplace_back();
+            d->point->save(step_start_points_.back());
+          }
       converged = explicit_step(stage, lambda, lnew, its, ratio);
       if (!converged)
       {
@@ -1200,6 +1209,23 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
            << point_failure() << "); the largest displacement component went from "
            << u_committed << " m to " << u_failed << " m in that step";
         res.message = os.str();
+        const unsigned int n_sub =
+            std::max(1u, settings_.solver.explicit_dynamics.substeps);
+        res.failed_attempt_load_factor =
+            lambda + step * std::min(its, n_sub) / static_cast<double>(n_sub);
+        res.failed_attempt_displacement = u_failed;
+        // back to the last converged step: the outputs and the checkpoint
+        // written after the stage are of a state in equilibrium
+        std::size_t k = 0;
+        for (const auto &cell : tria_.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (auto &d : qp_data_.get_data(cell))
+              d->point->load(step_start_points_[k++]);
+        step_start_points_.clear();
+        owned_solution_ = committed_;
+        solution_       = owned_solution_;
+        velocity_       = 0.0;
+        reaction_       = committed_reaction_;
         break;
       }
     }

@@ -237,6 +237,13 @@ struct StageResult
   double peak_pressure     = 0.0;   ///< [Pa]
   unsigned int steps = 0, newton_iterations = 0, cuts = 0;
   std::string message; ///< why the stage stopped
+  /// Explicit dynamics: a load step in which a point failed is not kept (the
+  /// state goes back to the last converged step), but how far it ran is: the
+  /// load factor reached when the point failed (< 0: no such step) and the
+  /// largest displacement component then [m]. A slope that runs away before
+  /// a cell breaks is a collapse (docs/fe2.md, "Failure detection").
+  double failed_attempt_load_factor  = -1.0;
+  double failed_attempt_displacement = 0.0;
 };
 
 /// Loop state of run_stage after a converged step. A stage resumed from it
@@ -496,6 +503,9 @@ class Problem
   // the first point of the last assembly on this rank whose trial was not ok
   // (which point, where, why; empty: none)
   std::string point_failure_;
+  // explicit dynamics: the committed point states at the start of a load
+  // step (its time steps commit the points; a failed step goes back to these)
+  std::vector<std::vector<double>> step_start_points_;
   double kinetic_energy_ = 0.0, external_work_ = 0.0;
 
   dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,

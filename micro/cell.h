@@ -285,7 +285,11 @@ class Cell
   void rotate(const Mat3 &R);
 
  private:
-  void validate_geometry_limits() const;
+  /// Throws when the cell's smallest width is at most 2 x (cutoff_max_ -
+  /// `slack`): 0 where a neighbour list is built; skin_ for a state between
+  /// builds (import_state), whose widths shrink by up to the skin before the
+  /// next build.
+  void validate_geometry_limits(double slack = 0.0) const;
   /// Masses and everything derived from the radii (in the caller's order):
   /// r_max, solid volume, mean diameter, skin, range, time step.
   void derive_from_radii();

@@ -177,15 +177,16 @@ void Cell<S>::derive_from_radii()
 }
 
 template <typename S>
-void Cell<S>::validate_geometry_limits() const
+void Cell<S>::validate_geometry_limits(const double slack) const
 {
   const Vec3 w = cell_.widths();
-  if (w.minCoeff() <= 2.0 * cutoff_max_)
+  if (w.minCoeff() <= 2.0 * (cutoff_max_ - slack))
   {
     std::ostringstream m;
     m << "Cell: the cell (smallest width " << w.minCoeff()
-      << " m) is too small for the search range 2 x (2 r_max + range + skin) = "
-      << 2.0 * cutoff_max_ << " m; use more spheres or a smaller skin";
+      << " m) is too small for the search range 2 x (2 r_max + range + skin"
+      << (slack > 0.0 ? " - skin" : "") << ") = " << 2.0 * (cutoff_max_ - slack)
+      << " m; use more spheres or a smaller skin";
     throw std::invalid_argument(m.str());
   }
 }
@@ -235,6 +236,10 @@ __attribute__((noinline))
 void Cell<S>::rebuild()
 {
   if (cell_.remap(parameters_.max_skew))
+    ++remaps_;
+  // a thin cell below the skew threshold: a full reduction of its basis
+  // (same lattice) may still widen it (large shear in an FE² shear band)
+  if (cell_.widths().minCoeff() <= 2.0 * cutoff_max_ && cell_.remap(0.5))
     ++remaps_;
   validate_geometry_limits();
   const std::size_t n = spheres_.size();
@@ -1144,7 +1149,9 @@ void Cell<S>::import_state(const CellState &st)
   try
   {
     c.derive_from_radii();
-    c.validate_geometry_limits();
+    // a state between neighbour builds (a checkpoint): the running cell
+    // checks the full range at its next build, as the uninterrupted run
+    c.validate_geometry_limits(c.skin_);
   }
   catch (const std::invalid_argument &e)
   {

@@ -537,12 +537,28 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
         res.message           = r.message;
         res.band_to_surface   = last.band_to_surface;
         // collapse: the displacement runs away (any strategy); Newton's
-        // non-convergence counts only with a failed band to the surface
-        const macro::LimitFinding f = macro::find_collapse(
-            curve_values(curve.str(), "gravity", "gravity_factor"),
-            curve_values(curve.str(), "gravity", "max_displacement_m"),
-            criteria);
+        // non-convergence counts only with a failed band to the surface.
+        // An explicit step in which a point failed is not in the curve, but
+        // how far it ran before the point failed is a rate too (a lower
+        // bound: the motion was cut short).
+        std::vector<double> factors =
+            curve_values(curve.str(), "gravity", "gravity_factor");
+        std::vector<double> displacements =
+            curve_values(curve.str(), "gravity", "max_displacement_m");
+        const bool attempt = r.failed_attempt_load_factor >= 0.0 && !factors.empty() &&
+                             r.failed_attempt_load_factor > factors.back();
+        if (attempt)
+        {
+          factors.push_back(r.failed_attempt_load_factor);
+          displacements.push_back(r.failed_attempt_displacement);
+        }
+        const macro::LimitFinding f =
+            macro::find_collapse(factors, displacements, criteria);
         res.limit_description = "gravity factor " + f.description;
+        if (attempt && f.kind == macro::LimitKind::collapse &&
+            f.value == factors[factors.size() - 2])
+          res.limit_description += " (the step in which a point failed: the displacement "
+                                   "ran away before the point's cell broke)";
         if (f.kind == macro::LimitKind::collapse)
         {
           res.limit_kind           = "collapse";

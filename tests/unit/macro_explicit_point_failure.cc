@@ -11,7 +11,11 @@
 // (x, y) m"), the reason (the exception's message), the load factors of the
 // step (from 0.5 to 1) and the displacement growth within it (from the
 // committed 5e-4 m). A failure without an exception takes its reason from
-// MaterialPoint::last_trial_problem().
+// MaterialPoint::last_trial_problem(). The failed step is not kept: after the
+// stage the displacement (max |u| = 5e-4 m) and the point's stress are those
+// of the converged step, and StageResult holds how far the failed step ran
+// (a load factor in (0.5, 1], a displacement beyond the 7.5e-4 m at which the
+// point failed).
 #include "unit/macro_modified_elastic.h"
 
 #include <cmath>
@@ -84,9 +88,25 @@ std::string failure_message(const bool throws)
   stage.control.max_step     = 0.5;
   stage.control.min_step     = 0.5;
   stage.limit                = macro::LimitMode::non_convergence; // report, not throw
-  const macro::StageResult r = problem.run_stage(stage);
+  double stress_yy           = 0.0; // of the first point after the converged step
+  auto first_point_stress    = [&]()
+  {
+    for (const auto &cell : problem.dof_handler().active_cell_iterators())
+      return problem.point_data(cell)[0]->point->state().effective_stress[1][1];
+    return 0.0;
+  };
+  const macro::StageResult r = problem.run_stage(
+      stage, [&](const macro::StepInfo &) { stress_yy = first_point_stress(); });
   EXPECT_EQ(r.steps, 1u) << r.message;
   EXPECT_FALSE(r.reached_end);
+  // the failed step is not kept: the displacement and the points are the
+  // converged step's, and how far the step ran is in the result
+  EXPECT_NEAR(problem.solution().linfty_norm(), 5e-4, 1e-12);
+  EXPECT_EQ(first_point_stress(), stress_yy);
+  EXPECT_LT(stress_yy, 0.0);
+  EXPECT_GT(r.failed_attempt_load_factor, 0.5);
+  EXPECT_LE(r.failed_attempt_load_factor, 1.0);
+  EXPECT_GT(r.failed_attempt_displacement, 7.5e-4 - 1e-12);
   return r.message;
 }
 } // namespace
