@@ -285,7 +285,24 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   res.type = ld.type;
   std::ostringstream curve;
   curve << std::setprecision(10);
-  const bool srm                = ld.type == "strength reduction";
+  const bool srm = ld.type == "strength reduction";
+  // A slope's collapse under explicit dynamics: the out-of-balance is measured
+  // over the whole domain, the mechanism is local, so a loose hold lets a
+  // slope past its collapse creep on "in equilibrium" (the continuum slope of
+  // verification/fe2_explicit_slope_collapse stands to gravity factor 2.25 at
+  // 5e-3, 1.8 at 1e-3, and collapses as with Newton, 1.65-1.69, at 5e-4).
+  constexpr double slope_tolerance = 5e-4;
+  if (root && ld.type != "settlement" &&
+      s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
+      !(s.solver.explicit_dynamics.tolerance > 0.0 &&
+        s.solver.explicit_dynamics.tolerance <= slope_tolerance))
+    std::fprintf(stderr,
+                 "[fe2] warning: Macro/Explicit tolerance = %g: a load-controlled stage "
+                 "(Loading/Type = %s) finds its collapse only with a hold to at most %g "
+                 "(docs/fe2.md, \"Failure detection\")\n",
+                 s.solver.explicit_dynamics.tolerance,
+                 ld.type.c_str(),
+                 slope_tolerance);
   const std::string fingerprint = restart_fingerprint(used_prm);
   const bool resumed            = !p.restart_dir.empty();
   RunState rs;
