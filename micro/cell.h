@@ -48,6 +48,13 @@ struct CellParameters
   double safety        = 0.2;    ///< fraction of the critical time step [-]
   double max_skew      = 0.75;   ///< re-map when PeriodicCell::skew() exceeds it [-]
   bool print_time_step = false;  ///< print the time step choice on stderr
+  /// A cell too thin for its search range after the re-map is replicated
+  /// along its thinnest direction (Cell::replicate) instead of failing; off:
+  /// the build throws, as before.
+  bool replicate_thin = false;
+  /// Largest sphere count of a replicated cell, as a multiple of the count
+  /// it was built with [-] (>= 1); beyond it the thin cell throws.
+  double max_replication = 8.0;
 
   void validate() const;
 };
@@ -105,7 +112,9 @@ struct CellState
   double time_step   = 0; ///< of the exporting cell (checked on import) [s]
   double time        = 0; ///< [s]
   std::uint64_t step = 0, rebuilds = 0, remaps = 0;
-  bool need_rebuild = true;
+  /// Cell::replicate calls (not in coupling's record, cell_state_io.h) [-]
+  std::uint64_t replications = 0;
+  bool need_rebuild          = true;
   // ---- the last measured step ----
   CellMeasure measure;
   std::vector<Mat3> effect_stress;  ///< per effect [Pa]
@@ -249,6 +258,7 @@ class Cell
   std::uint64_t steps() const { return step_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::uint64_t remaps() const { return remaps_; }
+  std::uint64_t replications() const { return replications_; }
   std::size_t size() const { return spheres_.size(); }
   double solid_volume() const { return solid_volume_; }   ///< [m^3]
   double mean_diameter() const { return mean_diameter_; } ///< [m]
@@ -283,6 +293,23 @@ class Cell
   /// springs), the measured stresses; the accumulators of the last measure
   /// are cleared and the next step rebuilds the neighbour list.
   void rotate(const Mat3 &R);
+  /// Double the cell along its edge k (column k of h, k in 0..2): every
+  /// sphere gets a copy shifted by a_k and every pair is listed twice with
+  /// its state, so the system is the same periodic system with a cell twice
+  /// as wide in direction k (width k doubles, the others stay). Unchanged:
+  /// stresses, the servo stiffness, coordination, forces on each sphere,
+  /// the deformation gradient, the strain, the time step, the Verlet
+  /// reference (h and the build h doubled alike); doubled: the counts and
+  /// sums of the last measure (contacts, kinetic energy, the effects'
+  /// accumulators), the solid volume. Sphere ids become 2 id + copy (copy 0
+  /// the original, 1 the shifted one; pairs stay ordered by id). Exact in
+  /// exact arithmetic, also for the future evolution under the same L (a
+  /// state periodic over the smaller cell stays so); round-off differences
+  /// then grow with the chaos of the packing. Throws std::invalid_argument
+  /// for k outside 0..2, and for scenes with positional body effects (walls
+  /// are not periodic). Called by the neighbour build when
+  /// CellParameters::replicate_thin is set and the cell is too thin.
+  void replicate(int k);
 
  private:
   /// Throws when the cell's smallest width is at most 2 x (cutoff_max_ -
@@ -293,6 +320,10 @@ class Cell
   /// Masses and everything derived from the radii (in the caller's order):
   /// r_max, solid volume, mean diameter, skin, range, time step.
   void derive_from_radii();
+  /// The part of derive_from_radii that depends on the set of radii only
+  /// through sums (r_max, solid volume, mean diameter, skin, range,
+  /// cutoff), without the masses and the time step.
+  void derive_sums();
   void rebuild();
   /// One step; Measure: stresses, stiffness and measures (what the servo
   /// needs); Full: also the effects' accumulators.
@@ -328,8 +359,9 @@ class Cell
   double dt_ = 0, dt_crit_ = 0, skin_ = 0, range_ = 0, r_max_ = 0, cutoff_max_ = 0;
   double solid_volume_ = 0, mean_diameter_ = 0, density_ = 0;
   double time_        = 0;
-  std::uint64_t step_ = 0, rebuilds_ = 0, remaps_ = 0;
-  bool need_rebuild_ = true;
+  std::uint64_t step_ = 0, rebuilds_ = 0, remaps_ = 0, replications_ = 0;
+  std::size_t built_size_ = 0; ///< spheres at construction (replication cap)
+  bool need_rebuild_      = true;
 
   CellMeasure measure_;
   typename Pair::Stresses effect_stress_{};

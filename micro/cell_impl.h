@@ -28,6 +28,9 @@ inline void CellParameters::validate() const
   if (!(max_skew > 0.5))
     throw std::invalid_argument("Cell: max skew must be > 0.5 (got " +
                                 std::to_string(max_skew) + ")");
+  if (!(max_replication >= 1.0))
+    throw std::invalid_argument("Cell: max replication must be >= 1 (got " +
+                                std::to_string(max_replication) + ")");
 }
 
 namespace detail
@@ -70,6 +73,7 @@ Cell<S>::Cell(const Packing &packing,
     s.w       = packing.spin.empty() ? Vec3::Zero() : packing.spin[i];
     id_[i]    = static_cast<std::uint32_t>(i);
   }
+  built_size_ = n;
   derive_from_radii();
   if (parameters.print_time_step)
     std::fprintf(
@@ -100,30 +104,14 @@ Cell<S>::Cell(const Packing &packing,
 template <typename S>
 void Cell<S>::derive_from_radii()
 {
-  const std::size_t n = spheres_.size();
-  std::vector<double> r_by_id(n);
-  for (std::size_t k = 0; k < n; ++k)
+  for (Sphere &s : spheres_)
   {
-    Sphere &s       = spheres_[k];
-    const double r  = s.radius;
-    const double m  = density_ * 4.0 / 3.0 * M_PI * r * r * r;
-    s.inv_mass      = 1.0 / m;
-    s.inv_inertia   = 1.0 / (0.4 * m * r * r);
-    r_by_id[id_[k]] = r;
+    const double r = s.radius;
+    const double m = density_ * 4.0 / 3.0 * M_PI * r * r * r;
+    s.inv_mass     = 1.0 / m;
+    s.inv_inertia  = 1.0 / (0.4 * m * r * r);
   }
-  double r_sum  = 0.0;
-  r_max_        = 0.0;
-  solid_volume_ = 0.0;
-  for (const double r : r_by_id)
-  {
-    r_max_ = std::max(r_max_, r);
-    r_sum += r;
-    solid_volume_ += 4.0 / 3.0 * M_PI * r * r * r;
-  }
-  mean_diameter_ = 2.0 * r_sum / n;
-  skin_          = parameters_.skin > 0.0 ? parameters_.skin : 0.3 * r_sum / n;
-  range_         = Pair::range(pair_params_, r_max_);
-  cutoff_max_    = 2.0 * r_max_ + range_ + skin_;
+  derive_sums();
 
   dt_crit_ = 1e300;
   for (const Sphere &s : spheres_)
@@ -177,6 +165,29 @@ void Cell<S>::derive_from_radii()
 }
 
 template <typename S>
+void Cell<S>::derive_sums()
+{
+  // summed in the caller's order: independent of the storage order
+  const std::size_t n = spheres_.size();
+  std::vector<double> r_by_id(n);
+  for (std::size_t k = 0; k < n; ++k)
+    r_by_id[id_[k]] = spheres_[k].radius;
+  double r_sum  = 0.0;
+  r_max_        = 0.0;
+  solid_volume_ = 0.0;
+  for (const double r : r_by_id)
+  {
+    r_max_ = std::max(r_max_, r);
+    r_sum += r;
+    solid_volume_ += 4.0 / 3.0 * M_PI * r * r * r;
+  }
+  mean_diameter_ = 2.0 * r_sum / n;
+  skin_          = parameters_.skin > 0.0 ? parameters_.skin : 0.3 * r_sum / n;
+  range_         = Pair::range(pair_params_, r_max_);
+  cutoff_max_    = 2.0 * r_max_ + range_ + skin_;
+}
+
+template <typename S>
 void Cell<S>::validate_geometry_limits(const double slack) const
 {
   const Vec3 w = cell_.widths();
@@ -187,6 +198,10 @@ void Cell<S>::validate_geometry_limits(const double slack) const
       << " m) is too small for the search range 2 x (2 r_max + range + skin"
       << (slack > 0.0 ? " - skin" : "") << ") = " << 2.0 * (cutoff_max_ - slack)
       << " m; use more spheres or a smaller skin";
+    if (parameters_.replicate_thin)
+      m << " (replicated to " << spheres_.size() << " spheres, at most "
+        << parameters_.max_replication << " x the " << built_size_
+        << " it was built with)";
     throw std::invalid_argument(m.str());
   }
 }
@@ -241,6 +256,21 @@ void Cell<S>::rebuild()
   // (same lattice) may still widen it (large shear in an FE² shear band)
   if (cell_.widths().minCoeff() <= 2.0 * cutoff_max_ && cell_.remap(0.5))
     ++remaps_;
+  // still too thin (a stretched, not a skewed cell: compression in an FE²
+  // shear band): the same periodic system in a cell twice as wide
+  if constexpr (!Body::positional)
+    if (parameters_.replicate_thin)
+      while (cell_.widths().minCoeff() <= 2.0 * cutoff_max_ &&
+             2.0 * static_cast<double>(spheres_.size()) <=
+                 parameters_.max_replication * static_cast<double>(built_size_))
+      {
+        const Vec3 w = cell_.widths();
+        int k        = 0;
+        for (int c = 1; c < 3; ++c)
+          if (w[c] < w[k])
+            k = c;
+        replicate(k);
+      }
   validate_geometry_limits();
   const std::size_t n = spheres_.size();
 
@@ -974,6 +1004,7 @@ CellState Cell<S>::export_state() const
   st.step                 = step_;
   st.rebuilds             = rebuilds_;
   st.remaps               = remaps_;
+  st.replications         = replications_;
   st.need_rebuild         = need_rebuild_;
   st.measure              = measure_;
   st.effect_stress.assign(effect_stress_.begin(), effect_stress_.end());
@@ -1175,6 +1206,7 @@ void Cell<S>::import_state(const CellState &st)
   c.step_         = st.step;
   c.rebuilds_     = st.rebuilds;
   c.remaps_       = st.remaps;
+  c.replications_ = st.replications;
   c.need_rebuild_ = st.need_rebuild;
   c.measure_      = st.measure;
   std::copy(st.effect_stress.begin(), st.effect_stress.end(), c.effect_stress_.begin());
@@ -1205,6 +1237,85 @@ void Cell<S>::import_state(const CellState &st)
     bad_state(e.what());
   }
   *this = std::move(c);
+}
+
+template <typename S>
+void Cell<S>::replicate(const int k)
+{
+  if (k < 0 || k > 2)
+    throw std::invalid_argument("Cell::replicate: direction " + std::to_string(k) +
+                                " is not 0, 1 or 2");
+  if constexpr (Body::positional)
+    throw std::invalid_argument(
+        "Cell::replicate: not for scenes with positional body effects (walls)");
+  const std::size_t n = spheres_.size();
+  if (2 * n >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("Cell::replicate: too many spheres");
+
+  // Copy c of sphere s is record s + c n, id 2 id + c: id(i) < id(j) of a
+  // pair implies the same of both its copies.
+  const Vec3 a       = cell_.h().col(k);
+  const Vec3 a_build = h_build_inv_.inverse().col(k); // a_k at the last build
+  spheres_.resize(2 * n);
+  wrench_.resize(2 * n);
+  id_.resize(2 * n);
+  x_build_.resize(2 * n);
+  for (std::size_t s = 0; s < n; ++s)
+  {
+    spheres_[s + n] = spheres_[s];
+    spheres_[s + n].x += a;
+    wrench_[s + n]  = wrench_[s];
+    id_[s + n]      = 2 * id_[s] + 1;
+    id_[s]          = 2 * id_[s];
+    x_build_[s + n] = x_build_[s] + a_build;
+  }
+  // Sphere i of copy c meets j of copy c' through the doubled lattice: the
+  // old shift s_k a_k is (c' - c + 2 n_k) a_k with c' = (c + s_k) mod 2 and
+  // n_k = floor((c + s_k) / 2), the other components unchanged.
+  const std::size_t np = pairs_.size();
+  pairs_.resize(2 * np);
+  const int stride = k == 0 ? 1 : (k == 1 ? 3 : 9);
+  for (std::size_t q = 0; q < np; ++q)
+  {
+    const PairEntry p = pairs_[q];
+    const int s_k     = static_cast<int>(p.image) / stride % 3 - 1;
+    for (int c = 0; c < 2; ++c)
+    {
+      const int t   = c + s_k; // -1 .. 2
+      const int c2  = (t + 2) % 2;
+      const int n_k = t < 0 ? -1 : t / 2;
+      PairEntry &e  = pairs_[q + c * np];
+      e.i           = p.i + static_cast<std::uint32_t>(c * n);
+      e.j           = p.j + static_cast<std::uint32_t>(c2 * n);
+      e.image =
+          static_cast<std::uint32_t>(static_cast<int>(p.image) + (n_k - s_k) * stride);
+      e.state = p.state;
+    }
+  }
+  Mat3 h = cell_.h();
+  h.col(k) *= 2.0;
+  cell_.set_h(h); // F unchanged: the deformation, not the basis
+  // h h_build^-1 (the Verlet test's affine part) unchanged: row k halved
+  h_build_inv_.row(k) *= 0.5;
+
+  // Intensive: stresses, K (a sum over contacts per volume), coordination,
+  // porosity, unbalanced ratio, inertial number. Extensive: counts, energy
+  // and the effects' accumulators (sums over pairs, micro/effects.h).
+  measure_.contacts *= 2;
+  measure_.interactions *= 2;
+  measure_.kinetic_energy *= 2.0;
+  if constexpr (Pair::accumulator_size > 0)
+  {
+    std::array<double, Pair::accumulator_size> a_num;
+    Pair::save_accumulators(acc_, a_num.data());
+    for (double &x : a_num)
+      x *= 2.0;
+    Pair::load_accumulators(a_num.data(), acc_);
+  }
+  // masses and the time step are per sphere (unchanged, and FIRE's current
+  // step is kept); the sums as an import of this state would find them
+  derive_sums();
+  ++replications_;
 }
 
 template <typename S>
