@@ -122,7 +122,10 @@ Packing generate_packing(const PackingParameters &p,
   damping.validate();
   cellp.validate();
   Packing cloud = random_cloud(p);
-  DryCell cell(cloud, {contact}, {damping}, cellp);
+  // the packing has the spheres asked for: a cell too small fails here
+  CellParameters generation = cellp;
+  generation.replicate_thin = false;
+  DryCell cell(cloud, {contact}, {damping}, generation);
   const double rate =
       p.max_strain_rate > 0.0 ? p.max_strain_rate : 1e-4 / cell.time_step();
   BoundaryControl ctrl = BoundaryControl::isotropic(p.pressure, rate);

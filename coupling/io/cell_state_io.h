@@ -1,6 +1,8 @@
 // micro::CellState as a flat record of doubles (for MaterialPoint::save/load
 // and checkpoints): the layout is in docs/coupling.md §save. Every integer
 // (ids, indices, counters, flags) is stored exactly as a double (< 2^53).
+// CellState::replications (micro::Cell::replicate) is not stored: a record
+// keeps the format it had before; a read state counts replications from 0.
 #pragma once
 
 #include <cstddef>

@@ -404,6 +404,15 @@ void declare_micro_parameters(dealii::ParameterHandler &prm)
                     "0.2",
                     Double(0.0, 1.0),
                     "Time step as a fraction of min sqrt(m/kn) [-].");
+  prm.declare_entry(
+      "Replicate thin cells",
+      "false",
+      Bool(),
+      "A cell compressed until it is too thin for its neighbour search (smallest "
+      "width <= 2 x (2 r_max + range + skin)) is doubled along its thin direction "
+      "(micro::Cell::replicate: the same periodic system with twice the spheres, "
+      "stress unchanged) instead of failing, up to 8 x the spheres of the template; "
+      "false: the point fails, as before.");
   prm.declare_entry("Rotation",
                     "none",
                     Selection("none|random|vertical"),
@@ -436,6 +445,7 @@ MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm)
   m.damping.coefficient     = prm.get_double("Damping");
   m.cell.density            = prm.get_double("Density");
   m.cell.safety             = prm.get_double("Time step safety");
+  m.cell.replicate_thin     = prm.get_bool("Replicate thin cells");
   m.rotation                = rotation_mode(prm.get("Rotation"));
   m.rotation_seed           = prm.get_integer("Rotation seed");
   m.vertical_axis           = prm.get_integer("Vertical axis");

@@ -48,6 +48,8 @@ TEST(DemParameters, DefaultsMatchTheStructs)
   EXPECT_DOUBLE_EQ(n.packing.pressure, m.packing.pressure);
   EXPECT_DOUBLE_EQ(n.contact.youngs_modulus, m.contact.youngs_modulus);
   EXPECT_DOUBLE_EQ(n.cell.safety, m.cell.safety);
+  EXPECT_EQ(n.cell.replicate_thin, m.cell.replicate_thin);
+  EXPECT_FALSE(m.cell.replicate_thin);
 }
 
 TEST(DemParameters, EntriesAreRead)
@@ -71,6 +73,7 @@ TEST(DemParameters, EntriesAreRead)
                               "  set Number of spheres = 300\n"
                               "  set Rotation = vertical\n"
                               "  set Vertical axis = 2\n"
+                              "  set Replicate thin cells = true\n"
                               "end\n");
   const DemControl c = parse_coupling_parameters(prm);
   EXPECT_EQ(c.tangent, TangentType::numerical);
@@ -88,6 +91,7 @@ TEST(DemParameters, EntriesAreRead)
   EXPECT_EQ(m.packing.n_spheres, 300u);
   EXPECT_EQ(m.rotation, RotationMode::vertical);
   EXPECT_EQ(m.vertical_axis, 2u);
+  EXPECT_TRUE(m.cell.replicate_thin);
 }
 
 TEST(DemParameters, ExtraEffectEntries)
