@@ -30,19 +30,6 @@ namespace
 {
 using namespace dealii;
 
-class Push : public Function<2>
-{
- public:
-  Push()
-      : Function<2>(2)
-  {
-  }
-  double value(const Point<2> &, const unsigned int c) const override
-  {
-    return c == 1 ? -1e-3 : 0.0;
-  }
-};
-
 /// Elastic, but a trial beyond |eps_yy| = 7.5e-4 fails: by an exception, or
 /// with ok = false and a reason of its own.
 class Brittle : public macro_test::ModifiedElastic
@@ -76,8 +63,9 @@ std::string failure_message(const bool throws)
   s.solver.explicit_dynamics.substeps  = 20;
   s.solver.explicit_dynamics.tolerance = 0.0;
   s.dirichlet.push_back({2, ComponentMask(), nullptr});
-  s.dirichlet.push_back(
-      {3, ComponentMask(std::vector<bool>{false, true}), std::make_shared<Push>()});
+  s.dirichlet.push_back({3,
+                         ComponentMask(std::vector<bool>{false, true}),
+                         std::make_shared<macro_test::PushTop>()});
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
   problem.setup([&](const Point<2> &, double)

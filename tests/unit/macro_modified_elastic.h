@@ -1,9 +1,11 @@
 // A synthetic material point for the macro Newton/stage tests: linear
 // elasticity whose trial response (stress and tangent) a test function then
 // changes, e.g. to add deterministic noise or to impose a closed-form load
-// curve. State, commit/revert and save/load are the elastic point's.
+// curve. State, commit/revert and save/load are the elastic point's. PushTop:
+// the prescribed displacement of those tests' top face (1 mm down at lambda = 1).
 #pragma once
 
+#include <deal.II/base/function.h>
 #include <functional>
 #include <macro/materials/linear_elastic.h>
 #include <memory>
@@ -41,5 +43,19 @@ class ModifiedElastic : public macro::MaterialPoint
  private:
   macro::LinearElastic elastic_;
   Modify modify_;
+};
+
+/// Displacement (0, -1 mm) of a 2D boundary (scaled by the stage's lambda).
+class PushTop : public dealii::Function<2>
+{
+ public:
+  PushTop()
+      : dealii::Function<2>(2)
+  {
+  }
+  double value(const dealii::Point<2> &, const unsigned int c) const override
+  {
+    return c == 1 ? -1e-3 : 0.0;
+  }
 };
 } // namespace macro_test

@@ -47,19 +47,6 @@ std::unique_ptr<macro::MaterialPoint> noisy(const double amplitude)
       { r.stress += amplitude * std::sin(1e7 * e[0][0]) * unit_symmetric_tensor<3>(); });
 }
 
-class Push : public Function<2>
-{
- public:
-  Push()
-      : Function<2>(2)
-  {
-  }
-  double value(const Point<2> &, const unsigned int c) const override
-  {
-    return c == 1 ? -1e-3 : 0.0;
-  }
-};
-
 struct Outcome
 {
   bool reached_end   = false;
@@ -85,8 +72,9 @@ Outcome run(const double amplitude,
   s.solver.line_search             = false;
   // base (id 2) fixed, top (id 3) pushed down; sides free
   s.dirichlet.push_back({2, ComponentMask(), nullptr});
-  s.dirichlet.push_back(
-      {3, ComponentMask(std::vector<bool>{false, true}), std::make_shared<Push>()});
+  s.dirichlet.push_back({3,
+                         ComponentMask(std::vector<bool>{false, true}),
+                         std::make_shared<macro_test::PushTop>()});
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
   problem.setup([&](const Point<2> &, double) { return noisy(amplitude); });
