@@ -62,10 +62,7 @@ std::string failure_message(const bool throws)
   s.solver.strategy                    = macro::SolutionStrategy::explicit_dynamics;
   s.solver.explicit_dynamics.substeps  = 20;
   s.solver.explicit_dynamics.tolerance = 0.0;
-  s.dirichlet.push_back({2, ComponentMask(), nullptr});
-  s.dirichlet.push_back({3,
-                         ComponentMask(std::vector<bool>{false, true}),
-                         std::make_shared<macro_test::PushTop>()});
+  macro_test::fix_base_push_top(s);
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
   problem.setup([&](const Point<2> &, double)

@@ -8,6 +8,7 @@
 #include <deal.II/base/function.h>
 #include <functional>
 #include <macro/materials/linear_elastic.h>
+#include <macro/problem.h>
 #include <memory>
 #include <vector>
 
@@ -58,4 +59,14 @@ class PushTop : public dealii::Function<2>
     return c == 1 ? -1e-3 : 0.0;
   }
 };
+
+/// The boundary of the one-element tests: base (id 2) fixed, top (id 3)
+/// pushed down by PushTop, sides free.
+inline void fix_base_push_top(macro::ProblemSettings<2> &s)
+{
+  s.dirichlet.push_back({2, dealii::ComponentMask(), nullptr});
+  s.dirichlet.push_back({3,
+                         dealii::ComponentMask(std::vector<bool>{false, true}),
+                         std::make_shared<PushTop>()});
+}
 } // namespace macro_test

@@ -71,10 +71,7 @@ Outcome run(const double amplitude,
   s.solver.max_newton_iterations   = 10;
   s.solver.line_search             = false;
   // base (id 2) fixed, top (id 3) pushed down; sides free
-  s.dirichlet.push_back({2, ComponentMask(), nullptr});
-  s.dirichlet.push_back({3,
-                         ComponentMask(std::vector<bool>{false, true}),
-                         std::make_shared<macro_test::PushTop>()});
+  macro_test::fix_base_push_top(s);
   macro::Problem<2> problem(MPI_COMM_WORLD, s);
   macro::make_box_domain<2>(problem.triangulation(), 1.0, 1.0, 1.0, 1, 1, 1, 0);
   problem.setup([&](const Point<2> &, double) { return noisy(amplitude); });
