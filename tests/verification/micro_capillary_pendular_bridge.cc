@@ -24,24 +24,6 @@ namespace
 {
 constexpr double pi = 3.14159265358979323846;
 
-std::shared_ptr<const BridgeTable> table(double theta)
-{
-  return dem_test::bridge_table(theta);
-}
-
-PendularBridge::Params params(BridgeModel m, double suction)
-{
-  PendularBridge::Params p;
-  p.suction         = suction;
-  p.surface_tension = 0.0728;
-  p.contact_angle   = 0.0;
-  p.model           = m;
-  if (m != BridgeModel::exact)
-    p.table = table(0.0);
-  p.validate();
-  return p;
-}
-
 PairGeometry pair_at(double r1, double r2, double gap)
 {
   PairGeometry g{};
@@ -74,7 +56,7 @@ TEST(PendularBridge, BridgeLifeOnWettingPath)
   for (BridgeModel m : {BridgeModel::exact, BridgeModel::table, BridgeModel::approx})
   {
     SCOPED_TRACE(int(m));
-    const auto p = params(m, suction);
+    const auto p = dem_test::pendular_params(m, suction);
     PendularBridge::State s;
     // Approach from afar: nothing until touch.
     EXPECT_EQ(attraction_at(p, s, r1, r2, 1e-6), 0.0);
@@ -120,7 +102,7 @@ TEST(PendularBridge, BridgeLifeOnWettingPath)
 
 TEST(PendularBridge, RangeCoversEveryRupture)
 {
-  const auto p      = params(BridgeModel::table, 5e3);
+  const auto p      = dem_test::pendular_params(BridgeModel::table, 5e3);
   const double rmax = 1e-3, range = PendularBridge::range(p, rmax);
   for (double ratio : {1.0, 1.2, 1.7, 2.0})
   {
@@ -132,7 +114,7 @@ TEST(PendularBridge, RangeCoversEveryRupture)
 
 TEST(PendularBridge, BadParameters)
 {
-  auto p    = params(BridgeModel::table, 1e3);
+  auto p    = dem_test::pendular_params(BridgeModel::table, 1e3);
   auto q    = p;
   q.suction = -1;
   EXPECT_THROW(q.validate(), std::invalid_argument);
@@ -161,11 +143,8 @@ TEST(PendularBridge, WetCellStressIdentity)
   for (BridgeModel m : {BridgeModel::exact, BridgeModel::table})
   {
     const double suction = 10e3; // s* = s R / gamma ~ 40..100 for R = 0.33..0.67 mm
-    auto bp              = params(m, suction);
-    WetCell cell(packing,
-                 {dem_test::contact(), bp},
-                 {dem_test::damping()},
-                 dem_test::cell_parameters());
+    auto bp              = dem_test::pendular_params(m, suction);
+    WetCell cell         = dem_test::wet_cell(packing, bp);
     cell.step(200);
     cell.measure_step();
     const Mat3 total = cell.measure().stress;
@@ -215,10 +194,8 @@ TEST(PendularBridge, OverlappingMenisciDetected)
                    Vec3(10e-3 + d, 10e-3, 10e-3),
                    Vec3(10e-3 + d * std::cos(phi), 10e-3 + d * std::sin(phi), 10e-3)};
     pk.radius   = {ra, rb, rb};
-    WetCell cell(pk,
-                 {dem_test::contact(), params(BridgeModel::exact, 30.0)},
-                 {dem_test::damping()},
-                 dem_test::cell_parameters());
+    WetCell cell =
+        dem_test::wet_cell(pk, dem_test::pendular_params(BridgeModel::exact, 30.0));
     cell.measure_step();
     double delta_a = 0;
     for (const auto &e : cell.pairs())
@@ -252,10 +229,8 @@ TEST(PendularBridge, OverlappingMenisciDetected)
 TEST(PendularBridge, ContactsCountOverlapsNotDistantBridges)
 {
   const Packing packing = dem_test::small_packing(60);
-  WetCell cell(packing,
-               {dem_test::contact(), params(BridgeModel::table, 10e3)},
-               {dem_test::damping()},
-               dem_test::cell_parameters());
+  WetCell cell =
+      dem_test::wet_cell(packing, dem_test::pendular_params(BridgeModel::table, 10e3));
   // dilate slowly: contacts open, bridges stay at a distance
   cell.set_control(
       BoundaryControl::strain_rate(1e-5 / cell.time_step() * Mat3::Identity()));
@@ -280,10 +255,8 @@ TEST(PendularBridge, ContactsCountOverlapsNotDistantBridges)
 TEST(PendularBridge, StressLevelServoStepsChangeNothing)
 {
   const Packing packing = dem_test::small_packing(60);
-  WetCell a(packing,
-            {dem_test::contact(), params(BridgeModel::table, 10e3)},
-            {dem_test::damping()},
-            dem_test::cell_parameters());
+  WetCell a =
+      dem_test::wet_cell(packing, dem_test::pendular_params(BridgeModel::table, 10e3));
   a.set_control(BoundaryControl::isotropic(60e3, 1e-4 / a.time_step()));
   WetCell b = a;
   a.step(100);
@@ -309,10 +282,8 @@ TEST(PendularBridge, ServoHoldsTheChosenStress)
   const double target   = 4e3;
   for (ServoStress which : {ServoStress::total, ServoStress::contact})
   {
-    WetCell cell(packing,
-                 {dem_test::contact(), params(BridgeModel::table, 100e3)},
-                 {dem_test::damping()},
-                 dem_test::cell_parameters());
+    WetCell cell =
+        dem_test::wet_cell(packing, dem_test::pendular_params(BridgeModel::table, 100e3));
     BoundaryControl c = BoundaryControl::isotropic(target, 1e-4 / cell.time_step());
     c.servo_stress    = which;
     cell.set_control(c);

@@ -44,18 +44,6 @@ using namespace micro::capillary;
 
 namespace
 {
-PendularBridge::Params params(BridgeModel m, double suction)
-{
-  PendularBridge::Params p;
-  p.suction         = suction;
-  p.surface_tension = 0.0728;
-  p.contact_angle   = 0.0;
-  p.model           = m;
-  if (m != BridgeModel::exact)
-    p.table = dem_test::bridge_table(0.0);
-  p.validate();
-  return p;
-}
 
 const PendularBridge::Params &bridge_params(const WetCell &c)
 {
@@ -66,10 +54,8 @@ const PendularBridge::Params &bridge_params(const WetCell &c)
 TEST(SuctionPath, ConstantSuctionIsBitForBit)
 {
   const Packing packing = dem_test::small_packing(60);
-  WetCell a(packing,
-            {dem_test::contact(), params(BridgeModel::table, 20e3)},
-            {dem_test::damping()},
-            dem_test::cell_parameters());
+  WetCell a =
+      dem_test::wet_cell(packing, dem_test::pendular_params(BridgeModel::table, 20e3));
   a.set_control(BoundaryControl::isotropic(20e3, 1e-4 / a.time_step()));
   WetCell b           = a;
   std::size_t changed = 0;
@@ -103,10 +89,7 @@ TEST(SuctionPath, SinglePairFollowsTheModel)
     pk.h        = 20e-3 * Mat3::Identity();
     pk.position = {Vec3(10e-3, 10e-3, 10e-3), Vec3(10e-3 + r1 + r2 - 1e-7, 10e-3, 10e-3)};
     pk.radius   = {r1, r2};
-    WetCell cell(pk,
-                 {dem_test::contact(), params(m, 10e3)},
-                 {dem_test::damping()},
-                 dem_test::cell_parameters());
+    WetCell cell = dem_test::wet_cell(pk, dem_test::pendular_params(m, 10e3));
     cell.measure_step(); // forms the bridge at contact
     ASSERT_EQ(cell.accumulator<PendularBridge>().bridges, 1u);
 
@@ -165,9 +148,9 @@ TEST(SuctionPath, SinglePairFollowsTheModel)
     set_suction(cell, 2e3);
     PendularBridge::State probe;
     PairGeometry g0 = cell.geometry(cell.pairs().front());
-    PendularBridge::form(params(m, 2e3), g0, probe);
+    PendularBridge::form(dem_test::pendular_params(m, 2e3), g0, probe);
     const double dr_wet = probe.rupture_gap;
-    PendularBridge::form(params(m, 50e3), g0, probe);
+    PendularBridge::form(dem_test::pendular_params(m, 50e3), g0, probe);
     const double dr_dry = probe.rupture_gap;
     ASSERT_LT(dr_dry, dr_wet);
     const double D = 0.5 * (dr_dry + dr_wet);
@@ -179,7 +162,7 @@ TEST(SuctionPath, SinglePairFollowsTheModel)
     cell.import_state(st);
     check(2e3); // distant bridge at 2 kPa
     set_suction(cell, 10e3);
-    PendularBridge::form(params(m, 10e3), g0, probe);
+    PendularBridge::form(dem_test::pendular_params(m, 10e3), g0, probe);
     if (D < probe.rupture_gap)
       check(10e3);           // and at 10 kPa, if it still holds
     set_suction(cell, 50e3); // drying: beyond the rupture gap of 50 kPa
@@ -226,10 +209,8 @@ std::vector<Level>
 run_levels(const std::vector<double> &suctions, double target, double ky = 1)
 {
   const Packing packing = dem_test::small_packing(60);
-  WetCell cell(packing,
-               {dem_test::contact(), params(BridgeModel::table, suctions.front())},
-               {dem_test::damping()},
-               dem_test::cell_parameters());
+  WetCell cell          = dem_test::wet_cell(
+      packing, dem_test::pendular_params(BridgeModel::table, suctions.front()));
   BoundaryControl bc     = BoundaryControl::isotropic(target, 1e-4 / cell.time_step());
   bc.target_stress(1, 1) = ky * target;
   cell.set_control(bc);
@@ -301,10 +282,8 @@ TEST(SuctionPath, CycleAtConstantStressIsBounded)
 TEST(SuctionPath, DryingWettingCycleShowsHysteresis)
 {
   const Packing packing = dem_test::small_packing(60);
-  WetCell cell(packing,
-               {dem_test::contact(), params(BridgeModel::table, 2e3)},
-               {dem_test::damping()},
-               dem_test::cell_parameters());
+  WetCell cell =
+      dem_test::wet_cell(packing, dem_test::pendular_params(BridgeModel::table, 2e3));
   const std::uint64_t n = 2000; // eps_v = -1 % in n steps: contacts open
   cell.set_control(
       BoundaryControl::strain_rate(0.01 / 3 / (n * cell.time_step()) * Mat3::Identity()));
