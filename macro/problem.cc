@@ -1187,14 +1187,11 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     else if (strategy == SolutionStrategy::explicit_dynamics)
     {
       // its time steps commit the points: keep the step's start
-      step_start_points_.clear();
+      std::vector<std::vector<double>> start;
       for (const auto &cell : tria_.active_cell_iterators())
         if (cell->is_locally_owned())
           for (const auto &d : qp_data_.get_data(cell))
-          {
-            step_start_points_.emplace_back();
-            d->point->save(step_start_points_.back());
-          }
+            d->point->save(start.emplace_back());
       converged = explicit_step(stage, lambda, lnew, its, ratio);
       if (!converged)
       {
@@ -1220,8 +1217,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
         for (const auto &cell : tria_.active_cell_iterators())
           if (cell->is_locally_owned())
             for (auto &d : qp_data_.get_data(cell))
-              d->point->load(step_start_points_[k++]);
-        step_start_points_.clear();
+              d->point->load(start[k++]);
         owned_solution_ = committed_;
         solution_       = owned_solution_;
         velocity_       = 0.0;

@@ -503,9 +503,6 @@ class Problem
   // the first point of the last assembly on this rank whose trial was not ok
   // (which point, where, why; empty: none)
   std::string point_failure_;
-  // explicit dynamics: the committed point states at the start of a load
-  // step (its time steps commit the points; a failed step goes back to these)
-  std::vector<std::vector<double>> step_start_points_;
   double kinetic_energy_ = 0.0, external_work_ = 0.0;
 
   dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
