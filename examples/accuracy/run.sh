@@ -127,9 +127,9 @@ case $mode in
     s3_n=300; s3_seeds="1 2"; s3_tables="coarse default"; s3_ref=fine; s3_bridges=16
     settle=0.006; fe2_step=0.002
     s4_tangents="mm_s1 mm_s0.5 secant_s0.5 numerical_step algorithmic"
-    s5_fid="full adaptive_u0.8_b1e-3 adaptive_u0.95_b1e-3 adaptive_u0.8_b1e-2 continuum"
+    s5_fid="full adaptive_u0.8_b1e-3 adaptive_u0.95_b1e-3 adaptive_u0.8_b1e-2 continuum continuum_stiffness"
     s5_strat="impl-ex explicit"
-    s6_ref=3; s6_r="0 1 2"; s6_fe2_r="0 1"
+    s6_ref=2; s6_r="0 1"; s6_fe2_r="0 1"
     ;;
   full)
     s1_n="100 150 300 500 1000 2000 4000"; s1_ref=8000; s1_seeds="1 2 3 4 5"; strain=0.1
@@ -141,7 +141,7 @@ case $mode in
     s3_n=1000; s3_seeds="1 2 3 4 5"; s3_tables="coarse default"; s3_ref=fine; s3_bridges=16
     settle=0.06; fe2_step=0.005
     s4_tangents="mm_s1 mm_s0.7 mm_s0.5 mm_s0.3 secant_s0.5 secant_s1 numerical_step numerical_iteration algorithmic"
-    s5_fid="full adaptive_u0.6_b1e-3 adaptive_u0.8_b1e-3 adaptive_u0.95_b1e-3 adaptive_u0.8_b1e-4 adaptive_u0.8_b1e-2 continuum"
+    s5_fid="full adaptive_u0.6_b1e-3 adaptive_u0.8_b1e-3 adaptive_u0.95_b1e-3 adaptive_u0.8_b1e-4 adaptive_u0.8_b1e-2 continuum continuum_stiffness continuum_softening"
     s5_strat="impl-ex explicit"
     s6_ref=4; s6_r="0 1 2 3"; s6_fe2_r="0 1 2"
     ;;
@@ -165,6 +165,13 @@ begin_study() {  # NUMBER TITLE TOTAL_CASES
   echo "[accuracy] study $study_name: $study_total cases (elapsed $(( $(date +%s) - t_start )) s)" >&2
 }
 now() { date +%s.%N; }
+# CPU seconds (user + system) of the finished children of this shell so far;
+# bash's times must run in this shell, so it goes through a file
+cpu_mark() { times > "$out/.times"; }
+cpu_read() {
+  tail -1 "$out/.times" | awk '{ t = 0; for (i = 1; i <= 2; ++i) { split($i, a, "m"); t += a[1] * 60 + a[2] }
+                                 printf "%.2f\n", t }'
+}
 # run_case NAME CMD...: runs CMD (stdout and stderr into logs/NAME.log) unless
 # cases/NAME/.done exists; writes cases/NAME/wall_s (wall seconds of CMD) and
 # cases/NAME/status (ok | failed EXIT). A failed case is recorded, not fatal:
@@ -187,12 +194,15 @@ run_case() {
   echo "[accuracy] study $study_name [$study_done/$study_total] $name: running (elapsed ${el} s, study ETA ~${eta} s)" >&2
   rm -rf "$dir"
   mkdir -p "$dir"
-  local t0 t1 rc=0
+  local t0 t1 c0 c1 rc=0
+  cpu_mark; c0=$(cpu_read)
   t0=$(now)
   "$@" > "$out/logs/$name.log" 2>&1 || rc=$?
   t1=$(now)
+  cpu_mark; c1=$(cpu_read)
   mkdir -p "$dir"   # a failed rve removes its output directory
   awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f\n", b - a }' > "$dir/wall_s"
+  awk -v a="$c0" -v b="$c1" 'BEGIN { printf "%.2f\n", b - a }' > "$dir/cpu_s"
   if [ $rc = 0 ]; then echo ok > "$dir/status"; else
     echo "failed $rc" > "$dir/status"
     echo "[accuracy]   $name failed (exit $rc; log $out/logs/$name.log):" >&2
@@ -276,6 +286,9 @@ fidelity_set() {
   case $1 in
     full) echo "Coupling/Fidelity=full" ;;
     continuum) echo "Coupling/Fidelity=continuum" ;;
+    continuum_stiffness) echo "Coupling/Fidelity=continuum"; echo "Coupling/Calibration stiffness=true" ;;
+    continuum_softening) echo "Coupling/Fidelity=continuum"; echo "Coupling/Calibration stiffness=true"
+                         echo "Coupling/Calibration softening plastic strain=0.03" ;;
     adaptive_u*) local u=${1#adaptive_u}; local b=${u#*_b}; u=${u%%_b*}
                  echo "Coupling/Fidelity=adaptive"; echo "Coupling/Adaptive utilisation=$u"
                  echo "Coupling/Adaptive strain bound=$b" ;;
@@ -319,15 +332,21 @@ bridge_sample() {
 }
 
 count() { echo $#; }
+# warm_table MODEL N SEED: a first wet case that builds the bridge table of
+# MODEL into the cache, so that no timed case pays for the build (the table
+# depends on its resolution and range, not on the packing)
+warm_table() { [ "$1" = approx ] || suction_path "warm_$1" "$2" "$3" "$1"; }
 run_s1() {
   local all="$s1_n $s1_ref" nseeds; nseeds=$(count $s1_seeds)
   local wet="$s1_wet_n"
   local fe2n="$s1_fe2_n $s1_fe2_ref"
-  begin_study 1 "cell size" $(( ($(count $all) * 2 + $(count $wet)) * nseeds + $(count $fe2n) ))
+  begin_study 1 "cell size" $(( ($(count $all) * 2 + $(count $wet)) * nseeds + $(count $fe2n) + 1 ))
   for n in $all; do for s in $s1_seeds; do
     packing "$n" "$s"
     triaxial "tx_n${n}_s${s}_I1e-3" "$n" "$s" 1e-3
   done; done
+  local w1 s1; w1=$(echo $wet | cut -d' ' -f1); s1=$(echo $s1_seeds | cut -d' ' -f1)
+  warm_table default "$w1" "$s1"
   for n in $wet; do for s in $s1_seeds; do
     suction_path "ps_n${n}_s${s}_default" "$n" "$s" default
   done; done
@@ -353,8 +372,12 @@ run_s2() {
 run_s3() {
   local nseeds; nseeds=$(count $s3_seeds)
   local models="approx $s3_tables $s3_ref"
-  begin_study 3 "capillary model" $(( 1 + nseeds * (2 + 2 * $(count $models)) ))
+  local first; first=$(echo $s3_seeds | cut -d' ' -f1)
+  begin_study 3 "capillary model" $(( 1 + nseeds * (2 + 2 * $(count $models)) + $(count $s3_tables $s3_ref) ))
   run_case bridge_forces bridge_sample "$out/cases/bridge_forces/forces.csv" "$s3_bridges"
+  packing "$s3_n" "$first"
+  study_done=$((study_done - 1))  # counted again in the loop below
+  for m in $s3_tables $s3_ref; do warm_table "$m" "$s3_n" "$first"; done
   for s in $s3_seeds; do
     packing "$s3_n" "$s"
     triaxial "tx_n${s3_n}_s${s}_I1e-3" "$s3_n" "$s" 1e-3
@@ -422,7 +445,9 @@ for s in $studies; do "run_s$s"; done
   echo "end_utc $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "loadavg_end $(cut -d' ' -f1-3 /proc/loadavg 2> /dev/null || echo nan)"
   echo "wall_time_s $(( $(date +%s) - t_start ))"
+  cpu_mark; echo "cpu_time_s $(cpu_read)"
 } > "$out/run_info.txt"
+rm -f "$out/.times"
 echo "[accuracy] all cases done in $(( $(date +%s) - t_start )) s" >&2
 [ $report = false ] && exit 0
 py=/usr/bin/python3
