@@ -458,7 +458,7 @@ def study2():
     for d in tc:
         tcrows.append([d.get("method"), d.get("spheres"), num(d.get("errp_mean")), num(d.get("errp_max")),
                        num(d.get("err_mean")), num(d.get("trial_us")), num(d.get("steps_per_trial")),
-                       num(d.get("unconverged")), num(d.get("trials"))])
+                       num(d.get("unconverged")), num(d.get("trials")), num(d.get("trial_cpu_us"))])
     write_csv("study2_quasi_static.csv",
               ["inertial_number (rve Loading/Inertial number)", "seed", "metric", "value (deg | -)",
                f"reference (I = {ref}, same packing)", "error (value - reference; path: RMS of q/p difference / peak q/p)",
@@ -468,7 +468,7 @@ def study2():
                   ["method (trial_cost: tol = Unbalanced force tolerance, inertial = Max inertial number)", "spheres",
                    "error_mean (|sigma - sigma_ref| / p, mean over trials)", "error_max (-)",
                    "error_rel_mean (|sigma - sigma_ref| / |sigma_ref - sigma_n|)", "wall_us_per_trial (us)",
-                   "dem_steps_per_trial", "unconverged_trials", "trials"], tcrows)
+                   "dem_steps_per_trial", "unconverged_trials", "trials", "cpu_us_per_trial (us)"], tcrows)
     s_peak = [(mean([a[2] for a in agg[i]]), mean([a[0] for a in agg[i]]), f"I={i}") for i in Is if i in agg]
     s_path = [(mean([a[2] for a in agg[i]]), mean([a[1] for a in agg[i]]), f"I={i}") for i in Is if i in agg]
     budget = 0.02
@@ -480,10 +480,12 @@ def study2():
                  (rec[0], rec[1], rec[2]) if rec else None)
     tcpts = {}
     for r in tcrows:
-        key = "tolerance" if "tol=" in (r[0] or "") or r[0] == "damping" else "inertial"
         if r[0] == "damping":
-            tcpts.setdefault("inertial", []).append((r[5], r[2], "default"))
-        tcpts.setdefault(key, []).append((r[5], r[2], (r[0] or "").replace("damping:", "") or "default"))
+            for key in ("tolerance", "inertial"):
+                tcpts.setdefault(key, []).append((r[9], r[2], "default (tol 1e-3, I 1e-3)"))
+            continue
+        key = "tolerance" if "tol=" in (r[0] or "") else "inertial"
+        tcpts.setdefault(key, []).append((r[9], r[2], (r[0] or "").replace("damping:", "")))
     fig2 = None
     if tcrows:
         tol_pts = sorted(tcpts.get("tolerance", []), key=lambda p: p[0])
@@ -491,15 +493,16 @@ def study2():
         rec2 = cheapest(tol_pts + in_pts, 0.01)
         fig2 = pareto("study2_fe2_point_relaxation.png",
                       "Study 2: the FE² point's relaxation (trial_cost, dry, reference damping:tol=1e-6:inertial=2.5e-4)",
-                      "wall time per trial [µs]", "stress error |σ − σ_ref| / p, mean over trials [-]",
+                      "CPU time per trial [µs]", "stress error |σ − σ_ref| / p, mean over trials [-]",
                       [("unbalanced-force tolerance", tol_pts), ("max inertial number", in_pts)],
                       (rec2[0], rec2[1], rec2[2]) if rec2 else None)
     T = md_table(["inertial number", "packings", "peak-angle error (mean)", "stress-path error (mean)", "CPU per 1 % strain [s]"],
                  [[i, len(agg.get(i, [])), pct(mean([a[0] for a in agg.get(i, [])])),
                    pct(mean([a[1] for a in agg.get(i, [])])), fmt(mean([a[2] for a in agg.get(i, [])]))]
                   for i in Is + [ref]])
-    T2 = md_table(["method", "spheres", "error mean (/p)", "error max (/p)", "µs per trial", "DEM steps per trial", "unconverged"],
-                  [[r[0], r[1], pct(r[2]), pct(r[3]), fmt(r[5]), fmt(r[6]), fmt(r[7])] for r in tcrows]) if tcrows else \
+    T2 = md_table(["method", "spheres", "error mean (/p)", "error max (/p)", "CPU µs per trial", "wall µs per trial",
+                   "DEM steps per trial", "unconverged"],
+                  [[r[0], r[1], pct(r[2]), pct(r[3]), fmt(r[9]), fmt(r[5]), fmt(r[6]), fmt(r[7])] for r in tcrows]) if tcrows else \
         "(trial_cost not built: no FE² point sweep)"
     txt = [f"Cell: {n} spheres, dry triaxial at 20 kPa to {100 * strain:g} %, packings of seeds {', '.join(seeds)}; "
            f"reference: the same packing at **I = {ref}**. Peak-angle error = |φ − φ_ref| / φ_ref; stress-path error = RMS over "
@@ -518,7 +521,15 @@ def study2():
         txt.append(f"No inertial number of the sweep reaches {budget * 100:g} % error in the peak angle.")
         headline[2] = (f"peak friction angle within {budget * 100:g} %", "none of the sweep", "–")
     if tcrows and rec2:
-        txt.append(f"For a stress error of 1 % of p per trial of the FE² point: `{rec2[2]}` at {fmt(rec2[0])} µs per trial.")
+        txt.append(f"For a stress error of 1 % of p per trial of the FE² point: `{rec2[2]}` at {fmt(rec2[0])} CPU µs per trial.")
+    if tcrows:
+        tol = [r for r in tcrows if r[0] == "damping" or "tol=" in (r[0] or "")]
+        ine = [r for r in tcrows if "inertial=" in (r[0] or "")]
+        span = lambda rs: (min(r[2] for r in rs), max(r[2] for r in rs)) if rs else (NAN, NAN)
+        a1, b1 = span(tol)
+        a2, b2 = span(ine)
+        txt.append(f"Over the tolerances swept the mean trial error of the point spans {pct(a1)} to {pct(b1)}; over the "
+                   f"inertial numbers, {pct(a2)} to {pct(b2)}: the larger span is the choice that sets the point's accuracy.")
     sections[2] = ("2. Quasi-static control: inertial number and relaxation tolerance", "\n".join(txt))
     estimates[2] = (study_wall(names), names)
 
