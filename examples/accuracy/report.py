@@ -382,22 +382,23 @@ def study1():
            f"of {len(seeds)} seeds per size (seeds {', '.join(seeds)}); wet ({', '.join(map(str, wetn))} spheres, reference {wref}): the suction path 100 → 20 kPa at 20 kPa "
            "total isotropic stress (`p_s = sigc_p − sigtot_p`), table bridges of the default resolution. "
            "Error = RMS over the packings of (value − reference mean) / reference mean, so it holds the scatter "
-           "and the bias; time of the triaxial: the rve's `wall_time` (consolidation and loading of the saved packing) "
-           "per 1 % strain.", "", T, "", f"![study 1](accuracy-vs-time/{fig})" if fig else "(plot missing: no matplotlib)", ""]
+           "and the bias; time of the triaxial: the CPU time of the rve run (its summary's `provenance.cpu_time_s`: "
+           "consolidation and loading of the saved packing) per 1 % strain; of p_s: the CPU time of the suction path.", "", T, "", f"![study 1](accuracy-vs-time/{fig})" if fig else "(plot missing: no matplotlib)", ""]
     if frows:
         txt += [f"FE²: the footing of `examples/footing/footing_fe2.prm` (72 points) to {float(SW['settle'][0]) * 100:g} cm "
-                f"in steps of {float(SW['fe2_step'][0]) * 1000:g} mm with cells of each size (seed 1); the pressure at "
+                f"in steps of {float(SW['fe2_step'][0]) * 1000:g} mm with cells of each size (packing seed 1 each, so the comparison "
+                "carries the packing-to-packing scatter of the cells above); the pressure at "
                 "each step against the largest cell's (RMS and max of |p/p_ref − 1| over the steps; the capacity itself needs "
                 "the full mode's ramp).", "",
                 md_table(["spheres per cell", "pressure at the end [Pa]", "curve error RMS", "curve error max", "settlement [m]",
-                          "fe2 wall [s]"],
-                         [[r[0], fmt(r[3]), pct(r[5]), pct(r[8]), fmt(r[7]), fmt(r[6])] for r in frows]), "",
+                          "fe2 wall [s]", "fe2 CPU [s]"],
+                         [[r[0], fmt(r[3]), pct(r[5]), pct(r[8]), fmt(r[7]), fmt(r[6]), fmt(cpu(fname(r[0])))] for r in frows]), "",
                 "![study 1, FE²](accuracy-vs-time/study1_fe2_cell_size.png)" if HAVE_MPL else "", ""]
     if rec:
         txt.append(f"**For {budget * 100:g} % (RMS) error in the peak friction angle: {rec[2]} spheres per cell "
-                   f"at I = 1e-3 cost {fmt(rec[0])} s per cell per 1 % strain** (this machine, this load).")
+                   f"at I = 1e-3 cost {fmt(rec[0])} CPU s per cell per 1 % strain** (this machine).")
         headline[1] = (f"peak friction angle within {budget * 100:g} % (RMS over packings)", f"{rec[2]} spheres per cell",
-                       f"{fmt(rec[0])} s per cell per 1 % strain")
+                       f"{fmt(rec[0])} CPU s per cell per 1 % strain")
     else:
         txt.append(f"No size below the reference reaches {budget * 100:g} % RMS error in the peak friction angle in this sweep.")
         headline[1] = (f"peak friction angle within {budget * 100:g} %", "none of the sweep", "–")
@@ -513,10 +514,10 @@ def study2():
            "Max inertial number 1e-3, as in the file; reference damping:tol=1e-6:inertial=2.5e-4; error = |σ − σ_ref| / p):", "", T2, "",
            f"![study 2, point](accuracy-vs-time/{fig2})" if fig2 else "", ""]
     if rec:
-        txt.append(f"**For {budget * 100:g} % error in the peak friction angle: I = {rec[2][2:]} costs {fmt(rec[0])} s per 1 % "
+        txt.append(f"**For {budget * 100:g} % error in the peak friction angle: I = {rec[2][2:]} costs {fmt(rec[0])} CPU s per 1 % "
                    f"strain ({n}-sphere cell).**")
         headline[2] = (f"peak friction angle within {budget * 100:g} % of I = {ref}", f"I = {rec[2][2:]}",
-                       f"{fmt(rec[0])} s per 1 % strain ({n} spheres)")
+                       f"{fmt(rec[0])} CPU s per 1 % strain ({n} spheres)")
     else:
         txt.append(f"No inertial number of the sweep reaches {budget * 100:g} % error in the peak angle.")
         headline[2] = (f"peak friction angle within {budget * 100:g} %", "none of the sweep", "–")
@@ -645,10 +646,10 @@ def study3():
            f"{fmt(mean([d.get('B_100kPa_Pa', NAN) for d in fref]))} Pa (θ = 0: tr B ≈ 0, so its relative error is round-off "
            "over round-off and says nothing).", "", T, "", f"![study 3](accuracy-vs-time/{fig})" if fig else "", ""]
     if rec:
-        txt.append(f"**For {budget * 100:g} % error in the cell's p_s (20 and 100 kPa): `{rec[2]}` at {fmt(rec[0])} µs per DEM "
+        txt.append(f"**For {budget * 100:g} % error in the cell's p_s (20 and 100 kPa): `{rec[2]}` at {fmt(rec[0])} CPU µs per DEM "
                    f"step ({n} spheres).**")
         headline[3] = (f"cell p_s within {budget * 100:g} % of the {REF} table", f"Model = {rec[2]}" if rec[2] == "approx"
-                       else f"table, {rec[2]} resolution", f"{fmt(rec[0])} µs per DEM step ({n} spheres)")
+                       else f"table, {rec[2]} resolution", f"{fmt(rec[0])} CPU µs per DEM step ({n} spheres)")
     else:
         txt.append(f"No model of the sweep reaches {budget * 100:g} % in p_s.")
         headline[3] = (f"cell p_s within {budget * 100:g} %", "none of the sweep", "–")
@@ -801,7 +802,7 @@ def study5():
            "`Adaptive utilisation` U, `Adaptive strain bound` B; `continuum` = Mohr-Coulomb calibrated from the cells' strength "
            "(E and ν of the file), `continuum_stiffness` = also E and ν from the cells' secant at half the peak "
            "(`Calibration stiffness`), `continuum_softening` = and softening to the residual angle over 3 % plastic strain "
-           "(their wall time includes the calibration); `full + impl-ex` (one solve per step, `Tangent without contacts = last`) and "
+           "(their time includes the calibration); `full + impl-ex` (one solve per step, `Tangent without contacts = last`) and "
            "`full + explicit` (50 time steps per load step, hold to 0.5 %, 25 relaxation steps per cell call). DEM cell calls "
            "= the trials of curve.csv summed over the steps.", "", T, "", f"![study 5](accuracy-vs-time/{fig})" if fig else "", ""]
     if rec:
@@ -833,8 +834,12 @@ def study6():
         q = d.get("limit") if fin(d.get("limit", NAN)) else d.get("peak", NAN)
         e = abs(q / qref - 1) if fin(q) and fin(qref) else NAN
         ea = q / d.get("analytic", NAN) - 1 if fin(q) else NAN
-        rows.append([r, d.get("cells", NAN), d.get("points", NAN), q, qref, e, ea, d["cpu"],
-                     "limit" if fin(d.get("limit", NAN)) else "largest pressure (no limit found)"])
+        kind = "limit of the curve" if fin(d.get("limit", NAN)) else (
+            "last equilibrium: the next step had none at the minimum step (collapse)"
+            if "no equilibrium" in d.get("message", "") else
+            "largest pressure: the stage stopped as the load rate fell below the plateau ratio"
+            if "peak load" in d.get("message", "") else "largest pressure (no limit found)")
+        rows.append([r, d.get("cells", NAN), d.get("points", NAN), q, qref, e, ea, d["cpu"], kind])
         if r != ref:
             pts.append((d["cpu"], e, f"r{r}: {fmt(d.get('cells', NAN))} cells"))
     write_csv("study6_mesh.csv",
@@ -866,8 +871,9 @@ def study6():
                    "DEM s per point-step"], [[r[0], fmt(r[1]), fmt(r[2]), fmt(r[3]), fmt(r[4]), fmt(r[5]), fmt(r[6])]
                                              for r in frows]) if frows else ""
     txt = ["The mesh of `examples/footing/footing_fe2.prm` (18 Q2 cells, reduced quadrature) with `Macro/Global refinements` "
-           "0, 1, …, its own Mohr-Coulomb continuum (φ = ψ = 28°, `Coupling/Fidelity = material`) pushed to 10 cm, the capacity "
-           f"the limit (plateau or peak) of the curve; reference: the finest mesh, **r{ref}** (the Prandtl-Reissner q N_q of "
+           "0, 1, …, its own Mohr-Coulomb continuum (φ = ψ = 28°, `Coupling/Fidelity = material`, Newton to 1e-4 without "
+           "noise acceptance) pushed towards 10 cm, the capacity the limit of the curve or, where a step finds no equilibrium at the "
+           f"minimum step, the last pressure in equilibrium; reference: the finest mesh, **r{ref}** (the Prandtl-Reissner q N_q of "
            f"the weightless soil under 10 kPa, {fmt(R.get('analytic', NAN))} Pa, beside it).", "", T, "",
            f"![study 6](accuracy-vs-time/{fig})" if fig else "", "",
            "FE² cost per mesh (150-sphere cells, `full`, Newton; the refined meshes run "
@@ -909,8 +915,8 @@ L = ["# What accuracy costs in time", "",
      f"1.5–3× its CPU time and varied with the others' load; on an idle machine a serial run's wall time is its CPU time, "
      f"an fe2 run on 2 ranks about half its CPU time), a CSV and a Pareto plot (error against time, log axes, each point labelled by its setting, the "
      f"recommended one marked ★). Made by one command, `examples/accuracy/run.sh --{args.mode}`, from the runs "
-     f"themselves (`examples/accuracy/report.py` reads summary.json, history.csv, curve.csv and the measured wall time "
-     f"of each case).", ""]
+     f"themselves (`examples/accuracy/report.py` reads summary.json, history.csv, curve.csv and the measured CPU and wall "
+     f"times of each case).", ""]
 if args.mode == "quick":
     L += ["**This is the quick mode**: small sweeps (listed per study), few packings, short FE² ramps. The full mode "
           "(`--full`, the sweeps of the issue) has not been run; its cost is estimated below from these timings.", ""]
@@ -966,18 +972,22 @@ if args.mode == "quick":
          f"×{fmt(g6)} and ×{fmt(g6 * g6)} the r2 run; FE² one step on r0–r2 (r2: 4× the points of r1)"],
     ]
     tot = sum(num(r[2]) for r in rows if fin(num(r[2])))
+    cq = sum(v for v in qc.values() if fin(v))
+    wq = sum(v for v in q.values() if fin(v))
     L += ["## The full mode: what it sweeps and its estimated cost", "",
           "`examples/accuracy/run.sh --full` sweeps: 100, 150, 300, 500, 1,000, 2,000, 4,000 spheres against 8,000 over 5 "
           "packings (dry triaxial and wet suction path at 100, 300, 1,000, 4,000 and 8,000), FE² cells of 150 and 500 against "
           "1,000 spheres on a 6 cm ramp; I = 1e-2 … 3e-4 against 1e-4 on 1,000 spheres × 5 packings and the FE² point's "
-          "tolerance 1e-2 … 1e-5 and inertial number at 150, 500, 1,000 spheres; the capillary models on 1,000-sphere "
-          "cells × 5 packings; nine tangents; seven fidelities and the three strategies; meshes r0–r3 against r4 and FE² "
-          "on r0–r2.", "",
+          "tolerance 1e-2 … 1e-5, its inertial number and FIRE at 150, 500, 1,000 spheres; the capillary models on "
+          "1,000-sphere cells × 5 packings; nine tangents; full, five adaptive settings and three calibrated continua, and "
+          "impl-ex and explicit; meshes r0–r3 against r4 and FE² on r0–r2; every FE² run to 6 cm in 5 mm steps.", "",
           "**Estimated** cost (not measured: each study's quick wall time scaled by the ratio of the work of the sweeps, as "
           "stated per row; the same loaded machine):", "",
           md_table(["study", "quick wall [s] (measured)", "quick CPU [s] (measured)", "full wall [s] (estimate)", "scaling"],
                    [[r[0], r[1], fmt(qc.get(int(r[0].split()[0]), NAN)), r[2], r[3]] for r in rows]), "",
-          f"Total, estimated: **{fmt(tot)} s ≈ {tot / 3600:.1f} h** on this machine.", ""]
+          f"Total, estimated: **{fmt(tot)} s ≈ {tot / 3600:.1f} h** of wall time on this machine at this load; the CPU "
+          f"times of the quick run were {fmt(cq / wq)} of its wall times, so on an idle 2-core machine (fe2 on 2 ranks) "
+          f"expect roughly {cq / wq * tot / 3600:.1f} h.", ""]
 L += ["## How to read and re-run", "",
       "- `nice -n 10 examples/accuracy/run.sh --quick` (or `--full`) from the repository root after a build "
       "(targets `rve`, `fe2`, `trial_cost`); `--build DIR`, `--out DIR` (default `out/accuracy/MODE`), `--np N` (fe2 ranks), "

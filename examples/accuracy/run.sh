@@ -158,6 +158,7 @@ table_set() {
 
 # ------------------------------------------------------------- the case runner
 t_start=$(date +%s)
+cases_run=0
 study_t0=0; study_done=0; study_total=0; study_spent=0; study_name=""
 begin_study() {  # NUMBER TITLE TOTAL_CASES
   study_name="$1 ($2)"; study_total=$3; study_done=0; study_spent=0
@@ -194,6 +195,7 @@ run_case() {
   echo "[accuracy] study $study_name [$study_done/$study_total] $name: running (elapsed ${el} s, study ETA ~${eta} s)" >&2
   rm -rf "$dir"
   mkdir -p "$dir"
+  cases_run=$((cases_run + 1))
   local t0 t1 c0 c1 rc=0
   cpu_mark; c0=$(cpu_read)
   t0=$(now)
@@ -438,15 +440,22 @@ run_s6() {
   echo "np $np"
   echo "git $(git -C "$root" describe --always --dirty 2> /dev/null || echo unknown)"
   echo "studies $studies"
-} > "$out/run_info.start"
+} > "$out/run_info.new"
 for s in $studies; do "run_s$s"; done
-{
+# the run conditions of the call that ran the cases (a resumed call that ran
+# nothing keeps the earlier run_info.txt: its times are those of the cases)
+if [ $cases_run -gt 0 ] || [ ! -f "$out/run_info.txt" ]; then
+  mv "$out/run_info.new" "$out/run_info.start"
+  {
   cat "$out/run_info.start"
   echo "end_utc $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "loadavg_end $(cut -d' ' -f1-3 /proc/loadavg 2> /dev/null || echo nan)"
   echo "wall_time_s $(( $(date +%s) - t_start ))"
   cpu_mark; echo "cpu_time_s $(cpu_read)"
-} > "$out/run_info.txt"
+  echo "cases_run $cases_run"
+  } > "$out/run_info.txt"
+fi
+rm -f "$out/run_info.new"
 rm -f "$out/.times"
 echo "[accuracy] all cases done in $(( $(date +%s) - t_start )) s" >&2
 [ $report = false ] && exit 0
