@@ -636,7 +636,9 @@ def study3():
         if ferr else "(no bridge sample)"
     fref = [per.get((REF, s), {}) for s in seeds]
     txt = ["Single bridges (`rve bridge`, r1 = 10 µm, r2/r1 = 1 and 1.9, s = 20 and 100 kPa, gaps 0–0.99 of the exact "
-           "rupture gap; `table` = the default resolution; each against the exact Young-Laplace solution):", "", TF, "",
+           "rupture gap; `table` = the default resolution; each against the exact Young-Laplace solution; `rve bridge` has no "
+           "resolution option, so the single-bridge error of the coarse and fine tables is not measured here, only their "
+           "effect on the cell below):", "", TF, "",
            f"Cells: {n} spheres, seeds {', '.join(seeds)}; p_s, sχ, B at 100 and 20 kPa from the suction path 100 → 20 kPa "
            "(20 kPa total isotropic stress); wet peak q from a triaxial at 100 kPa suction, 20 kPa total confinement, I = 1e-3. "
            f"Reference: the **{REF} table** (fine: 13 ratio nodes, 12 per decade, 48 gap nodes) on the same packing: the exact model "

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Smoke test of the accuracy-against-time studies (examples/accuracy/run.sh
-# --smoke, fe2 on one rank; 65 s of CPU, so about a minute on 2 idle cores;
-# 8 min wall at nice 15 beside a load of 8-13 on Dec 24): the command exits 0, writes
+# --smoke, fe2 on one rank; 65-80 s of CPU, so 1-1.5 min on 2 idle cores;
+# measured Dec 24: 204 s wall at nice 10 and load 5-7, 8.3 min at nice 15
+# beside load 8-13): the command exits 0, writes
 # a CSV and a PNG per study and the report with its six sections, and the
 # error falls as a setting refines wherever the smoke sweep has two settings.
 # The properties, and why each must hold (none is a fixed number):
