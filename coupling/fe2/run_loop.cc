@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -129,26 +130,14 @@ void make_mesh(const macro::MacroParameters &m,
                              m.refinements);
 }
 
-} // namespace
-
+/// Solver entries of subsection Macro, the footing, the boundary and the body
+/// force of a run (the macro::Problem's settings).
 template <int dim>
-Fe2Result run_fe2_with(const Fe2Parameters &p,
-                       MPI_Comm comm,
-                       const std::string &used_prm,
-                       Fe2Driver<dim> *driver)
+macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
+                                             const Fe2Driver<dim> *driver)
 {
-  const bool root        = Utilities::MPI::this_mpi_process(comm) == 0;
-  const auto &m          = p.macro;
-  const auto &ld         = p.loading;
-  const auto &mat        = p.material;
-  const std::string &dir = p.output.directory;
-  if (root)
-  {
-    std::filesystem::create_directories(dir);
-    write_atomically(dir + "/used.prm", used_prm);
-  }
-  MPI_Barrier(comm);
-
+  const auto &m  = p.macro;
+  const auto &ld = p.loading;
   macro::ProblemSettings<dim> s;
   s.solver.fe_degree               = m.fe_degree;
   s.solver.b_bar                   = m.b_bar;
@@ -190,7 +179,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     s.dirichlet.push_back({4, mz, nullptr});
     s.dirichlet.push_back({5, mz, nullptr});
   }
-  const double gamma = mat.unit_weight(ld.gravity); // [N/m^3]
+  const double gamma = p.material.unit_weight(ld.gravity); // [N/m^3]
   const bool weight  = ld.self_weight || ld.type != "settlement";
   if (weight)
     s.body_force = [gamma](const Point<dim> &)
@@ -208,68 +197,12 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   s.surcharge = q0;
   if (driver)
     s.point_field_names = driver->point_fields();
-  macro::Problem<dim> problem(comm, s);
-  make_mesh<dim>(m, problem.triangulation());
+  return s;
+}
 
-  const bool mc = mat.model == macro::MaterialParameters::Model::mohr_coulomb;
-  // c = c' + p_s tan(phi) of the analytic estimates: p_s of the prepared DEM cells
-  // (their mean) in a DEM run, else Material's suction stress; second: from cells
-  // The envelope of the analytic references: the cells' calibrated one in a
-  // DEM run that has it (Coupling/Envelope = calibrated), else Material's.
-  const std::optional<CellEnvelope> envelope =
-      driver ? driver->envelope() : std::optional<CellEnvelope>();
-  const double c_prime = envelope ? envelope->cohesion : mat.cohesion;
-  const double phi_ref = (envelope ? envelope->friction_angle_deg : mat.friction_angle);
-  const double phi_ref_residual =
-      envelope ? envelope->residual_friction_angle_deg
-               : (mat.softening_plastic_strain > 0.0 ? mat.residual_friction_angle : 0.0);
-  const std::string phi_name =
-      envelope ? "phi = the cells' calibrated " + envelope->test + " peak angle"
-               : std::string("phi = Material/Friction angle");
-  auto analytic_cohesion = [&](const double phi) -> std::pair<double, bool>
-  {
-    const double ps_cells = driver ? driver->cells_suction_stress()
-                                   : std::numeric_limits<double>::quiet_NaN();
-    const bool cells      = std::isfinite(ps_cells);
-    return {c_prime +
-                (cells ? ps_cells * std::tan(phi) : mat.apparent_cohesion(ld.suction)),
-            cells};
-  };
-  const double k0      = 1.0 - std::sin(mat.friction_angle * M_PI / 180.0);
-  const bool geostatic = footing && weight;
-  Fe2Context<dim> context;
-  context.unit_weight = weight ? gamma : 0.0;
-  context.geostatic   = geostatic;
-  context.suction     = [&](const Point<dim> &x)
-  { return ld.suction_at(x[1], mat.water_density); };
-  // sigma_v = q0 + gamma depth (ground surface at y = 0), K0 sigma_v horizontally
-  context.initial_stress = [&, gamma, k0, q0](const Point<dim> &x)
-  {
-    macro::Stress3 sigma0;
-    if (geostatic || q0 > 0.0)
-    {
-      sigma0[1][1] = -q0 + (geostatic ? gamma * std::min(x[1], 0.0) : 0.0);
-      sigma0[0][0] = sigma0[2][2] = k0 * sigma0[1][1];
-    }
-    return sigma0;
-  };
-  macro::MaterialFactory<dim> factory = [&](const Point<dim> &x, const double reduction)
-  {
-    return macro::make_material_point(
-        mat, context.suction(x), context.initial_stress(x), reduction, true);
-  };
-  if (driver)
-    if (auto f = driver->factory(problem, context))
-      factory = f;
-  problem.setup(factory);
-  if (driver)
-    driver->after_setup(problem);
-
-  macro::LimitCriteria criteria;
-  criteria.drop              = ld.limit_drop;
-  criteria.plateau_tolerance = ld.plateau_tolerance;
-  criteria.window            = ld.plateau_window;
-  criteria.collapse_ratio    = ld.collapse_ratio;
+/// Loading's step control and limit criteria.
+macro::StepControl step_control(const macro::LoadingParameters &ld)
+{
   macro::StepControl ctl;
   ctl.initial_step          = ld.initial_step;
   ctl.min_step              = ld.min_step;
@@ -280,17 +213,193 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   ctl.plateau_ratio         = ld.plateau_ratio;
   ctl.peak_window           = ld.peak_window;
   ctl.max_steps             = ld.max_steps;
+  return ctl;
+}
+
+macro::LimitCriteria limit_criteria(const macro::LoadingParameters &ld)
+{
+  macro::LimitCriteria criteria;
+  criteria.drop              = ld.limit_drop;
+  criteria.plateau_tolerance = ld.plateau_tolerance;
+  criteria.window            = ld.plateau_window;
+  criteria.collapse_ratio    = ld.collapse_ratio;
+  return criteria;
+}
+
+/// One run of fe2, in the order of its steps: the constructor sets up the
+/// problem and its points (setup_points), run() opens the outputs
+/// (open_outputs), runs the stages of Loading/Type (run_settlement,
+/// run_gravity_increase, run_strength_reduction; each converged step through
+/// on_step), reads the limit from the curve, puts the analytic reference
+/// beside it (footing_reference, slope_reference) and writes summary.json
+/// (write_summary).
+template <int dim>
+class Fe2Run
+{
+ public:
+  Fe2Run(const Fe2Parameters &p,
+         MPI_Comm comm,
+         const std::string &used_prm,
+         Fe2Driver<dim> *driver);
+  Fe2Result run();
+
+ private:
+  // set-up
+  void setup_points();
+  void warn_loose_slope_hold() const;
+  void open_outputs();
+  // the steps
+  void write_fields(double time);
+  void checkpoint();
+  void on_step(const macro::StepInfo &i);
+  macro::StageResult run_stage(unsigned int k, const macro::LoadStage &st);
+  // the stages of Loading/Type
+  void run_settlement();
+  void run_gravity_increase(macro::LoadStage st);
+  void run_strength_reduction(macro::LoadStage st);
+  void run_load_control();
+  // analytic references and the summary
+  std::pair<double, bool> analytic_cohesion(double phi) const;
+  void footing_reference();
+  void slope_reference();
+  void report_explicit_warnings() const;
+  void write_summary();
+
+  const Fe2Parameters &p;
+  const MPI_Comm comm;
+  const std::string &used_prm;
+  Fe2Driver<dim> *const driver;
+  const bool root;
+  const macro::MacroParameters &m;
+  const macro::LoadingParameters &ld;
+  const macro::MaterialParameters &mat;
+  const std::string &dir;
+  const bool footing;
+  const double gamma; ///< [N/m^3]
+  const bool weight;
+  const double q0; ///< Loading/Surcharge [Pa]
+  const bool geostatic;
+  const bool srm; ///< Loading/Type = strength reduction
+  const bool mc;  ///< Material/Model = mohr coulomb
+
+  macro::ProblemSettings<dim> s;
+  std::unique_ptr<macro::Problem<dim>> problem;
+  // The envelope of the analytic references: the cells' calibrated one in a
+  // DEM run that has it (Coupling/Envelope = calibrated), else Material's.
+  std::optional<CellEnvelope> envelope;
+  double c_prime = 0.0, phi_ref = 0.0, phi_ref_residual = 0.0;
+  std::string phi_name;
+  Fe2Context<dim> context;
+  macro::MaterialFactory<dim> factory;
+  const macro::LimitCriteria criteria;
+  const macro::StepControl ctl;
 
   Fe2Result res;
-  res.type = ld.type;
   std::ostringstream curve;
-  curve << std::setprecision(10);
-  const bool srm = ld.type == "strength reduction";
-  // A slope's collapse under explicit dynamics: the out-of-balance is measured
-  // over the whole domain, the mechanism is local, so a loose hold lets a
-  // slope past its collapse creep on "in equilibrium" (the continuum slope of
-  // verification/fe2_explicit_slope_collapse stands to gravity factor 2.25 at
-  // 5e-3, 1.8 at 1e-3, and collapses as with Newton, 1.65-1.69, at 5e-4).
+  std::string fingerprint;
+  bool resumed = false;
+  RunState rs;
+  std::unique_ptr<HistoryWriter<dim>> histories;
+  std::unique_ptr<Fe2ParticleOutput<dim>> particles;
+  unsigned int field_index = 0;
+  Timer wall;
+  double last_written = -1.0;
+  double stage_end    = 1.0;
+  macro::StepInfo last;
+  // explicit dynamics with a hold: steps that ended above Explicit tolerance
+  unsigned int unbalanced_steps = 0;
+  double worst_unbalance        = 0.0;
+  unsigned int current_stage = 0, steps_this_run = 0;
+};
+
+template <int dim>
+Fe2Run<dim>::Fe2Run(const Fe2Parameters &p_,
+                    MPI_Comm comm_,
+                    const std::string &used_prm_,
+                    Fe2Driver<dim> *driver_)
+    : p(p_)
+    , comm(comm_)
+    , used_prm(used_prm_)
+    , driver(driver_)
+    , root(Utilities::MPI::this_mpi_process(comm_) == 0)
+    , m(p_.macro)
+    , ld(p_.loading)
+    , mat(p_.material)
+    , dir(p_.output.directory)
+    , footing(m.geometry == "footing")
+    , gamma(mat.unit_weight(ld.gravity))
+    , weight(ld.self_weight || ld.type != "settlement")
+    , q0(ld.surcharge)
+    , geostatic(footing && weight)
+    , srm(ld.type == "strength reduction")
+    , mc(mat.model == macro::MaterialParameters::Model::mohr_coulomb)
+    , criteria(limit_criteria(ld))
+    , ctl(step_control(ld))
+{
+  if (root)
+  {
+    std::filesystem::create_directories(dir);
+    write_atomically(dir + "/used.prm", used_prm);
+  }
+  MPI_Barrier(comm);
+  s       = problem_settings<dim>(p, driver);
+  problem = std::make_unique<macro::Problem<dim>>(comm, s);
+  make_mesh<dim>(m, problem->triangulation());
+  setup_points();
+}
+
+/// The points at the Gauss points (the driver's, else Material's continuum)
+/// and the references' envelope.
+template <int dim>
+void Fe2Run<dim>::setup_points()
+{
+  envelope = driver ? driver->envelope() : std::optional<CellEnvelope>();
+  c_prime  = envelope ? envelope->cohesion : mat.cohesion;
+  phi_ref  = envelope ? envelope->friction_angle_deg : mat.friction_angle;
+  phi_ref_residual =
+      envelope ? envelope->residual_friction_angle_deg
+               : (mat.softening_plastic_strain > 0.0 ? mat.residual_friction_angle : 0.0);
+  phi_name = envelope ? "phi = the cells' calibrated " + envelope->test + " peak angle"
+                      : std::string("phi = Material/Friction angle");
+  const double k0     = 1.0 - std::sin(mat.friction_angle * M_PI / 180.0);
+  context.unit_weight = weight ? gamma : 0.0;
+  context.geostatic   = geostatic;
+  context.suction     = [this](const Point<dim> &x)
+  { return ld.suction_at(x[1], mat.water_density); };
+  // sigma_v = q0 + gamma depth (ground surface at y = 0), K0 sigma_v horizontally
+  const double g = gamma, q = q0;
+  const bool geo         = geostatic;
+  context.initial_stress = [g, k0, q, geo](const Point<dim> &x)
+  {
+    macro::Stress3 sigma0;
+    if (geo || q > 0.0)
+    {
+      sigma0[1][1] = -q + (geo ? g * std::min(x[1], 0.0) : 0.0);
+      sigma0[0][0] = sigma0[2][2] = k0 * sigma0[1][1];
+    }
+    return sigma0;
+  };
+  factory = [this](const Point<dim> &x, const double reduction)
+  {
+    return macro::make_material_point(
+        mat, context.suction(x), context.initial_stress(x), reduction, true);
+  };
+  if (driver)
+    if (auto f = driver->factory(*problem, context))
+      factory = f;
+  problem->setup(factory);
+  if (driver)
+    driver->after_setup(*problem);
+}
+
+// A slope's collapse under explicit dynamics: the out-of-balance is measured
+// over the whole domain, the mechanism is local, so a loose hold lets a
+// slope past its collapse creep on "in equilibrium" (the continuum slope of
+// verification/fe2_explicit_slope_collapse stands to gravity factor 2.25 at
+// 5e-3, 1.8 at 1e-3, and collapses as with Newton, 1.65-1.69, at 5e-4).
+template <int dim>
+void Fe2Run<dim>::warn_loose_slope_hold() const
+{
   constexpr double slope_tolerance = 5e-4;
   if (root && ld.type != "settlement" &&
       s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
@@ -303,15 +412,21 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                  s.solver.explicit_dynamics.tolerance,
                  ld.type.c_str(),
                  slope_tolerance);
-  const std::string fingerprint = restart_fingerprint(used_prm);
-  const bool resumed            = !p.restart_dir.empty();
-  RunState rs;
+}
+
+/// The checkpoint to continue from (fe2 --restart) or curve.csv's header, the
+/// point histories and the particle files.
+template <int dim>
+void Fe2Run<dim>::open_outputs()
+{
+  fingerprint = restart_fingerprint(used_prm);
+  resumed     = !p.restart_dir.empty();
   if (resumed)
   {
     if (srm)
       throw std::runtime_error(
           "fe2 --restart: Loading/Type = strength reduction writes no checkpoints");
-    rs = read_checkpoint<dim>(p.restart_dir + "/checkpoint.h5", problem, fingerprint);
+    rs = read_checkpoint<dim>(p.restart_dir + "/checkpoint.h5", *problem, fingerprint);
     if (driver)
       driver->restore_counters(rs.driver_counters);
     curve << rs.curve;
@@ -321,7 +436,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
       std::fprintf(stderr,
                    "[fe2] restart from %s/checkpoint.h5 at step %u\n",
                    p.restart_dir.c_str(),
-                   problem.global_step());
+                   problem->global_step());
   }
   else if (srm)
     curve << "trial,strength_reduction_factor,stable,steps,newton_iterations,cuts,wall_"
@@ -333,345 +448,373 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
           << (driver ? driver->curve_columns() : std::string()) << "\n";
-  std::unique_ptr<HistoryWriter<dim>> histories;
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
-        dir, problem, resumed ? p.restart_dir : "", rs.history_rows);
-  std::unique_ptr<Fe2ParticleOutput<dim>> particles;
+        dir, *problem, resumed ? p.restart_dir : "", rs.history_rows);
   if (p.particle_interval > 0 && driver && !srm)
     particles = std::make_unique<Fe2ParticleOutput<dim>>(
-        p, problem, dir, resumed, resumed ? problem.global_step() : 0);
-  unsigned int field_index = resumed ? rs.field_index : 0;
-  Timer wall;
-  double last_written = resumed ? rs.last_written : -1.0;
-  auto write_fields   = [&](const double time)
-  {
-    if (p.output.write_fields && time != last_written)
-      problem.output_results(dir, "fields", field_index++, time);
-    last_written = time;
-  };
-  double stage_end = 1.0;
-  macro::StepInfo last;
-  // explicit dynamics with a hold: steps that ended above Explicit tolerance
-  unsigned int unbalanced_steps = 0;
-  double worst_unbalance        = 0.0;
-  last.settlement               = rs.last_settlement;
-  last.band_to_surface          = rs.last_band;
-  last.global_step              = rs.last_global_step;
-  unsigned int current_stage = 0, steps_this_run = 0;
-  auto checkpoint = [&]()
-  {
-    Timer t;
-    rs.stage            = current_stage;
-    rs.stage_state      = problem.stage_state();
-    rs.steps_before     = res.steps;
-    rs.newton_before    = res.newton_iterations;
-    rs.last_settlement  = last.settlement;
-    rs.last_band        = last.band_to_surface;
-    rs.last_global_step = last.global_step;
-    rs.field_index      = field_index;
-    rs.last_written     = last_written;
-    rs.curve            = curve.str();
-    rs.history_rows     = histories ? histories->rows() : 0;
-    if (driver)
-      rs.driver_counters = driver->counters(problem);
-    if (histories)
-      histories->flush();
-    RunState w = rs;
-    w.wall_before += wall.wall_time();
-    write_checkpoint<dim>(dir + "/checkpoint.h5", problem, w, fingerprint);
-    if (root)
-      std::fprintf(stderr,
-                   "[fe2] checkpoint at step %u: %s/checkpoint.h5, %.3g MB in %.3g s\n",
-                   problem.global_step(),
-                   dir.c_str(),
-                   std::filesystem::file_size(dir + "/checkpoint.h5") / 1e6,
-                   t.wall_time());
-  };
-  auto on_step = [&](const macro::StepInfo &i)
-  {
-    last = i;
-    if (s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
-        s.solver.explicit_dynamics.tolerance > 0.0 &&
-        i.residual_ratio > s.solver.explicit_dynamics.tolerance * (1.0 + 1e-9))
-    {
-      ++unbalanced_steps;
-      worst_unbalance = std::max(worst_unbalance, i.residual_ratio);
-    }
-    curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
-          << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
-          << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ','
-          << i.residual_ratio << ',' << i.cuts << ',' << i.failed_share << ','
-          << i.new_failed_share << ',' << i.max_utilisation << ','
-          << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ','
-          << i.max_displacement << ',' << i.kinetic_energy_ratio;
-    std::string extra;
-    if (driver)
-      driver->after_step(problem, i, curve, extra);
-    curve << '\n';
-    if (root)
-    {
-      write_atomically(dir + "/curve.csv", curve.str());
-      const double f   = std::max(1e-9, i.load_factor / stage_end);
-      const double t   = wall.wall_time();
-      const double eta = t * (1.0 - f) / f;
-      std::fprintf(
-          stderr,
-          "[fe2] %s step %u  lambda %.4g  settlement %.4g m  q %.5g Pa  newton %u  "
-          "failed %.3f  elapsed %.1f s  ETA %.1f s%s\n",
-          i.stage.c_str(),
-          i.step,
-          i.load_factor,
-          i.settlement,
-          i.pressure,
-          i.newton_iterations,
-          i.failed_share,
-          t,
-          eta,
-          extra.c_str());
-    }
-    if (p.output.every > 0 && i.global_step % p.output.every == 0)
-      write_fields(i.global_step);
-    if (histories)
-      histories->append(i);
-    if (particles)
-      particles->after_step(i.global_step);
-    const bool stop = p.stop_after > 0 && ++steps_this_run >= p.stop_after;
-    if (!srm &&
-        ((p.checkpoint_interval > 0 && i.global_step % p.checkpoint_interval == 0) ||
-         stop))
-      checkpoint();
-    if (stop)
-      throw StopRun();
-  };
+        p, *problem, dir, resumed, resumed ? problem->global_step() : 0);
+  field_index          = resumed ? rs.field_index : 0;
+  last_written         = resumed ? rs.last_written : -1.0;
+  last.settlement      = rs.last_settlement;
+  last.band_to_surface = rs.last_band;
+  last.global_step     = rs.last_global_step;
+}
 
-  auto run_stage = [&](const unsigned int k, const macro::LoadStage &st)
+template <int dim>
+void Fe2Run<dim>::write_fields(const double time)
+{
+  if (p.output.write_fields && time != last_written)
+    problem->output_results(dir, "fields", field_index++, time);
+  last_written = time;
+}
+
+template <int dim>
+void Fe2Run<dim>::checkpoint()
+{
+  Timer t;
+  rs.stage            = current_stage;
+  rs.stage_state      = problem->stage_state();
+  rs.steps_before     = res.steps;
+  rs.newton_before    = res.newton_iterations;
+  rs.last_settlement  = last.settlement;
+  rs.last_band        = last.band_to_surface;
+  rs.last_global_step = last.global_step;
+  rs.field_index      = field_index;
+  rs.last_written     = last_written;
+  rs.curve            = curve.str();
+  rs.history_rows     = histories ? histories->rows() : 0;
+  if (driver)
+    rs.driver_counters = driver->counters(*problem);
+  if (histories)
+    histories->flush();
+  RunState w = rs;
+  w.wall_before += wall.wall_time();
+  write_checkpoint<dim>(dir + "/checkpoint.h5", *problem, w, fingerprint);
+  if (root)
+    std::fprintf(stderr,
+                 "[fe2] checkpoint at step %u: %s/checkpoint.h5, %.3g MB in %.3g s\n",
+                 problem->global_step(),
+                 dir.c_str(),
+                 std::filesystem::file_size(dir + "/checkpoint.h5") / 1e6,
+                 t.wall_time());
+}
+
+/// After each converged step: the curve.csv row, the progress line, the
+/// fields, histories, particles and checkpoint; Output/Stop after steps.
+template <int dim>
+void Fe2Run<dim>::on_step(const macro::StepInfo &i)
+{
+  last = i;
+  if (s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
+      s.solver.explicit_dynamics.tolerance > 0.0 &&
+      i.residual_ratio > s.solver.explicit_dynamics.tolerance * (1.0 + 1e-9))
   {
-    current_stage = k;
-    if (resumed && k < rs.stage)
-      return macro::StageResult(); // finished before the checkpoint (counted in rs)
-    return problem.run_stage(
-        st, on_step, resumed && k == rs.stage ? &rs.stage_state : nullptr);
+    ++unbalanced_steps;
+    worst_unbalance = std::max(worst_unbalance, i.residual_ratio);
+  }
+  curve << i.global_step << ',' << i.stage << ',' << i.load_factor << ',' << i.gravity
+        << ',' << i.settlement << ',' << i.reaction << ',' << i.pressure << ','
+        << i.newton_iterations << ',' << (i.at_noise_floor ? 1 : 0) << ','
+        << i.residual_ratio << ',' << i.cuts << ',' << i.failed_share << ','
+        << i.new_failed_share << ',' << i.max_utilisation << ','
+        << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ',' << i.max_displacement
+        << ',' << i.kinetic_energy_ratio;
+  std::string extra;
+  if (driver)
+    driver->after_step(*problem, i, curve, extra);
+  curve << '\n';
+  if (root)
+  {
+    write_atomically(dir + "/curve.csv", curve.str());
+    const double f   = std::max(1e-9, i.load_factor / stage_end);
+    const double t   = wall.wall_time();
+    const double eta = t * (1.0 - f) / f;
+    std::fprintf(
+        stderr,
+        "[fe2] %s step %u  lambda %.4g  settlement %.4g m  q %.5g Pa  newton %u  "
+        "failed %.3f  elapsed %.1f s  ETA %.1f s%s\n",
+        i.stage.c_str(),
+        i.step,
+        i.load_factor,
+        i.settlement,
+        i.pressure,
+        i.newton_iterations,
+        i.failed_share,
+        t,
+        eta,
+        extra.c_str());
+  }
+  if (p.output.every > 0 && i.global_step % p.output.every == 0)
+    write_fields(i.global_step);
+  if (histories)
+    histories->append(i);
+  if (particles)
+    particles->after_step(i.global_step);
+  const bool stop = p.stop_after > 0 && ++steps_this_run >= p.stop_after;
+  if (!srm &&
+      ((p.checkpoint_interval > 0 && i.global_step % p.checkpoint_interval == 0) || stop))
+    checkpoint();
+  if (stop)
+    throw StopRun();
+}
+
+template <int dim>
+macro::StageResult Fe2Run<dim>::run_stage(const unsigned int k,
+                                          const macro::LoadStage &st)
+{
+  current_stage = k;
+  if (resumed && k < rs.stage)
+    return macro::StageResult(); // finished before the checkpoint (counted in rs)
+  return problem->run_stage(
+      st,
+      [this](const macro::StepInfo &i) { on_step(i); },
+      resumed && k == rs.stage ? &rs.stage_state : nullptr);
+}
+
+/// Loading/Type = settlement: the geostatic stage (under self weight), then
+/// the footing pushed to Maximum settlement; the capacity is what the curve
+/// shows, whatever stopped the stage.
+template <int dim>
+void Fe2Run<dim>::run_settlement()
+{
+  if (!footing)
+    throw std::runtime_error(
+        "fe2: Loading/Type = settlement needs Macro/Geometry = footing");
+  if (geostatic)
+  {
+    macro::LoadStage g;
+    g.name                 = "geostatic";
+    g.gravity              = [](double) { return 1.0; };
+    g.control              = ctl;
+    g.control.initial_step = g.control.max_step = 1.0;
+    stage_end                                   = 1.0;
+    const auto r                                = run_stage(0, g);
+    res.steps += r.steps;
+    res.newton_iterations += r.newton_iterations;
+  }
+  macro::LoadStage st;
+  st.name        = "footing";
+  const bool geo = geostatic;
+  st.gravity     = [geo](double) { return geo ? 1.0 : 0.0; };
+  const double d = ld.max_settlement;
+  st.settlement  = [d](double l) { return d * l; };
+  st.limit =
+      ld.stop_at_peak ? macro::LimitMode::peak_load : macro::LimitMode::non_convergence;
+  st.control   = ctl;
+  stage_end    = 1.0;
+  const auto r = run_stage(geostatic ? 1 : 0, st);
+  res.steps += r.steps;
+  res.newton_iterations += r.newton_iterations;
+  res.message           = r.message;
+  res.peak_pressure     = r.peak_pressure;
+  res.limit_reaction    = r.peak_reaction;
+  res.settlement_at_end = last.settlement;
+  res.band_to_surface   = last.band_to_surface;
+  const macro::LimitFinding f =
+      macro::find_footing_limit(curve_values(curve.str(), "footing", "settlement_m"),
+                                curve_values(curve.str(), "footing", "pressure_Pa"),
+                                criteria,
+                                curve_values(curve.str(), "footing", "residual_ratio"));
+  res.limit_kind        = macro::to_string(f.kind);
+  res.limit_detected    = f.kind != macro::LimitKind::none;
+  res.limit_pressure    = res.limit_detected ? f.value : 0.0;
+  res.residual_pressure = f.residual;
+  res.limit_description = "settlement " + f.description;
+  if ((mc || envelope) && ld.suction_distribution == "uniform")
+    footing_reference();
+}
+
+/// c = c' + p_s tan(phi) of the analytic references: p_s of the prepared DEM
+/// cells (their mean) in a DEM run, else Material's suction stress; second:
+/// whether it came from the cells.
+template <int dim>
+std::pair<double, bool> Fe2Run<dim>::analytic_cohesion(const double phi) const
+{
+  const double ps_cells =
+      driver ? driver->cells_suction_stress() : std::numeric_limits<double>::quiet_NaN();
+  const bool cells = std::isfinite(ps_cells);
+  return {c_prime +
+              (cells ? ps_cells * std::tan(phi) : mat.apparent_cohesion(ld.suction)),
+          cells};
+}
+
+/// Prandtl-Reissner (weightless) or the superposition estimate (with self
+/// weight) at the reference's peak and residual angles.
+template <int dim>
+void Fe2Run<dim>::footing_reference()
+{
+  const double phi      = phi_ref * M_PI / 180.0;
+  const auto [c, cells] = analytic_cohesion(phi);
+  res.analytic_cohesion = c;
+  auto capacity         = [&](const double angle, const double cohesion)
+  {
+    double q = cohesion * prandtl_nc(angle) + q0 * prandtl_nq(angle);
+    if (geostatic)
+      q += 0.5 * gamma * m.footing_width * vesic_ngamma(angle);
+    return q;
   };
-  try
+  res.analytic                    = capacity(phi, c);
+  res.analytic_friction_angle_deg = phi_ref;
+  if (phi_ref_residual > 0.0)
   {
-    if (ld.type == "settlement")
-    {
-      if (!footing)
-        throw std::runtime_error(
-            "fe2: Loading/Type = settlement needs Macro/Geometry = footing");
-      if (geostatic)
+    const double phi_r    = phi_ref_residual * M_PI / 180.0;
+    res.analytic_residual = capacity(phi_r, analytic_cohesion(phi_r).first);
+  }
+  const std::string terms =
+      "c = c' + p_s tan(phi), " + phi_name + ", q = Loading/Surcharge" +
+      (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "") + ") [Pa]";
+  res.analytic_name = "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; " + terms;
+  if (geostatic)
+    res.analytic_name =
+        "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
+        "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); " +
+        terms;
+}
+
+/// Loading/Type = gravity increase: collapse where the displacement runs
+/// away (any strategy); Newton's non-convergence counts only with a failed
+/// band to the surface.
+template <int dim>
+void Fe2Run<dim>::run_gravity_increase(macro::LoadStage st)
+{
+  st.end = stage_end = ld.max_gravity_factor;
+  for (double *v : {&st.control.initial_step, &st.control.min_step, &st.control.max_step})
+    *v *= st.end;
+  const auto r          = run_stage(0, st);
+  res.steps             = r.steps;
+  res.newton_iterations = r.newton_iterations;
+  res.message           = r.message;
+  res.band_to_surface   = last.band_to_surface;
+  // An explicit step in which a point failed is not in the curve, but how
+  // far it ran before the point failed is a rate too (a lower bound: the
+  // motion was cut short).
+  std::vector<double> factors = curve_values(curve.str(), "gravity", "gravity_factor");
+  std::vector<double> displacements =
+      curve_values(curve.str(), "gravity", "max_displacement_m");
+  const bool attempt = r.failed_attempt_load_factor >= 0.0 && !factors.empty() &&
+                       r.failed_attempt_load_factor > factors.back();
+  if (attempt)
+  {
+    factors.push_back(r.failed_attempt_load_factor);
+    displacements.push_back(r.failed_attempt_displacement);
+  }
+  const macro::LimitFinding f = macro::find_collapse(factors, displacements, criteria);
+  res.limit_description       = "gravity factor " + f.description;
+  if (attempt && f.kind == macro::LimitKind::collapse &&
+      f.value == factors[factors.size() - 2])
+    res.limit_description += " (the step in which a point failed: the displacement "
+                             "ran away before the point's cell broke)";
+  if (f.kind == macro::LimitKind::collapse)
+  {
+    res.limit_kind           = "collapse";
+    res.limit_gravity_factor = f.value;
+  }
+  else if (r.limit_detected && last.band_to_surface)
+  {
+    res.limit_kind           = "no equilibrium";
+    res.limit_gravity_factor = r.limit_load_factor;
+    res.limit_description    = "gravity factor: no equilibrium beyond " +
+                            std::to_string(r.limit_load_factor) +
+                            " at the minimum step, with a band of failed points "
+                            "from the base of the slope to its surface";
+  }
+  res.limit_detected = res.limit_kind != "none";
+  if (!res.limit_detected)
+    res.limit_gravity_factor = r.limit_load_factor; // the last that stood
+}
+
+/// Loading/Type = strength reduction: the factor of safety by bisection, a
+/// curve.csv row per trial.
+template <int dim>
+void Fe2Run<dim>::run_strength_reduction(macro::LoadStage st)
+{
+  unsigned int trial = 0;
+  st.end = stage_end   = 1.0;
+  res.factor_of_safety = problem->factor_of_safety(
+      factory,
+      st,
+      ld.fs_low,
+      ld.fs_high,
+      ld.fs_tolerance,
+      [&](double f, bool stable, const macro::StageResult &r)
       {
-        macro::LoadStage g;
-        g.name                 = "geostatic";
-        g.gravity              = [](double) { return 1.0; };
-        g.control              = ctl;
-        g.control.initial_step = g.control.max_step = 1.0;
-        stage_end                                   = 1.0;
-        const auto r                                = run_stage(0, g);
+        ++trial;
         res.steps += r.steps;
         res.newton_iterations += r.newton_iterations;
-      }
-      macro::LoadStage st;
-      st.name        = "footing";
-      st.gravity     = [geostatic](double) { return geostatic ? 1.0 : 0.0; };
-      const double d = ld.max_settlement;
-      st.settlement  = [d](double l) { return d * l; };
-      st.limit       = ld.stop_at_peak ? macro::LimitMode::peak_load
-                                       : macro::LimitMode::non_convergence;
-      st.control     = ctl;
-      stage_end      = 1.0;
-      const auto r   = run_stage(geostatic ? 1 : 0, st);
-      res.steps += r.steps;
-      res.newton_iterations += r.newton_iterations;
-      res.message           = r.message;
-      res.peak_pressure     = r.peak_pressure;
-      res.limit_reaction    = r.peak_reaction;
-      res.settlement_at_end = last.settlement;
-      res.band_to_surface   = last.band_to_surface;
-      // the capacity is what the curve shows, whatever stopped the stage
-      const macro::LimitFinding f = macro::find_footing_limit(
-          curve_values(curve.str(), "footing", "settlement_m"),
-          curve_values(curve.str(), "footing", "pressure_Pa"),
-          criteria,
-          curve_values(curve.str(), "footing", "residual_ratio"));
-      res.limit_kind        = macro::to_string(f.kind);
-      res.limit_detected    = f.kind != macro::LimitKind::none;
-      res.limit_pressure    = res.limit_detected ? f.value : 0.0;
-      res.residual_pressure = f.residual;
-      res.limit_description = "settlement " + f.description;
-      if ((mc || envelope) && ld.suction_distribution == "uniform")
-      {
-        const double phi      = phi_ref * M_PI / 180.0;
-        const auto [c, cells] = analytic_cohesion(phi);
-        res.analytic_cohesion = c;
-        auto capacity         = [&](const double angle, const double cohesion)
+        curve << trial << ',' << f << ',' << (stable ? 1 : 0) << ',' << r.steps << ','
+              << r.newton_iterations << ',' << r.cuts << ',' << wall.wall_time() << '\n';
+        if (root)
         {
-          double q = cohesion * prandtl_nc(angle) + q0 * prandtl_nq(angle);
-          if (geostatic)
-            q += 0.5 * gamma * m.footing_width * vesic_ngamma(angle);
-          return q;
-        };
-        res.analytic                    = capacity(phi, c);
-        res.analytic_friction_angle_deg = phi_ref;
-        if (phi_ref_residual > 0.0)
-        {
-          const double phi_r    = phi_ref_residual * M_PI / 180.0;
-          res.analytic_residual = capacity(phi_r, analytic_cohesion(phi_r).first);
+          write_atomically(dir + "/curve.csv", curve.str());
+          std::fprintf(stderr,
+                       "[fe2] strength reduction trial %u  F %.4f  %s  elapsed %.1f s\n",
+                       trial,
+                       f,
+                       stable ? "stable" : "unstable",
+                       wall.wall_time());
         }
-        const std::string terms =
-            "c = c' + p_s tan(phi), " + phi_name + ", q = Loading/Surcharge" +
-            (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "") +
-            ") [Pa]";
-        res.analytic_name =
-            "Prandtl-Reissner c N_c + q N_q (weightless soil, exact; " + terms;
-        if (geostatic)
-          res.analytic_name =
-              "c N_c + q N_q + gamma B N_gamma / 2 (superposition, an estimate; "
-              "Prandtl-Reissner N_c, N_q, Vesic N_gamma = 2 (N_q + 1) tan(phi); " +
-              terms;
-      }
-    }
-    else
-    {
-      if (!mc)
-        throw std::runtime_error("fe2: Loading/Type = " + ld.type +
-                                 " needs Material/Model = mohr coulomb");
-      macro::LoadStage st;
-      st.name    = "gravity";
-      st.gravity = [](double l) { return l; };
-      st.limit   = macro::LimitMode::non_convergence;
-      st.control = ctl;
-      if (ld.type == "gravity increase")
-      {
-        st.end = stage_end = ld.max_gravity_factor;
-        for (double *v :
-             {&st.control.initial_step, &st.control.min_step, &st.control.max_step})
-          *v *= st.end;
-        const auto r          = run_stage(0, st);
-        res.steps             = r.steps;
-        res.newton_iterations = r.newton_iterations;
-        res.message           = r.message;
-        res.band_to_surface   = last.band_to_surface;
-        // collapse: the displacement runs away (any strategy); Newton's
-        // non-convergence counts only with a failed band to the surface.
-        // An explicit step in which a point failed is not in the curve, but
-        // how far it ran before the point failed is a rate too (a lower
-        // bound: the motion was cut short).
-        std::vector<double> factors =
-            curve_values(curve.str(), "gravity", "gravity_factor");
-        std::vector<double> displacements =
-            curve_values(curve.str(), "gravity", "max_displacement_m");
-        const bool attempt = r.failed_attempt_load_factor >= 0.0 && !factors.empty() &&
-                             r.failed_attempt_load_factor > factors.back();
-        if (attempt)
-        {
-          factors.push_back(r.failed_attempt_load_factor);
-          displacements.push_back(r.failed_attempt_displacement);
-        }
-        const macro::LimitFinding f =
-            macro::find_collapse(factors, displacements, criteria);
-        res.limit_description = "gravity factor " + f.description;
-        if (attempt && f.kind == macro::LimitKind::collapse &&
-            f.value == factors[factors.size() - 2])
-          res.limit_description += " (the step in which a point failed: the displacement "
-                                   "ran away before the point's cell broke)";
-        if (f.kind == macro::LimitKind::collapse)
-        {
-          res.limit_kind           = "collapse";
-          res.limit_gravity_factor = f.value;
-        }
-        else if (r.limit_detected && last.band_to_surface)
-        {
-          res.limit_kind           = "no equilibrium";
-          res.limit_gravity_factor = r.limit_load_factor;
-          res.limit_description    = "gravity factor: no equilibrium beyond " +
-                                  std::to_string(r.limit_load_factor) +
-                                  " at the minimum step, with a band of failed points "
-                                  "from the base of the slope to its surface";
-        }
-        res.limit_detected = res.limit_kind != "none";
-        if (!res.limit_detected)
-          res.limit_gravity_factor = r.limit_load_factor; // the last that stood
-      }
-      else
-      {
-        unsigned int trial = 0;
-        st.end = stage_end   = 1.0;
-        res.factor_of_safety = problem.factor_of_safety(
-            factory,
-            st,
-            ld.fs_low,
-            ld.fs_high,
-            ld.fs_tolerance,
-            [&](double f, bool stable, const macro::StageResult &r)
-            {
-              ++trial;
-              res.steps += r.steps;
-              res.newton_iterations += r.newton_iterations;
-              curve << trial << ',' << f << ',' << (stable ? 1 : 0) << ',' << r.steps
-                    << ',' << r.newton_iterations << ',' << r.cuts << ','
-                    << wall.wall_time() << '\n';
-              if (root)
-              {
-                write_atomically(dir + "/curve.csv", curve.str());
-                std::fprintf(
-                    stderr,
-                    "[fe2] strength reduction trial %u  F %.4f  %s  elapsed %.1f s\n",
-                    trial,
-                    f,
-                    stable ? "stable" : "unstable",
-                    wall.wall_time());
-              }
-            });
-        res.limit_detected    = true;
-        res.limit_kind        = "factor of safety";
-        res.message           = "bisection bracket below FS tolerance";
-        res.limit_description = "factor of safety " +
-                                std::to_string(res.factor_of_safety) +
-                                " (bisection to Loading/FS tolerance)";
-      }
-      if (m.geometry == "slope" && m.slope_angle >= 90.0 &&
-          ld.suction_distribution == "uniform")
-      {
-        const double phi                = phi_ref * M_PI / 180.0;
-        const auto [c, cells]           = analytic_cohesion(phi);
-        res.analytic_cohesion           = c;
-        res.analytic_friction_angle_deg = phi_ref;
-        if (ld.type == "gravity increase")
-        {
-          res.analytic =
-              macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
-          res.analytic_name =
-              std::string(
-                  "critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
-                  "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
-                  "c' + p_s tan(phi), ") +
-              phi_name +
-              (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "");
-        }
-        else
-        {
-          res.analytic =
-              c > 0.0
-                  ? macro::vertical_cut_factor_of_safety(c, phi, gamma, m.slope_height)
-                  : 0.0;
-          res.analytic_name =
-              "factor of safety F with H_c(c/F, tan(phi)/F) = H, H_c the log-spiral "
-              "upper bound (Chen 1975), c = c' + p_s tan(phi)";
-        }
-      }
-    }
-  }
-  catch (const StopRun &)
+      });
+  res.limit_detected    = true;
+  res.limit_kind        = "factor of safety";
+  res.message           = "bisection bracket below FS tolerance";
+  res.limit_description = "factor of safety " + std::to_string(res.factor_of_safety) +
+                          " (bisection to Loading/FS tolerance)";
+}
+
+/// The slope's load-controlled stage (gravity increase or strength reduction).
+template <int dim>
+void Fe2Run<dim>::run_load_control()
+{
+  if (!mc)
+    throw std::runtime_error("fe2: Loading/Type = " + ld.type +
+                             " needs Material/Model = mohr coulomb");
+  macro::LoadStage st;
+  st.name    = "gravity";
+  st.gravity = [](double l) { return l; };
+  st.limit   = macro::LimitMode::non_convergence;
+  st.control = ctl;
+  if (ld.type == "gravity increase")
+    run_gravity_increase(st);
+  else
+    run_strength_reduction(st);
+  if (m.geometry == "slope" && m.slope_angle >= 90.0 &&
+      ld.suction_distribution == "uniform")
+    slope_reference();
+}
+
+/// The vertical cut's log-spiral upper bound (Chen 1975) at the reference's
+/// angle: the critical gravity factor, or the factor of safety.
+template <int dim>
+void Fe2Run<dim>::slope_reference()
+{
+  const double phi                = phi_ref * M_PI / 180.0;
+  const auto [c, cells]           = analytic_cohesion(phi);
+  res.analytic_cohesion           = c;
+  res.analytic_friction_angle_deg = phi_ref;
+  if (ld.type == "gravity increase")
   {
-    res.stopped = true;
-    res.message = "stopped after " + std::to_string(steps_this_run) +
-                  " steps (Output/Stop after steps); continue with fe2 --restart " + dir;
+    res.analytic = macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
+    res.analytic_name =
+        std::string("critical gravity factor H_c / H, H_c = N_s c / gamma, N_s the "
+                    "log-spiral upper bound (Chen 1975; 6.687 at phi = 30 deg), c = "
+                    "c' + p_s tan(phi), ") +
+        phi_name + (cells ? ", p_s = mean suction stress of the prepared DEM cells" : "");
   }
-  res.wall_time = rs.wall_before + wall.wall_time();
-  if (histories)
-    histories->finish();
+  else
+  {
+    res.analytic =
+        c > 0.0 ? macro::vertical_cut_factor_of_safety(c, phi, gamma, m.slope_height)
+                : 0.0;
+    res.analytic_name =
+        "factor of safety F with H_c(c/F, tan(phi)/F) = H, H_c the log-spiral "
+        "upper bound (Chen 1975), c = c' + p_s tan(phi)";
+  }
+}
+
+template <int dim>
+void Fe2Run<dim>::report_explicit_warnings() const
+{
   if (s.solver.strategy == macro::SolutionStrategy::explicit_dynamics && root &&
       last.kinetic_energy_ratio > 1e-3)
     std::fprintf(stderr,
@@ -688,18 +831,54 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
         unbalanced_steps,
         s.solver.explicit_dynamics.tolerance,
         worst_unbalance);
+}
+
+template <int dim>
+Fe2Result Fe2Run<dim>::run()
+{
+  res.type = ld.type;
+  curve << std::setprecision(10);
+  warn_loose_slope_hold();
+  open_outputs();
+  wall.restart();
+  try
+  {
+    if (ld.type == "settlement")
+      run_settlement();
+    else
+      run_load_control();
+  }
+  catch (const StopRun &)
+  {
+    res.stopped = true;
+    res.message = "stopped after " + std::to_string(steps_this_run) +
+                  " steps (Output/Stop after steps); continue with fe2 --restart " + dir;
+  }
+  res.wall_time = rs.wall_before + wall.wall_time();
+  if (histories)
+    histories->finish();
+  report_explicit_warnings();
   if (res.stopped)
   {
-    problem.timer().print_summary();
+    problem->timer().print_summary();
     return res;
   }
   write_fields(last.global_step);
   if (!srm)
     checkpoint(); // at the end: a restart from it reproduces the outputs
-  problem.timer()
+  problem->timer()
       .print_summary(); // setup, material setup, assembly, linear solver, output
+  write_summary();
+  return res;
+}
+
+/// The wall time split, then summary.json (rank 0; the driver's block and the
+/// provenance are collective).
+template <int dim>
+void Fe2Run<dim>::write_summary()
+{
   {
-    const auto t = problem.timer().get_summary_data(TimerOutput::total_wall_time);
+    const auto t = problem->timer().get_summary_data(TimerOutput::total_wall_time);
     auto get     = [&t](const char *k)
     {
       const auto it = t.find(k);
@@ -714,62 +893,70 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   }
   Json driver_json; // its members (collective: computed on all ranks)
   if (driver)
-    driver->summary(problem, driver_json);
+    driver->summary(*problem, driver_json);
   const Json run_provenance = provenance(comm); // collective
+  if (!root)
+    return;
+  write_atomically(dir + "/curve.csv", curve.str());
+  const double measured = srm                       ? res.factor_of_safety
+                          : ld.type == "settlement" ? res.limit_pressure
+                                                    : res.limit_gravity_factor;
+  auto num              = [](const double v) { return json_number(v); };
+  Json js;
+  js["type"]              = res.type;
+  js["geometry"]          = m.geometry;
+  js["dimension"]         = dim;
+  js["cells"]             = problem->triangulation().n_global_active_cells();
+  js["dofs"]              = problem->dof_handler().n_dofs();
+  js["quadrature_points"] = problem->n_quadrature_points();
+  js["mpi_ranks"]         = Utilities::MPI::n_mpi_processes(comm);
+  js["limit_detected"]    = res.limit_detected;
+  js["limit_kind"]        = res.limit_kind;
+  js["limit_description"] = res.limit_description;
+  js["message"]           = res.message;
+  if (ld.type == "settlement" && res.limit_detected)
+    js["limit_pressure_Pa"] = num(res.limit_pressure);
+  js["peak_pressure_Pa"]            = num(res.peak_pressure);
+  js["residual_pressure_Pa"]        = num(res.residual_pressure);
+  js["limit_reaction"]              = num(res.limit_reaction);
+  js["footing_area"]                = num(problem->footing_area());
+  js["settlement_at_end_m"]         = num(res.settlement_at_end);
+  js["limit_gravity_factor"]        = num(res.limit_gravity_factor);
+  js["factor_of_safety"]            = num(res.factor_of_safety);
+  js["band_to_surface"]             = res.band_to_surface;
+  js["analytic"]                    = num(res.analytic);
+  js["analytic_name"]               = res.analytic_name;
+  js["analytic_cohesion_Pa"]        = num(res.analytic_cohesion);
+  js["analytic_residual"]           = num(res.analytic_residual);
+  js["analytic_friction_angle_deg"] = num(res.analytic_friction_angle_deg);
+  // a relative error only of a limit that was found
+  if (res.analytic > 0.0 && res.limit_detected)
+    js["relative_error"] = num(measured / res.analytic - 1.0);
+  js["steps"]             = res.steps;
+  js["newton_iterations"] = res.newton_iterations;
+  js["fidelity"]          = to_string(p.dem.fidelity);
+  for (const auto &[key, value] : driver_json.items())
+    js[key] = value;
+  Json &split                   = js["wall_time_split_s"];
+  split["dem"]                  = num(res.split.dem);
+  split["assembly_without_dem"] = num(res.split.assembly);
+  split["linear_solver"]        = num(res.split.solve);
+  split["output"]               = num(res.split.output);
+  split["setup"]                = num(res.split.setup);
+  js["wall_time_s"]             = num(res.wall_time);
+  js["provenance"]              = run_provenance;
+  write_atomically(dir + "/summary.json", json_text(js));
+}
 
-  if (root)
-  {
-    write_atomically(dir + "/curve.csv", curve.str());
-    const double measured = srm                       ? res.factor_of_safety
-                            : ld.type == "settlement" ? res.limit_pressure
-                                                      : res.limit_gravity_factor;
-    auto num              = [](const double v) { return json_number(v); };
-    Json js;
-    js["type"]              = res.type;
-    js["geometry"]          = m.geometry;
-    js["dimension"]         = dim;
-    js["cells"]             = problem.triangulation().n_global_active_cells();
-    js["dofs"]              = problem.dof_handler().n_dofs();
-    js["quadrature_points"] = problem.n_quadrature_points();
-    js["mpi_ranks"]         = Utilities::MPI::n_mpi_processes(comm);
-    js["limit_detected"]    = res.limit_detected;
-    js["limit_kind"]        = res.limit_kind;
-    js["limit_description"] = res.limit_description;
-    js["message"]           = res.message;
-    if (ld.type == "settlement" && res.limit_detected)
-      js["limit_pressure_Pa"] = num(res.limit_pressure);
-    js["peak_pressure_Pa"]            = num(res.peak_pressure);
-    js["residual_pressure_Pa"]        = num(res.residual_pressure);
-    js["limit_reaction"]              = num(res.limit_reaction);
-    js["footing_area"]                = num(problem.footing_area());
-    js["settlement_at_end_m"]         = num(res.settlement_at_end);
-    js["limit_gravity_factor"]        = num(res.limit_gravity_factor);
-    js["factor_of_safety"]            = num(res.factor_of_safety);
-    js["band_to_surface"]             = res.band_to_surface;
-    js["analytic"]                    = num(res.analytic);
-    js["analytic_name"]               = res.analytic_name;
-    js["analytic_cohesion_Pa"]        = num(res.analytic_cohesion);
-    js["analytic_residual"]           = num(res.analytic_residual);
-    js["analytic_friction_angle_deg"] = num(res.analytic_friction_angle_deg);
-    // a relative error only of a limit that was found
-    if (res.analytic > 0.0 && res.limit_detected)
-      js["relative_error"] = num(measured / res.analytic - 1.0);
-    js["steps"]             = res.steps;
-    js["newton_iterations"] = res.newton_iterations;
-    js["fidelity"]          = to_string(p.dem.fidelity);
-    for (const auto &[key, value] : driver_json.items())
-      js[key] = value;
-    Json &split                   = js["wall_time_split_s"];
-    split["dem"]                  = num(res.split.dem);
-    split["assembly_without_dem"] = num(res.split.assembly);
-    split["linear_solver"]        = num(res.split.solve);
-    split["output"]               = num(res.split.output);
-    split["setup"]                = num(res.split.setup);
-    js["wall_time_s"]             = num(res.wall_time);
-    js["provenance"]              = run_provenance;
-    write_atomically(dir + "/summary.json", json_text(js));
-  }
-  return res;
+} // namespace
+
+template <int dim>
+Fe2Result run_fe2_with(const Fe2Parameters &p,
+                       MPI_Comm comm,
+                       const std::string &used_prm,
+                       Fe2Driver<dim> *driver)
+{
+  return Fe2Run<dim>(p, comm, used_prm, driver).run();
 }
 
 void Fe2Parameters::declare_parameters(dealii::ParameterHandler &prm)

@@ -1745,324 +1745,417 @@ void check_rve(const dealii::ParameterHandler &prm)
     (void)read_packing_file(s);
 }
 
-void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir)
+/// The wall box of Cell/Boundary = walls after its dry compaction.
+struct WallInfo
 {
-  const auto wall0 = std::chrono::steady_clock::now();
-  Settings s       = read_settings(prm);
-  std::ostringstream printed;
-  prm.print_parameters(printed, dealii::ParameterHandler::PRM);
-  const std::string fingerprint = restart_fingerprint(printed.str());
-  // a restart: its checkpoint is input, read and checked before any work
+  micro::WallMeasure measure; ///< the wall box after its compaction
+  double friction      = 0;   ///< friction coefficient during compaction
+  double core_porosity = 0;   ///< porosity away from the walls (micro::core_porosity)
+  double core_inset    = 0;   ///< distance of that core from every wall [m]
+};
+
+/// One rve run, in the order of its steps (run()): the restart's checkpoint
+/// and a packing file are read before anything is written (read_restart,
+/// read_input_packing); then the output directory and log are opened, the
+/// packing generated (generate_packing_if_asked), the cell of the scene built
+/// (run_scene; the wall box first compacted, compacted_wall_box), and the cell
+/// runs its loading path (run_loading_path) or the calibration tests
+/// (run_calibration); write_results commits every file at once.
+class RveRun
+{
+ public:
+  RveRun(const dealii::ParameterHandler &prm, const std::string &restart_dir);
+  void run();
+
+ private:
+  bool read_restart(const std::string &restart_dir);
+  void read_input_packing();
+  void generate_packing_if_asked();
+  void scale_cell_parameters();
+  ParticleSeries *new_series(const std::string &name);
+  double sim_seconds() const;
+  template <class C>
+  Json head_summary(const C &base) const;
+  template <class C>
+  void run_cell(C &base);
+  template <class C>
+  void run_loading_path(const C &base, const std::string &head);
+  template <class C>
+  void run_calibration(const C &base);
+  micro::WallBox compacted_wall_box();
+  void run_scene();
+  void write_results();
+
+  const dealii::ParameterHandler &prm;
+  const std::string restart_dir;
+  const std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  Settings s;
+  std::string fingerprint;
   std::optional<PathCheckpoint> resumed;
-  if (!restart_dir.empty())
-  {
-    if (s.path == "calibration" || s.path == "suction" || s.walls)
-      throw InputError("rve --restart: Loading/Path = calibration or suction and "
-                       "Cell/Boundary = walls write no checkpoints");
-    const fs::path file = fs::path(restart_dir) / "checkpoint.h5";
-    if (!fs::exists(file) && fs::exists(fs::path(restart_dir) / "summary.json"))
-    {
-      std::printf("rve: the run in %s already finished (summary.json is there, its "
-                  "checkpoint was removed at the end); nothing to do, nothing written\n",
-                  restart_dir.c_str());
-      return;
-    }
-    resumed = read_path_checkpoint(file.string(), fingerprint);
-    std::fprintf(stderr,
-                 "rve: restart from %s at path step %llu (%zu history rows)\n",
-                 file.c_str(),
-                 static_cast<unsigned long long>(resumed->rows.back().step),
-                 resumed->rows.size());
-  }
-  const PathCheckpoint *resume = resumed ? &*resumed : nullptr;
-  // 1. the packing: a file is input, read before anything is written
+  const PathCheckpoint *resume = nullptr;
   micro::Packing packing;
   micro::PackingReport rep;
   bool generated = false;
+  // a failing run removes what it wrote: the particle series first, then the
+  // output set, then the directory (the reverse of the declaration order)
+  std::optional<OutputDirectory> directory;
+  std::optional<OutputSet> out;
+  std::vector<std::unique_ptr<ParticleSeries>> particle_series;
+  micro::CellParameters cp;
+  double r_min = 0.0, r_max = 0.0;
+  std::uint64_t particle_steps = 0;
+  WallInfo wall_info;
+  Json summary; // summary.json, written at the end
+};
+
+RveRun::RveRun(const dealii::ParameterHandler &prm_, const std::string &restart_dir_)
+    : prm(prm_)
+    , restart_dir(restart_dir_)
+    , s(read_settings(prm_))
+{
+  std::ostringstream printed;
+  prm.print_parameters(printed, dealii::ParameterHandler::PRM);
+  fingerprint = restart_fingerprint(printed.str());
+}
+
+/// A restart: its checkpoint is input, read and checked before any work.
+/// False: the run had finished, nothing to do.
+bool RveRun::read_restart(const std::string &dir)
+{
+  if (dir.empty())
+    return true;
+  if (s.path == "calibration" || s.path == "suction" || s.walls)
+    throw InputError("rve --restart: Loading/Path = calibration or suction and "
+                     "Cell/Boundary = walls write no checkpoints");
+  const fs::path file = fs::path(dir) / "checkpoint.h5";
+  if (!fs::exists(file) && fs::exists(fs::path(dir) / "summary.json"))
+  {
+    std::printf("rve: the run in %s already finished (summary.json is there, its "
+                "checkpoint was removed at the end); nothing to do, nothing written\n",
+                dir.c_str());
+    return false;
+  }
+  resumed = read_path_checkpoint(file.string(), fingerprint);
+  resume  = &*resumed;
+  std::fprintf(stderr,
+               "rve: restart from %s at path step %llu (%zu history rows)\n",
+               file.c_str(),
+               static_cast<unsigned long long>(resumed->rows.back().step),
+               resumed->rows.size());
+  return true;
+}
+
+/// The packing of a restart or of Packing/Source = file: input, read before
+/// anything is written.
+void RveRun::read_input_packing()
+{
   if (resume)
     packing = resume->base;
   else if (s.source == "file")
     packing = read_packing_file(s);
-  // log.txt (a failed run's goes with the directory it made, as the rest)
-  OutputDirectory directory(s.dir, "rve", {"log.txt", ".log.txt.tmp"});
-  run_log::open(s.dir, resume != nullptr); // a restart appends
-  OutputSet out(s.dir);
-  // particle series (kept at the end; a failing run removes what it wrote)
-  std::vector<std::unique_ptr<ParticleSeries>> particle_series;
-  auto new_series = [&](const std::string &name) -> ParticleSeries *
-  {
-    if (s.particle_interval == 0)
-      return nullptr;
-    particle_series.push_back(std::make_unique<ParticleSeries>(
-        (fs::path(s.dir) / name).string(), resume != nullptr));
-    return particle_series.back().get();
-  };
-  if (!resume && s.source != "file")
-  {
-    micro::CellParameters gp = s.cell;
-    gp.skin                  = -gp.skin * 0.5 * s.packing.d50; // mean radius
-    Progress pr(s.progress, "rve: generating packing");
-    packing   = micro::generate_packing(s.packing, s.contact, s.damping, gp, &rep);
-    generated = true;
-    pr.done();
-  }
+}
+
+void RveRun::generate_packing_if_asked()
+{
+  if (resume || s.source == "file")
+    return;
+  micro::CellParameters gp = s.cell;
+  gp.skin                  = -gp.skin * 0.5 * s.packing.d50; // mean radius
+  Progress pr(s.progress, "rve: generating packing");
+  packing   = micro::generate_packing(s.packing, s.contact, s.damping, gp, &rep);
+  generated = true;
+  pr.done();
+}
+
+/// The cell's skin in radii of the packing, and its radius range.
+void RveRun::scale_cell_parameters()
+{
   double r_mean = 0;
   for (double r : packing.radius)
     r_mean += r / packing.size();
-  micro::CellParameters cp = s.cell;
-  cp.skin                  = -cp.skin * r_mean;
-  cp.print_time_step       = true;
-  auto sim_seconds         = [&]()
-  {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0)
-        .count();
-  };
-  std::uint64_t particle_steps = 0;
-  struct
-  {
-    micro::WallMeasure measure; ///< the wall box after its compaction
-    double friction      = 0;   ///< friction coefficient during compaction
-    double core_porosity = 0;   ///< porosity away from the walls (micro::core_porosity)
-    double core_inset    = 0;   ///< distance of that core from every wall [m]
-  } wall_info;
-  Json summary; // summary.json, written at the end
-  auto run_cell = [&](auto &base)
-  {
-    std::fprintf(
-        stderr,
-        "rve: %zu spheres, time step %.4g s (%.3g x min sqrt(m/kn)), skin %.3g m\n",
-        base.size(),
-        base.time_step(),
-        base.time_step() / base.critical_time_step(),
-        base.skin());
-
-    // the summary up to the loading path (a restart writes the checkpoint's)
-    Json hj;
-    hj["path"]             = s.path;
-    hj["spheres"]          = base.size();
-    hj["time_step"]        = json_number(base.time_step());
-    hj["density_scaled"]   = json_number(s.cell.density);
-    hj["initial_porosity"] = json_number(1.0 - packing.solid_fraction());
-    if constexpr (has_walls<std::decay_t<decltype(base)>>)
-    {
-      const micro::WallMeasure &wm = wall_info.measure;
-      hj["boundary"]               = "walls";
-      Json &w                      = hj["wall_box"];
-      w["porosity"]                = json_number(wm.porosity);
-      w["pressure"]                = json_number(wm.stress.trace() / 3.0);
-      w["compaction_friction"]     = json_number(wall_info.friction);
-      w["core_porosity"]           = json_number(wall_info.core_porosity);
-      w["core_inset"]              = json_number(wall_info.core_inset);
-      w["lengths"]                 = {json_number(wm.lengths[0]),
-                                      json_number(wm.lengths[1]),
-                                      json_number(wm.lengths[2])};
-    }
-    else
-      hj["boundary"] = "periodic";
-    if (generated)
-    {
-      Json &g                          = hj["generation"];
-      g["porosity"]                    = json_number(rep.porosity);
-      g["pressure"]                    = json_number(rep.pressure);
-      g["coordination"]                = json_number(rep.coordination);
-      g["friction_during_compression"] = json_number(rep.friction_used);
-      g["steps"]                       = rep.steps;
-    }
-    summary                = resume ? parse_summary_head(resume->head) : hj;
-    const std::string head = summary.dump(); // what a checkpoint holds
-    if (s.path != "calibration")
-    {
-      auto cell        = base;
-      double porosity0 = 0.0;
-      if (resume)
-      {
-        particle_steps = resume->particle_steps;
-        porosity0      = resume->porosity0;
-      }
-      else
-      {
-        Progress pc(s.progress, "rve: consolidation");
-        particle_steps += consolidate(cell, s.confining, s, &pc) * cell.size();
-        pc.done();
-        porosity0 = cell.measure().porosity;
-        if constexpr (has_walls<std::decay_t<decltype(base)>>)
-          porosity0 = micro::wall_measure(cell, walls_of(cell).lengths()).porosity;
-      }
-      PathCheckpointing ckp;
-      if (!has_walls<std::decay_t<decltype(base)>>)
-      {
-        ckp.interval                   = s.checkpoint_interval;
-        ckp.file                       = out.path("checkpoint.h5").string();
-        ckp.temp                       = out.tmp("checkpoint.h5").string();
-        ckp.fingerprint                = fingerprint;
-        ckp.fixed.head                 = head;
-        ckp.fixed.base                 = packing;
-        ckp.fixed.porosity0            = porosity0;
-        ckp.fixed.wall_before          = resume ? resume->wall_before : 0.0;
-        ckp.wall_seconds               = sim_seconds;
-        ckp.particle_steps_before_path = particle_steps;
-        ckp.resume                     = resume;
-      }
-      Progress pl(s.progress, "rve:");
-      PathResult r;
-      std::vector<std::uint64_t> level_steps;
-      if constexpr (std::is_same_v<std::decay_t<decltype(base)>, micro::WetCell>)
-      {
-        if (s.path == "suction")
-          r = run_suction_path(cell, s, s.confining, &pl, &level_steps);
-      }
-      if (s.path != "suction")
-        r = run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
-      pl.done();
-      particle_steps += r.steps * cell.size();
-      write_history(out.open("history.csv"), r.rows);
-      const PathSummary ps                    = summarise(r.rows);
-      summary["confining_pressure"]           = json_number(s.confining);
-      summary["strain_rate"]                  = json_number(r.rate);
-      summary["porosity_after_consolidation"] = json_number(porosity0);
-      summary["steps"]                        = r.steps;
-      summary["remaps"]                       = cell.remaps();
-      add_path(summary, ps, s.path == "plane strain");
-      add_wet(summary, r.rows, s.bridges);
-      if (s.path == "suction")
-        add_suction_path(summary, r.rows, s, level_steps);
-      add_lode_limit_states(summary, lode_series(r.rows));
-      if (!s.save_as.empty())
-        packing = base.packing();
-    }
-    else
-    {
-      std::vector<PathSummary> peaks;
-      std::vector<SecantStiffness> secants;
-      const bool plane            = s.calibration_test == CalibrationTest::plane_strain;
-      summary["calibration_test"] = calibration_test_name(s.calibration_test);
-      Json &tests = summary["tests"] = Json::array();
-      for (std::size_t k = 0; k < s.calibration.size(); ++k)
-      {
-        auto cell       = base;
-        const double pc = s.calibration[k];
-        Progress pr(s.progress,
-                    "rve: calibration " + std::to_string(k + 1) + "/" +
-                        std::to_string(s.calibration.size()));
-        particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
-        PathResult r = run_path(cell,
-                                calibration_test_name(s.calibration_test),
-                                pc,
-                                s,
-                                &pr,
-                                nullptr,
-                                new_series("particles_" + std::to_string(k + 1)));
-        pr.done();
-        particle_steps += r.steps * cell.size();
-        write_history(out.open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
-        const PathSummary sm = summarise(r.rows);
-        peaks.push_back(sm);
-        secants.push_back(secant_of(r.rows, s.calibration_test));
-        Json t;
-        t["confining_pressure"]    = json_number(pc);
-        t["history"]               = "history_" + std::to_string(k + 1) + ".csv";
-        t["secant_youngs_modulus"] = json_number(secants.back().youngs_modulus);
-        t["secant_poisson_ratio"]  = json_number(secants.back().poisson_ratio);
-        add_path(t, sm, plane);
-        add_wet(t, r.rows, s.bridges);
-        tests.push_back(t);
-      }
-      const MohrCoulombFit f     = fit_states(peaks, s.calibration_test);
-      const MohrCoulombFit fr    = fit_states(peaks, s.calibration_test, true);
-      const SecantStiffness mean = mean_secant(secants);
-      Json cj;
-      cj["model"] = plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
-                          : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression";
-      cj["friction_angle_deg"]                  = json_number(f.friction_angle);
-      cj["cohesion"]                            = json_number(f.cohesion);
-      cj[plane ? "slope_sin_phi" : "slope_M"]   = json_number(f.slope);
-      cj[plane ? "intercept_t" : "intercept_q"] = json_number(f.intercept);
-      cj["rms_residual"]                        = json_number(f.rms_residual);
-      cj["residual_friction_angle_deg"]         = json_number(fr.friction_angle);
-      cj["residual_cohesion"]                   = json_number(fr.cohesion);
-      cj["residual_rms_residual"]               = json_number(fr.rms_residual);
-      cj["secant_youngs_modulus"]               = json_number(mean.youngs_modulus);
-      cj["secant_poisson_ratio"]                = json_number(mean.poisson_ratio);
-      Json &states = cj["limit_states"] = Json::array();
-      for (std::size_t k = 0; k < peaks.size(); ++k)
-      {
-        const Row &pk       = peaks[k].peak;
-        const auto [sp, tp] = inplane_circle(peaks[k].peak_plane.stress);
-        Json st;
-        st["p"] = json_number(pk.p);
-        st["q"] = json_number(pk.q);
-        if (plane)
-        {
-          st["s"] = json_number(sp);
-          st["t"] = json_number(tp);
-        }
-        states.push_back(st);
-      }
-      out.open("calibration.json") << json_text(cj);
-      Json &mc                 = summary["mohr_coulomb"];
-      mc["friction_angle_deg"] = json_number(f.friction_angle);
-      mc["cohesion"]           = json_number(f.cohesion);
-      mc["rms_residual"]       = json_number(f.rms_residual);
-    }
-  };
-  double r_min = packing.radius.front(), r_max = r_min;
+  cp                 = s.cell;
+  cp.skin            = -cp.skin * r_mean;
+  cp.print_time_step = true;
+  r_min = r_max = packing.radius.front();
   for (double r : packing.radius)
   {
     r_min = std::min(r_min, r);
     r_max = std::max(r_max, r);
   }
-  // wall box: walls tangent to the outer spheres in a host cell with a margin
-  // beyond any interaction range (a bridge lives at most to r_max of gap)
-  // compacted dry: the loose layer along the new walls densifies at low
-  // friction, then the friction is restored (the tangential spring history
-  // of this stage is not carried over to the run's cell)
-  auto wall_box = [&]()
+}
+
+/// Particle series (kept at the end; a failing run removes what it wrote).
+ParticleSeries *RveRun::new_series(const std::string &name)
+{
+  if (s.particle_interval == 0)
+    return nullptr;
+  particle_series.push_back(std::make_unique<ParticleSeries>(
+      (fs::path(s.dir) / name).string(), resume != nullptr));
+  return particle_series.back().get();
+}
+
+double RveRun::sim_seconds() const
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+/// The summary up to the loading path.
+template <class C>
+Json RveRun::head_summary(const C &base) const
+{
+  Json hj;
+  hj["path"]             = s.path;
+  hj["spheres"]          = base.size();
+  hj["time_step"]        = json_number(base.time_step());
+  hj["density_scaled"]   = json_number(s.cell.density);
+  hj["initial_porosity"] = json_number(1.0 - packing.solid_fraction());
+  if constexpr (has_walls<C>)
   {
-    micro::WallBox b =
-        micro::make_wall_box(packing, s.host_factor, 2.0 * (3.0 * r_max + cp.skin));
-    b.walls.modulus = s.contact.youngs_modulus;
-    const double f0 = s.contact.friction;
-    const double fc = s.wall_friction >= 0 ? s.wall_friction
-                      : generated          ? std::min(f0, rep.friction_used)
-                                           : f0;
-    micro::DryWallCell dry(b.packing, {s.contact}, {b.walls, s.damping}, cp);
-    Progress pw(s.progress, "rve: wall compaction");
-    auto &fr = dry.params<micro::LinearContact>().friction;
-    if (fc != f0)
+    const micro::WallMeasure &wm = wall_info.measure;
+    hj["boundary"]               = "walls";
+    Json &w                      = hj["wall_box"];
+    w["porosity"]                = json_number(wm.porosity);
+    w["pressure"]                = json_number(wm.stress.trace() / 3.0);
+    w["compaction_friction"]     = json_number(wall_info.friction);
+    w["core_porosity"]           = json_number(wall_info.core_porosity);
+    w["core_inset"]              = json_number(wall_info.core_inset);
+    w["lengths"]                 = {json_number(wm.lengths[0]),
+                                    json_number(wm.lengths[1]),
+                                    json_number(wm.lengths[2])};
+  }
+  else
+    hj["boundary"] = "periodic";
+  if (generated)
+  {
+    Json &g                          = hj["generation"];
+    g["porosity"]                    = json_number(rep.porosity);
+    g["pressure"]                    = json_number(rep.pressure);
+    g["coordination"]                = json_number(rep.coordination);
+    g["friction_during_compression"] = json_number(rep.friction_used);
+    g["steps"]                       = rep.steps;
+  }
+  return hj;
+}
+
+template <class C>
+void RveRun::run_cell(C &base)
+{
+  std::fprintf(
+      stderr,
+      "rve: %zu spheres, time step %.4g s (%.3g x min sqrt(m/kn)), skin %.3g m\n",
+      base.size(),
+      base.time_step(),
+      base.time_step() / base.critical_time_step(),
+      base.skin());
+  // a restart writes the checkpoint's head
+  const Json hj          = head_summary(base);
+  summary                = resume ? parse_summary_head(resume->head) : hj;
+  const std::string head = summary.dump(); // what a checkpoint holds
+  if (s.path != "calibration")
+    run_loading_path(base, head);
+  else
+    run_calibration(base);
+}
+
+/// Consolidation to Loading/Confining pressure, then the path (checkpointed
+/// on periodic cells), history.csv and the summary of the path.
+template <class C>
+void RveRun::run_loading_path(const C &base, const std::string &head)
+{
+  auto cell        = base;
+  double porosity0 = 0.0;
+  if (resume)
+  {
+    particle_steps = resume->particle_steps;
+    porosity0      = resume->porosity0;
+  }
+  else
+  {
+    Progress pc(s.progress, "rve: consolidation");
+    particle_steps += consolidate(cell, s.confining, s, &pc) * cell.size();
+    pc.done();
+    porosity0 = cell.measure().porosity;
+    if constexpr (has_walls<C>)
+      porosity0 = micro::wall_measure(cell, walls_of(cell).lengths()).porosity;
+  }
+  PathCheckpointing ckp;
+  if (!has_walls<C>)
+  {
+    ckp.interval                   = s.checkpoint_interval;
+    ckp.file                       = out->path("checkpoint.h5").string();
+    ckp.temp                       = out->tmp("checkpoint.h5").string();
+    ckp.fingerprint                = fingerprint;
+    ckp.fixed.head                 = head;
+    ckp.fixed.base                 = packing;
+    ckp.fixed.porosity0            = porosity0;
+    ckp.fixed.wall_before          = resume ? resume->wall_before : 0.0;
+    ckp.wall_seconds               = [this]() { return sim_seconds(); };
+    ckp.particle_steps_before_path = particle_steps;
+    ckp.resume                     = resume;
+  }
+  Progress pl(s.progress, "rve:");
+  PathResult r;
+  std::vector<std::uint64_t> level_steps;
+  if constexpr (std::is_same_v<C, micro::WetCell>)
+  {
+    if (s.path == "suction")
+      r = run_suction_path(cell, s, s.confining, &pl, &level_steps);
+  }
+  if (s.path != "suction")
+    r = run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
+  pl.done();
+  particle_steps += r.steps * cell.size();
+  write_history(out->open("history.csv"), r.rows);
+  const PathSummary ps                    = summarise(r.rows);
+  summary["confining_pressure"]           = json_number(s.confining);
+  summary["strain_rate"]                  = json_number(r.rate);
+  summary["porosity_after_consolidation"] = json_number(porosity0);
+  summary["steps"]                        = r.steps;
+  summary["remaps"]                       = cell.remaps();
+  add_path(summary, ps, s.path == "plane strain");
+  add_wet(summary, r.rows, s.bridges);
+  if (s.path == "suction")
+    add_suction_path(summary, r.rows, s, level_steps);
+  add_lode_limit_states(summary, lode_series(r.rows));
+  if (!s.save_as.empty())
+    packing = base.packing();
+}
+
+/// Loading/Path = calibration: a test per confining pressure from the same
+/// cell, the Mohr-Coulomb fits of their peaks and residuals, calibration.json.
+template <class C>
+void RveRun::run_calibration(const C &base)
+{
+  std::vector<PathSummary> peaks;
+  std::vector<SecantStiffness> secants;
+  const bool plane            = s.calibration_test == CalibrationTest::plane_strain;
+  summary["calibration_test"] = calibration_test_name(s.calibration_test);
+  Json &tests = summary["tests"] = Json::array();
+  for (std::size_t k = 0; k < s.calibration.size(); ++k)
+  {
+    auto cell       = base;
+    const double pc = s.calibration[k];
+    Progress pr(s.progress,
+                "rve: calibration " + std::to_string(k + 1) + "/" +
+                    std::to_string(s.calibration.size()));
+    particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
+    PathResult r = run_path(cell,
+                            calibration_test_name(s.calibration_test),
+                            pc,
+                            s,
+                            &pr,
+                            nullptr,
+                            new_series("particles_" + std::to_string(k + 1)));
+    pr.done();
+    particle_steps += r.steps * cell.size();
+    write_history(out->open("history_" + std::to_string(k + 1) + ".csv"), r.rows);
+    const PathSummary sm = summarise(r.rows);
+    peaks.push_back(sm);
+    secants.push_back(secant_of(r.rows, s.calibration_test));
+    Json t;
+    t["confining_pressure"]    = json_number(pc);
+    t["history"]               = "history_" + std::to_string(k + 1) + ".csv";
+    t["secant_youngs_modulus"] = json_number(secants.back().youngs_modulus);
+    t["secant_poisson_ratio"]  = json_number(secants.back().poisson_ratio);
+    add_path(t, sm, plane);
+    add_wet(t, r.rows, s.bridges);
+    tests.push_back(t);
+  }
+  const MohrCoulombFit f     = fit_states(peaks, s.calibration_test);
+  const MohrCoulombFit fr    = fit_states(peaks, s.calibration_test, true);
+  const SecantStiffness mean = mean_secant(secants);
+  Json cj;
+  cj["model"] = plane ? "Mohr-Coulomb, t = s sin phi + c cos phi, plane strain"
+                      : "Mohr-Coulomb, q = M (p + c cot phi), triaxial compression";
+  cj["friction_angle_deg"]                  = json_number(f.friction_angle);
+  cj["cohesion"]                            = json_number(f.cohesion);
+  cj[plane ? "slope_sin_phi" : "slope_M"]   = json_number(f.slope);
+  cj[plane ? "intercept_t" : "intercept_q"] = json_number(f.intercept);
+  cj["rms_residual"]                        = json_number(f.rms_residual);
+  cj["residual_friction_angle_deg"]         = json_number(fr.friction_angle);
+  cj["residual_cohesion"]                   = json_number(fr.cohesion);
+  cj["residual_rms_residual"]               = json_number(fr.rms_residual);
+  cj["secant_youngs_modulus"]               = json_number(mean.youngs_modulus);
+  cj["secant_poisson_ratio"]                = json_number(mean.poisson_ratio);
+  Json &states = cj["limit_states"] = Json::array();
+  for (std::size_t k = 0; k < peaks.size(); ++k)
+  {
+    const Row &pk       = peaks[k].peak;
+    const auto [sp, tp] = inplane_circle(peaks[k].peak_plane.stress);
+    Json st;
+    st["p"] = json_number(pk.p);
+    st["q"] = json_number(pk.q);
+    if (plane)
     {
-      fr = fc;
-      particle_steps += consolidate(dry, s.packing.pressure, s, &pw) * dry.size();
-      fr = f0;
+      st["s"] = json_number(sp);
+      st["t"] = json_number(tp);
     }
+    states.push_back(st);
+  }
+  out->open("calibration.json") << json_text(cj);
+  Json &mc                 = summary["mohr_coulomb"];
+  mc["friction_angle_deg"] = json_number(f.friction_angle);
+  mc["cohesion"]           = json_number(f.cohesion);
+  mc["rms_residual"]       = json_number(f.rms_residual);
+}
+
+// Wall box: walls tangent to the outer spheres in a host cell with a margin
+// beyond any interaction range (a bridge lives at most to r_max of gap),
+// compacted dry: the loose layer along the new walls densifies at low
+// friction, then the friction is restored (the tangential spring history of
+// this stage is not carried over to the run's cell).
+micro::WallBox RveRun::compacted_wall_box()
+{
+  micro::WallBox b =
+      micro::make_wall_box(packing, s.host_factor, 2.0 * (3.0 * r_max + cp.skin));
+  b.walls.modulus = s.contact.youngs_modulus;
+  const double f0 = s.contact.friction;
+  const double fc = s.wall_friction >= 0 ? s.wall_friction
+                    : generated          ? std::min(f0, rep.friction_used)
+                                         : f0;
+  micro::DryWallCell dry(b.packing, {s.contact}, {b.walls, s.damping}, cp);
+  Progress pw(s.progress, "rve: wall compaction");
+  auto &fr = dry.params<micro::LinearContact>().friction;
+  if (fc != f0)
+  {
+    fr = fc;
     particle_steps += consolidate(dry, s.packing.pressure, s, &pw) * dry.size();
-    pw.done();
-    wall_info.measure  = micro::wall_measure(dry, walls_of(dry).lengths());
-    wall_info.friction = fc;
-    // the core one largest diameter away from every wall, sampled at r_min / 10
-    const micro::Walls::Params &wp = walls_of(dry);
-    wall_info.core_inset           = 2.0 * r_max;
-    wall_info.core_porosity        = micro::core_porosity(
-        dry.packing(), wp.lo, wp.hi, wall_info.core_inset, 0.1 * r_min);
-    std::fprintf(
-        stderr,
-        "rve: wall box at %.4g Pa: porosity %.4f, %.4f at more than %.3g m from the "
-        "walls (compaction friction %.3g)\n",
-        wall_info.measure.stress.trace() / 3.0,
-        wall_info.measure.porosity,
-        wall_info.core_porosity,
-        wall_info.core_inset,
-        fc);
-    b.packing = dry.packing();
-    b.walls   = walls_of(dry);
-    return b;
-  };
+    fr = f0;
+  }
+  particle_steps += consolidate(dry, s.packing.pressure, s, &pw) * dry.size();
+  pw.done();
+  wall_info.measure  = micro::wall_measure(dry, walls_of(dry).lengths());
+  wall_info.friction = fc;
+  // the core one largest diameter away from every wall, sampled at r_min / 10
+  const micro::Walls::Params &wp = walls_of(dry);
+  wall_info.core_inset           = 2.0 * r_max;
+  wall_info.core_porosity        = micro::core_porosity(
+      dry.packing(), wp.lo, wp.hi, wall_info.core_inset, 0.1 * r_min);
+  std::fprintf(
+      stderr,
+      "rve: wall box at %.4g Pa: porosity %.4f, %.4f at more than %.3g m from the "
+      "walls (compaction friction %.3g)\n",
+      wall_info.measure.stress.trace() / 3.0,
+      wall_info.measure.porosity,
+      wall_info.core_porosity,
+      wall_info.core_inset,
+      fc);
+  b.packing = dry.packing();
+  b.walls   = walls_of(dry);
+  return b;
+}
+
+/// The cell of the run's scene: wet or dry, periodic or in the wall box,
+/// with the contact scene of the extra effects switched on.
+void RveRun::run_scene()
+{
   if (s.bridges.enabled)
   {
     check_suction_path(s, r_min, r_max); // a loaded packing's radii
     const auto bp = make_pendular_params(s.bridges, r_min, r_max);
     if (s.walls)
     {
-      const micro::WallBox b = wall_box();
+      const micro::WallBox b = compacted_wall_box();
       micro::WetWallCell base(b.packing, {s.contact, bp}, {b.walls, s.damping}, cp);
       run_cell(base);
     }
@@ -2074,7 +2167,7 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
   }
   else if (s.walls)
   {
-    const micro::WallBox b = wall_box();
+    const micro::WallBox b = compacted_wall_box();
     micro::DryWallCell base(b.packing, {s.contact}, {b.walls, s.damping}, cp);
     run_cell(base);
   }
@@ -2090,25 +2183,51 @@ void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir
                                              cp);
                          run_cell(base);
                        });
+}
+
+/// summary.json, used.prm and the particle series, committed together; the
+/// checkpoint goes (the results are complete).
+void RveRun::write_results()
+{
   const double wall    = sim_seconds() + (resume ? resume->wall_before : 0.0);
   summary["wall_time"] = json_number(wall);
   summary["particle_steps_per_second"] = json_number(particle_steps / wall);
   summary["provenance"]                = provenance(MPI_COMM_WORLD);
-  out.open("summary.json") << json_text(summary);
-  prm.print_parameters(out.open("used.prm"), dealii::ParameterHandler::PRM);
-  out.commit();
+  out->open("summary.json") << json_text(summary);
+  prm.print_parameters(out->open("used.prm"), dealii::ParameterHandler::PRM);
+  out->commit();
   for (auto &p : particle_series)
     p->keep();
   if (!s.save_as.empty())
-    save_packing(packing, out.path(s.save_as).string(), out.tmp(s.save_as).string());
-  directory.keep();
+    save_packing(packing, out->path(s.save_as).string(), out->tmp(s.save_as).string());
+  directory->keep();
   std::error_code ec;
-  fs::remove(out.path("checkpoint.h5"), ec); // the results are complete
+  fs::remove(out->path("checkpoint.h5"), ec);
   std::fprintf(stderr,
                "rve: done in %.1f s (%.3g particle-steps/s); results in %s\n",
                wall,
                particle_steps / wall,
                s.dir.c_str());
+}
+
+void RveRun::run()
+{
+  if (!read_restart(restart_dir))
+    return;
+  read_input_packing();
+  // log.txt (a failed run's goes with the directory it made, as the rest)
+  directory.emplace(s.dir, "rve", std::vector<std::string>{"log.txt", ".log.txt.tmp"});
+  run_log::open(s.dir, resume != nullptr); // a restart appends
+  out.emplace(s.dir);
+  generate_packing_if_asked();
+  scale_cell_parameters();
+  run_scene();
+  write_results();
+}
+
+void run_rve(const dealii::ParameterHandler &prm, const std::string &restart_dir)
+{
+  RveRun(prm, restart_dir).run();
 }
 
 } // namespace coupling
