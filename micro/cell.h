@@ -23,6 +23,7 @@
 #include "micro/relaxation.h"
 #include "micro/sphere.h"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -329,6 +330,35 @@ class Cell
   /// needs); Full: also the effects' accumulators.
   template <bool Measure, bool Full>
   void step_impl();
+  /// What the pair loop of a measured step sums: the Love-Weber stress per
+  /// effect (times the volume), the counts and the force sum.
+  struct PairTotals
+  {
+    typename Pair::Stresses stress{};
+    std::size_t contacts = 0; ///< pairs in mechanical contact (gap < 0)
+    std::size_t loaded   = 0; ///< pairs with a non-zero force
+    double force_sum     = 0; ///< sum of |pair force| [N]
+  };
+  /// What the integration of a step sums and finds.
+  struct IntegrationTotals
+  {
+    Mat3 A;                   ///< I + dt L
+    Mat3 F_rel;               ///< deformation since the last neighbour build
+    double disp2_max     = 0; ///< largest squared non-affine displacement [m^2]
+    double resultant_sum = 0; ///< sum of |resultant force| [N] (measured steps)
+    double kinetic       = 0; ///< at mid-step [J] (measured steps)
+    std::size_t bad      = 0; ///< a sphere with a non-finite state (n: none)
+  };
+  /// step_impl's parts, in order: forces and torques of every pair (the
+  /// vectorised kernel first where the scene has one, the scalar loop for
+  /// the rest), the leapfrog update of the spheres, the cell's own update
+  /// with the divergence checks, and the measures of a measured step.
+  template <bool Measure, bool Full>
+  void pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot);
+  template <bool Measure, bool Full>
+  IntegrationTotals integrate();
+  void advance_cell(const IntegrationTotals &it);
+  void store_measure(const PairTotals &tot, const IntegrationTotals &it);
   /// One step of step(n): `last` fully measured, servo steps measured.
   void advance(bool last, bool servoed);
   void servo();

@@ -407,10 +407,9 @@ template <bool Measure, bool Full>
 #if defined(__GNUC__)
 __attribute__((flatten))
 #endif
-void Cell<S>::step_impl()
+void Cell<S>::step_impl() // flatten: its parts below are inlined into it
 {
-  const std::size_t n = spheres_.size();
-  const Mat3 &h       = cell_.h();
+  const Mat3 &h = cell_.h();
   std::array<Vec3, 27> shift;
   for (int z = -1; z <= 1; ++z)
     for (int y = -1; y <= 1; ++y)
@@ -418,17 +417,28 @@ void Cell<S>::step_impl()
         shift[detail::image_index(x, y, z)] = h * Vec3(x, y, z);
 
   std::fill(wrench_.begin(), wrench_.end(), Wrench{Vec3::Zero(), Vec3::Zero()});
-  typename Pair::Stresses stress{};
+  PairTotals tot;
   if constexpr (Measure)
   {
-    for (auto &m : stress)
+    for (auto &m : tot.stress)
       m.setZero();
     if constexpr (Full)
       acc_ = typename Pair::Accumulators{};
     K_.setZero();
   }
-  std::size_t contacts = 0, loaded = 0; // pairs in contact / with a force
-  double force_sum   = 0.0;             // sum of |pair force| [N]
+  pair_forces<Measure, Full>(shift, tot);
+  const IntegrationTotals it = integrate<Measure, Full>();
+  advance_cell(it);
+  if constexpr (Measure)
+    store_measure(tot, it);
+}
+
+/// The forces and torques of every pair into wrench_ (and, measured, the
+/// stress, K_ and the counts into `tot`).
+template <typename S>
+template <bool Measure, bool Full>
+void Cell<S>::pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot)
+{
   const double range = range_;
   const double dt    = dt_;
   const Mat3 L       = L_;
@@ -473,13 +483,13 @@ void Cell<S>::step_impl()
         for (std::size_t e = 0; e < Pair::size; ++e)
           for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
-              stress[e](i, j) = sums.stress[e][i][j];
+              tot.stress[e](i, j) = sums.stress[e][i][j];
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
             K_(i, j) = sums.stiffness[i][j];
-        contacts  = sums.contacts;
-        loaded    = sums.loaded;
-        force_sum = sums.force_sum;
+        tot.contacts  = sums.contacts;
+        tot.loaded    = sums.loaded;
+        tot.force_sum = sums.force_sum;
       }
     }
   // The pair loop. Mirror: simd::pair_forces (micro/simd_kernels.h) repeats
@@ -532,11 +542,11 @@ void Cell<S>::step_impl()
     {
       couple.setZero();
       f = Pair::template evaluate<Measure, Full>(
-          pair_params_, g, p.state, &stress, &acc_, couple);
+          pair_params_, g, p.state, &tot.stress, &acc_, couple);
     }
     else
       f = Pair::template evaluate<Measure, Full>(
-          pair_params_, g, p.state, &stress, &acc_);
+          pair_params_, g, p.state, &tot.stress, &acc_);
     const double fx = f[0], fy = f[1], fz = f[2];
     const double tx = ny * fz - nz * fy, ty = nz * fx - nx * fz, tz = nx * fy - ny * fx;
     Wrench &wa = wr[p.i];
@@ -564,12 +574,12 @@ void Cell<S>::step_impl()
       const double fm = f.norm();
       if (fm > 0.0)
       {
-        ++loaded;
-        force_sum += fm;
+        ++tot.loaded;
+        tot.force_sum += fm;
       }
       if (gap < 0.0) // mechanical contact (not a distant bridge)
       {
-        ++contacts;
+        ++tot.contacts;
         const double k = Pair::stiffness(pair_params_, g.r1, g.r2);
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
@@ -581,15 +591,31 @@ void Cell<S>::step_impl()
       }
     }
   }
+}
 
+/// The leapfrog update of every sphere (body effects, damping), with the
+/// displacement since the last neighbour build.
+template <typename S>
+template <bool Measure, bool Full>
+typename Cell<S>::IntegrationTotals Cell<S>::integrate()
+{
+  const std::size_t n = spheres_.size();
+  const Mat3 &h       = cell_.h();
+  const double dt     = dt_;
+  const Mat3 L        = L_;
+  Sphere *const sp    = spheres_.data();
+  Wrench *const wr    = wrench_.data();
+  const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
+               L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
   // The integration loop. Mirror: simd::integrate (micro/simd_kernels.h)
   // repeats it for BodyModel<LocalDamping>; change both together.
-  const Mat3 A         = Mat3::Identity() + dt * L;
-  const Mat3 F_rel     = A * h * h_build_inv_;
-  double disp2_max     = 0.0;
-  double resultant_sum = 0.0;
-  double kinetic       = 0.0;
-  std::size_t bad      = n;
+  IntegrationTotals it;
+  it.A             = Mat3::Identity() + dt * L;
+  it.F_rel         = it.A * h * h_build_inv_;
+  it.bad           = n;
+  const Mat3 F_rel = it.F_rel;
+  double disp2_max = 0.0, resultant_sum = 0.0, kinetic = 0.0;
+  std::size_t bad  = n;
   const double F00 = F_rel(0, 0), F01 = F_rel(0, 1), F02 = F_rel(0, 2), F10 = F_rel(1, 0),
                F11 = F_rel(1, 1), F12 = F_rel(1, 2), F20 = F_rel(2, 0), F21 = F_rel(2, 1),
                F22 = F_rel(2, 2);
@@ -659,14 +685,29 @@ void Cell<S>::step_impl()
       bad = i;
     disp2_max = std::max(disp2_max, d2);
   }
+  it.disp2_max     = disp2_max;
+  it.resultant_sum = resultant_sum;
+  it.kinetic       = kinetic;
+  it.bad           = bad;
+  return it;
+}
+
+/// The cell's own update (deformation, strain, time), the divergence checks
+/// and whether the neighbour list must be rebuilt.
+template <typename S>
+void Cell<S>::advance_cell(const IntegrationTotals &it)
+{
+  const std::size_t n = spheres_.size();
+  const Mat3 L        = L_;
+  const double dt     = dt_;
   cell_.deform(L, dt);
   strain_ -= dt * sym(L);
   time_ += dt;
   ++step_;
-  if (bad < n)
+  if (it.bad < n)
   {
     std::ostringstream m;
-    m << "Cell: non-finite state of sphere " << id_[bad] << " at step " << step_
+    m << "Cell: non-finite state of sphere " << id_[it.bad] << " at step " << step_
       << " (time " << time_ << " s): the run diverged (time step too large, "
       << "or a non-finite input)";
     throw DivergenceError(m.str());
@@ -677,43 +718,47 @@ void Cell<S>::step_impl()
     m << "Cell: non-finite velocity gradient or cell at step " << step_;
     throw DivergenceError(m.str());
   }
-  const double e_aff = (F_rel - Mat3::Identity()).norm();
-  if (2.0 * std::sqrt(disp2_max) + e_aff * cutoff_max_ > skin_ ||
+  const double e_aff = (it.F_rel - Mat3::Identity()).norm();
+  if (2.0 * std::sqrt(it.disp2_max) + e_aff * cutoff_max_ > skin_ ||
       cell_.skew() > parameters_.max_skew)
     need_rebuild_ = true;
+}
 
-  if constexpr (Measure)
+/// The measures of a measured step: stress per effect, K_, counts,
+/// unbalanced force ratio, kinetic energy, inertial number.
+template <typename S>
+void Cell<S>::store_measure(const PairTotals &tot, const IntegrationTotals &it)
+{
+  const std::size_t n  = spheres_.size();
+  const double V       = cell_.volume(); // volume at the force time is the old one
+  const double V_force = V / it.A.determinant();
+  measure_.stress.setZero();
+  for (std::size_t k = 0; k < Pair::size; ++k)
   {
-    const double V       = cell_.volume(); // volume at the force time is the old one
-    const double V_force = V / A.determinant();
-    measure_.stress.setZero();
-    for (std::size_t k = 0; k < Pair::size; ++k)
-    {
-      effect_stress_[k] = stress[k] / V_force;
-      measure_.stress += effect_stress_[k];
-    }
-    K_ /= V_force;
-    measure_.strain       = strain_;
-    measure_.inv          = invariants(measure_.stress);
-    measure_.porosity     = 1.0 - solid_volume_ / V;
-    measure_.contacts     = contacts;
-    measure_.coordination = 2.0 * static_cast<double>(contacts) / n;
-    measure_.interactions = loaded;
-    measure_.unbalanced   = loaded > 0 ? (resultant_sum / n) / (force_sum / loaded) : 0.0;
-    measure_.kinetic_energy = kinetic;
-    const double rate       = sym(L).norm();
-    measure_.inertial_number =
-        measure_.inv.p > 0.0
-            ? rate * mean_diameter_ * std::sqrt(density_ / measure_.inv.p)
-            : 0.0;
-    measure_.time = time_;
-    measure_.step = step_;
-    if (!measure_.stress.allFinite())
-    {
-      std::ostringstream m;
-      m << "Cell: non-finite stress at step " << step_;
-      throw DivergenceError(m.str());
-    }
+    effect_stress_[k] = tot.stress[k] / V_force;
+    measure_.stress += effect_stress_[k];
+  }
+  K_ /= V_force;
+  measure_.strain       = strain_;
+  measure_.inv          = invariants(measure_.stress);
+  measure_.porosity     = 1.0 - solid_volume_ / V;
+  measure_.contacts     = tot.contacts;
+  measure_.coordination = 2.0 * static_cast<double>(tot.contacts) / n;
+  measure_.interactions = tot.loaded;
+  measure_.unbalanced =
+      tot.loaded > 0 ? (it.resultant_sum / n) / (tot.force_sum / tot.loaded) : 0.0;
+  measure_.kinetic_energy = it.kinetic;
+  const double rate       = sym(L_).norm();
+  measure_.inertial_number =
+      measure_.inv.p > 0.0 ? rate * mean_diameter_ * std::sqrt(density_ / measure_.inv.p)
+                           : 0.0;
+  measure_.time = time_;
+  measure_.step = step_;
+  if (!measure_.stress.allFinite())
+  {
+    std::ostringstream m;
+    m << "Cell: non-finite stress at step " << step_;
+    throw DivergenceError(m.str());
   }
 }
 

@@ -4,7 +4,8 @@
 //   LinearContact (micro::DryCell), four pairs at a time;
 // - integrate: the integration loop of scenes whose only body effect is
 //   LocalDamping, one sphere per register row.
-// The generic scalar loops of Cell::step_impl stay the reference: they run
+// The generic scalar loops of Cell::step_impl (Cell::pair_forces,
+// Cell::integrate) stay the reference: they run
 // on measured steps, on the last pair and sphere of the lists, for every
 // other scene (wet, any new effect) and on CPUs without AVX2.
 //
@@ -18,12 +19,12 @@
 //
 // Mirrors (each kernel repeats these scalar functions; change both together,
 // the scalar sources name this file):
-//   pair_forces     <- Cell::step_impl's pair loop (micro/cell_impl.h, "pair
+//   pair_forces     <- Cell::pair_forces' scalar loop (micro/cell_impl.h, "pair
 //                      loop") and LinearContact::apply (micro/contact.h);
 //                      its sums <- the loop's `if constexpr (Measure)` block
 //   LaneEffect      <- PairModel::evaluate_one (micro/effects.h): X::apply
 //                      into a zero force, state reset out of range
-//   integrate       <- Cell::step_impl's integration loop (micro/cell_impl.h,
+//   integrate       <- Cell::integrate's scalar loop (micro/cell_impl.h,
 //                      "integration loop") and LocalDamping::apply
 //                      (micro/damping.h)
 //   bridge lanes    <- PendularBridge::apply (micro/capillary/bridge_kernel.h
@@ -113,7 +114,7 @@ struct PairInput
 };
 
 /// Sums of a measured (servo) step over the pairs a kernel did, each formed
-/// in list order exactly as Cell::step_impl's scalar loop forms it (so the
+/// in list order exactly as Cell::pair_forces' scalar loop forms it (so the
 /// scalar loop continues them with the remaining pairs): per effect the
 /// Love-Weber sum f_E (x) l, the servo stiffness sum of the contacts, the
 /// counts and the sum of |pair force|. Row-major rows of 4 (the 4th unused).
@@ -162,7 +163,7 @@ struct NoExtra
 };
 
 /// Columns of the lane geometry pair_forces hands to an extra effect:
-/// G[c][lane], the numbers of Cell::step_impl's PairGeometry.
+/// G[c][lane], the numbers of Cell::pair_forces' PairGeometry.
 enum GeometryColumn
 {
   g_branch   = 0, ///< 0..2 branch vector l [m]
@@ -328,7 +329,7 @@ select(__m256d mask, __m256d yes, __m256d no)
 }
 
 // Row I of a contact's servo stiffness term, (c_Ij l_j) l_j with c_II =
-// A_I and c_Ij = B_I (j != I) of lane q (Cell::step_impl's K_ term).
+// A_I and c_Ij = B_I (j != I) of lane q (Cell::pair_forces' K_ term).
 template <int I>
 __attribute__((target("avx2"), always_inline)) inline __m256d
 stiffness_row(const double (*A)[4], const double (*B)[4], int q, __m256d l)
@@ -405,7 +406,7 @@ struct BlockGeometry
 /// vectorised equivalent named by ExtraFor<X>; one with in_registers gets
 /// the geometry as a BlockGeometry of registers through
 /// extra.block_registers(e, g, X) instead and stores it only if it needs it);
-/// they are added to the contact forces as Cell::step_impl does (contact + X). Without
+/// they are added to the contact forces as Cell::pair_forces does (contact + X). Without
 /// Extra, blocks of 4 pairs of which none touches only reset the springs; with it, blocks
 /// of which none is in range.
 ///
@@ -416,7 +417,7 @@ struct BlockGeometry
 /// of squares in x, y, z order), so they are bit for bit the scalar loop's.
 /// Rows of 4 in registers: row i of a sum gets f_i l (a broadcast times the
 /// branch row), so no transposes are needed.
-// Mirrors Cell::step_impl's pair loop and LinearContact::apply (see the top).
+// Mirrors Cell::pair_forces' scalar loop and LinearContact::apply (see the top).
 template <bool Measure = false, typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
 pair_forces(Entry *pairs,
@@ -489,7 +490,7 @@ pair_forces(Entry *pairs,
     const __m256d r1 = column3(xa[0], xa[1], xa[2], xa[3]);
     const __m256d r2 = column3(xb[0], xb[1], xb[2], xb[3]);
 
-    // geometry (as Cell::step_impl)
+    // geometry (as Cell::pair_forces)
     const __m256d d2    = add(add(mul(lx, lx), mul(ly, ly)), mul(lz, lz));
     const __m256d reach = add(add(r1, r2), range);
     const __m256d d     = _mm256_sqrt_pd(d2);
@@ -609,7 +610,7 @@ pair_forces(Entry *pairs,
     }
     if constexpr (Extra::active)
     {
-      // the pair geometry lane by lane, as Cell::step_impl builds it
+      // the pair geometry lane by lane, as Cell::pair_forces builds it
       const BlockGeometry bg{{lx, ly, lz},
                              d,
                              {nx, ny, nz},
@@ -724,13 +725,13 @@ pair_forces(Entry *pairs,
   return m;
 }
 
-/// One unmeasured step of the integration of Cell::step_impl for the spheres
+/// One unmeasured step of the integration of Cell::integrate for the spheres
 /// [0, n - 1) (the last is left to the scalar loop, so 4-double reads stay in
 /// the arrays): local damping, leapfrog update of v, w and x, displacement
 /// since the build. Each sphere is one register row (x, y, z, -); the same
 /// scalar operations in the same order as the cell's loop. Call only if
 /// supported().
-// Mirrors Cell::step_impl's integration loop and LocalDamping::apply.
+// Mirrors Cell::integrate's scalar loop and LocalDamping::apply.
 template <bool Measure = false>
 __attribute__((target("avx2"), noinline)) IntegrateResult
 integrate(std::size_t n, const IntegrateInput &in)
