@@ -1,5 +1,7 @@
 #include "coupling/io/hdf5_file.h"
 
+#include "macro/atomic_file.h"
+
 #include <filesystem>
 #include <numeric>
 #include <unistd.h>
@@ -612,11 +614,14 @@ void File::commit_as(const std::string &target)
   std::string error;
   if (ctx_->rank == 0 && target != written_)
   {
-    std::error_code ec;
-    std::filesystem::rename(written_, target, ec);
-    if (ec)
+    try
     {
-      error = "cannot rename " + written_ + " to " + target + ": " + ec.message();
+      macro::publish_file(written_, target); // fsync, rename, fsync the directory
+    }
+    catch (const std::runtime_error &e)
+    {
+      error = e.what();
+      std::error_code ec;
       std::filesystem::remove(written_, ec);
     }
   }

@@ -11,6 +11,7 @@
 #include "coupling/point/scenes.h"
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
+#include "macro/atomic_file.h"
 #include "micro/capillary/suction.h"
 #include "micro/packing.h"
 
@@ -409,43 +410,25 @@ class OutputSet
   fs::path tmp(const std::string &name) const { return dir_ / (".rve." + name + ".tmp"); }
   void commit()
   {
-    for (auto &f : files_)
-    {
-      std::ofstream o(tmp(f.first));
-      o << f.second->str();
-      o.close();
-      if (!o)
-      {
-        const std::string why = os_reason();
-        remove_temporaries();
-        throw std::runtime_error("rve: cannot write " + tmp(f.first).string() + ": " +
-                                 why);
-      }
-    }
     // summary.json last: a reader that finds the new summary finds the new rest
+    // (macro/atomic_file.h: all temporaries written and synced, then renamed)
     std::stable_partition(files_.begin(),
                           files_.end(),
                           [](const auto &f) { return f.first != "summary.json"; });
+    std::vector<macro::AtomicFile> all;
     for (auto &f : files_)
+      all.push_back({(dir_ / f.first).string(), f.second->str(), tmp(f.first).string()});
+    try
     {
-      std::error_code ec;
-      fs::rename(tmp(f.first), dir_ / f.first, ec);
-      if (ec)
-      {
-        remove_temporaries();
-        throw std::runtime_error("rve: cannot rename " + tmp(f.first).string() + " to " +
-                                 f.first + ": " + ec.message());
-      }
+      macro::write_files_atomically(all);
+    }
+    catch (const std::runtime_error &e)
+    {
+      throw std::runtime_error(std::string("rve: ") + e.what());
     }
   }
 
  private:
-  void remove_temporaries()
-  {
-    std::error_code ec;
-    for (auto &f : files_)
-      fs::remove(tmp(f.first), ec);
-  }
   fs::path dir_;
   std::vector<std::pair<std::string, std::unique_ptr<std::ostringstream>>> files_;
 };
