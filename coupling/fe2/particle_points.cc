@@ -1,5 +1,6 @@
 #include "coupling/fe2/particle_points.h"
 
+#include "coupling/io/csv_units.h"
 #include "coupling/io/histories.h"
 #include "coupling/point/dem_point.h"
 #include "macro/atomic_file.h"
@@ -29,8 +30,8 @@ Fe2ParticleOutput<dim>::Fe2ParticleOutput(const Fe2Parameters &p,
     , dir_(dir + "/particles")
     , root_(dealii::Utilities::MPI::this_mpi_process(problem.communicator()) == 0)
 {
-  points_csv_ = "step,series,point,utilisation,spheres,lines,contacts,bridges,"
-                "measured_contacts,measured_bridges\n";
+  points_csv_ = with_units_line("step,series,point,utilisation,spheres,lines,contacts,"
+                                "bridges,measured_contacts,measured_bridges\n");
   if (p_.particle_interval == 0)
     return;
   if (root_)
@@ -45,7 +46,7 @@ Fe2ParticleOutput<dim>::Fe2ParticleOutput(const Fe2Parameters &p,
       std::string line;
       std::getline(in, line);
       while (std::getline(in, line))
-        if (!line.empty() && std::stoull(line) <= restart_step)
+        if (!line.empty() && line[0] != '#' && std::stoull(line) <= restart_step)
           points_csv_ += line + "\n";
     }
   }

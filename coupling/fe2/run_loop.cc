@@ -5,6 +5,7 @@
 #include "coupling/app/provenance.h"
 #include "coupling/fe2/particle_points.h"
 #include "coupling/io/checkpoint.h"
+#include "coupling/io/csv_units.h"
 #include "coupling/io/histories.h"
 #include "macro/atomic_file.h"
 #include "macro/limit_analysis.h"
@@ -30,9 +31,11 @@ namespace
 {
 using namespace dealii;
 
-void write_atomically(const std::string &name, const std::string &text)
+/// curve.csv as written: the rows with the units line after the header
+/// (coupling/io/csv_units.h; the reaction of a 3D model is a force).
+std::string curve_file(const std::string &curve, const int dim)
 {
-  macro::write_file_atomically(name, text);
+  return with_units_line(curve, {{"reaction", dim == 2 ? "N/m" : "N"}});
 }
 
 /// The values of `column` in the rows of `stage` of a curve.csv text (its
@@ -145,7 +148,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
   if (root)
   {
     std::filesystem::create_directories(dir);
-    write_atomically(dir + "/used.prm", used_prm);
+    macro::write_file_atomically(dir + "/used.prm", used_prm);
   }
   MPI_Barrier(comm);
 
@@ -411,7 +414,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     curve << '\n';
     if (root)
     {
-      write_atomically(dir + "/curve.csv", curve.str());
+      macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
       const double f   = std::max(1e-9, i.load_factor / stage_end);
       const double t   = wall.wall_time();
       const double eta = t * (1.0 - f) / f;
@@ -614,7 +617,8 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
                     << wall.wall_time() << '\n';
               if (root)
               {
-                write_atomically(dir + "/curve.csv", curve.str());
+                macro::write_file_atomically(dir + "/curve.csv",
+                                             curve_file(curve.str(), dim));
                 std::fprintf(
                     stderr,
                     "[fe2] strength reduction trial %u  F %.4f  %s  elapsed %.1f s\n",
@@ -719,7 +723,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
 
   if (root)
   {
-    write_atomically(dir + "/curve.csv", curve.str());
+    macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
     const double measured = srm                       ? res.factor_of_safety
                             : ld.type == "settlement" ? res.limit_pressure
                                                       : res.limit_gravity_factor;
@@ -767,7 +771,7 @@ Fe2Result run_fe2_with(const Fe2Parameters &p,
     split["setup"]                = num(res.split.setup);
     js["wall_time_s"]             = num(res.wall_time);
     js["provenance"]              = run_provenance;
-    write_atomically(dir + "/summary.json", json_text(js));
+    macro::write_file_atomically(dir + "/summary.json", json_text(js));
   }
   return res;
 }

@@ -41,6 +41,15 @@ void write_bridge_table(const std::string &path, const BridgeTable &table)
   f.write("rupture", table.rupture_data(), {(nr - 1) * m + 1, (ns - 1) * m + 1});
   f.write("force", table.force_data(), {nr, ns, nw});
   f.write("fields", table.field_data(), {nr, ns, nw, hsize_t(BridgeTable::n_fields)});
+  // the table's quantities are scaled by the smaller radius R1 and gamma
+  // (micro/capillary/bridge_table.h)
+  f.set_units("spec", "rad, then - (theta, ratio_max, sstar_min, sstar_max, counts)");
+  f.set_units("rupture", "- (D_rupt / R1)");
+  f.set_units("force", "- (F / (2 pi gamma R1))");
+  f.set_units(
+      "fields",
+      "- (V / R1^3, delta1 rad, delta2 rad, A / R1^2, nn_ax / R1^2, nn_tr / R1^2, "
+      "neck / R1)");
   f.commit();
 }
 

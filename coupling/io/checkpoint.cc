@@ -156,11 +156,11 @@ void write_checkpoint(const std::string &file,
   f.set_attribute("dimension", dim);
   f.set_attribute("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
   f.set_attribute("fe_degree", dh.get_fe().degree);
-  f.set_attribute("n_active_cells",
-                  double(problem.triangulation().n_global_active_cells()));
-  f.set_attribute("n_dofs", double(dh.n_dofs()));
+  f.set_attribute("n_active_cells", problem.triangulation().n_global_active_cells());
+  f.set_attribute("n_dofs", dh.n_dofs());
   f.set_attribute("quadrature_points_per_cell", n_q);
   f.write_string("parameters", fingerprint);
+  f.set_units("parameters", "text");
   {
     const auto mesh = f.create_group("mesh");
     mesh.write_distributed("cell_id", ids, {hsize_t(std::tuple_size_v<Binary>)});
@@ -170,6 +170,11 @@ void write_checkpoint(const std::string &file,
     pts.write_distributed("length", lengths, {n_q});
     pts.write_distributed("was_failed", failed, {n_q});
     pts.write_distributed("state", points);
+    mesh.set_units("cell_id", "- (deal.II CellId binary)");
+    sol.set_units("cell_dofs", "m (displacement degrees of freedom of each cell)");
+    pts.set_units("length", "- (numbers of each point's state record)");
+    pts.set_units("was_failed", "- (0 or 1)");
+    pts.set_units("state", "mixed: each point's save() record (SI; docs/fe2.md)");
     const auto load = f.create_group("load");
     visit_scalars(state,
                   [&](const char *name, const auto &v)
@@ -178,10 +183,16 @@ void write_checkpoint(const std::string &file,
     load.set_attribute("reaction", problem.footing_reaction());
     load.write_string("message", state.stage_state.result.message);
     load.write_string("curve", state.curve);
+    load.set_units("message", "text");
+    load.set_units(
+        "curve", "text (curve.csv so far; its units line is added on writing the file)");
     if (!state.driver_counters.empty())
+    {
       load.write("driver_counters",
                  state.driver_counters,
                  {hsize_t(state.driver_counters.size())});
+      load.set_units("driver_counters", "- (the driver's running totals)");
+    }
     const auto out = f.create_group("output");
     std::vector<double> times;
     std::string names;
@@ -192,6 +203,8 @@ void write_checkpoint(const std::string &file,
     }
     out.write("pvd_time", times, {times.size()});
     out.write_string("pvd_file", names);
+    out.set_units("pvd_time", "- (the .pvd time of each fields output: its global step)");
+    out.set_units("pvd_file", "text");
   }
   f.commit();
 }

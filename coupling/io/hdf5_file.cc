@@ -81,6 +81,13 @@ double broadcast(double v, MPI_Comm comm)
   return v;
 }
 
+long long broadcast(long long v, MPI_Comm comm)
+{
+  if (comm != MPI_COMM_NULL)
+    MPI_Bcast(&v, 1, MPI_LONG_LONG, 0, comm);
+  return v;
+}
+
 std::string shape(const std::vector<hsize_t> &d)
 {
   std::string s;
@@ -476,6 +483,61 @@ void Node::set_attribute(const std::string &name, const double number) const
                  H5Aclose);
   if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0)
     fail("cannot write attribute " + where_ + name);
+}
+
+void Node::set_attribute(const std::string &name, const long long number) const
+{
+  quiet();
+  const long long value = broadcast(number, ctx_->comm);
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Handle a(
+      H5Acreate2(
+          id_.get(), name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+      H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_LLONG, &value) < 0)
+    fail("cannot write attribute " + where_ + name);
+}
+
+void Node::set_units(const std::string &name, const std::string &units) const
+{
+  quiet();
+  if (!exists(name))
+    fail("cannot set the units of " + where_ + name + ": no such dataset");
+  const std::string value = broadcast(units, ctx_->comm);
+  if (H5Aexists_by_name(id_.get(), name.c_str(), "units", H5P_DEFAULT) > 0 &&
+      H5Adelete_by_name(id_.get(), name.c_str(), "units", H5P_DEFAULT) < 0)
+    fail("cannot replace attribute units of " + where_ + name);
+  const Handle type = string_type(value.size() + 1);
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Handle a(H5Acreate_by_name(id_.get(),
+                                   name.c_str(),
+                                   "units",
+                                   type.get(),
+                                   space.get(),
+                                   H5P_DEFAULT,
+                                   H5P_DEFAULT,
+                                   H5P_DEFAULT),
+                 H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), type.get(), value.c_str()) < 0)
+    fail("cannot write attribute units of " + where_ + name);
+}
+
+std::string Node::units(const std::string &name) const
+{
+  quiet();
+  if (H5Aexists_by_name(id_.get(), name.c_str(), "units", H5P_DEFAULT) <= 0)
+    return "";
+  const Handle a(
+      H5Aopen_by_name(id_.get(), name.c_str(), "units", H5P_DEFAULT, H5P_DEFAULT),
+      H5Aclose);
+  const Handle ft(H5Aget_type(a.get()), H5Tclose);
+  if (!a.valid() || H5Tget_class(ft.get()) != H5T_STRING)
+    fail("attribute units of " + where_ + name + " is not a string");
+  std::string v(H5Tget_size(ft.get()), '\0');
+  const Handle mt = string_type(v.size());
+  if (H5Aread(a.get(), mt.get(), v.data()) < 0)
+    fail("cannot read attribute units of " + where_ + name);
+  return v.c_str();
 }
 
 std::string Node::string_attribute(const std::string &name) const

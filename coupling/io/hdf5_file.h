@@ -1,4 +1,4 @@
-// The one HDF5 layer of the project (DESIGN.md: one HDF5 library per process,
+// The one HDF5 layer of the project (docs/design.md: one HDF5 library per process,
 // the MPI build that deal.II links). RAII handles over the C API; typed
 // reads and writes of n-D arrays of double and integers, string datasets and
 // string/number attributes; serial files or MPI-parallel files (MPI-IO,
@@ -143,6 +143,19 @@ class Node
     set_attribute(name, std::string(value));
   }
   void set_attribute(const std::string &name, double value) const;
+  /// An integer attribute, stored as a 64-bit integer (counts, indices).
+  void set_attribute(const std::string &name, long long value) const;
+  template <class I, std::enable_if_t<std::is_integral_v<I>, int> = 0>
+  void set_attribute(const std::string &name, I value) const
+  {
+    set_attribute(name, static_cast<long long>(value));
+  }
+  /// The string attribute "units" of dataset `name` (replaced if present):
+  /// every dataset the project writes carries one ("Pa", "m", "-" for
+  /// dimensionless numbers and counts, "text", or what a record holds).
+  void set_units(const std::string &name, const std::string &units) const;
+  /// The "units" attribute of dataset `name` ("" when it has none).
+  std::string units(const std::string &name) const;
   bool has_attribute(const std::string &name) const;
   std::string string_attribute(const std::string &name) const;
   double number_attribute(const std::string &name) const;

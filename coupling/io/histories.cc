@@ -30,6 +30,46 @@ const char *steps[]              = {"steps/global_step",
                                     "steps/settlement",
                                     "steps/pressure"};
 constexpr unsigned int n_tensors = 5, n_scalars = 9, n_steps = 5;
+// the units attribute of each dataset; counts and flags are integers (int32,
+// contacts and bridges -1 where the point has no DEM cell), the step number
+// unsigned 64-bit, the rest double
+const char *scalar_units[n_scalars]       = {"Pa",
+                                             "Pa",
+                                             "-",
+                                             "- (0 or 1)",
+                                             "-",
+                                             "-",
+                                             "-",
+                                             "- (count; -1: no DEM cell at the point)",
+                                             "- (count; -1: no DEM cell at the point)"};
+constexpr bool scalar_is_count[n_scalars] = {
+    false, false, false, true, false, false, false, true, true};
+const char *step_units[n_steps] = {"-", "-", "-", "m", "Pa"};
+
+/// The units attribute of every dataset of a histories file (also of a file
+/// written before they were added, when a restart continues it).
+void label_datasets(const h5::File &f)
+{
+  f.set_units("points/cell_id", "- (deal.II CellId binary)");
+  f.set_units("points/quadrature_index", "-");
+  f.set_units("points/x", "m");
+  for (const char *n : tensors)
+    f.set_units(n, "Pa (xx yy zz xy xz yz, compression positive)");
+  for (unsigned int k = 0; k < n_scalars; ++k)
+    f.set_units(scalars[k], scalar_units[k]);
+  for (unsigned int k = 0; k < n_steps; ++k)
+    f.set_units(steps[k], step_units[k]);
+}
+
+/// A count column as integers: NaN (a point without a DEM cell) as -1.
+std::vector<int> as_counts(const std::vector<double> &v)
+{
+  std::vector<int> c;
+  c.reserve(v.size());
+  for (const double x : v)
+    c.push_back(std::isfinite(x) ? int(std::lround(x)) : -1);
+  return c;
+}
 const unsigned int voigt[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
 
 /// Points that record themselves (DEM points), else the continuum record.
@@ -166,9 +206,9 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     auto &f = *file_;
     f.set_attribute("format", format_tag);
     f.set_attribute("dimension", dim);
-    f.set_attribute("n_points", double(P));
+    f.set_attribute("n_points", P);
     f.set_attribute("sign_convention", "compression positive");
-    f.set_attribute("units", "Pa for stresses and suction, m for x and settlement");
+    f.set_attribute("units", "per dataset: the attribute units of each");
     f.set_attribute("tensor_components", "xx yy zz xy xz yz");
     {
       const auto pts  = f.create_group("points");
@@ -189,10 +229,15 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     }
     for (const char *n : tensors)
       f.template create_dataset<double>(n, {0, P, 6}, {H5S_UNLIMITED, P, 6}, {1, P, 6});
-    for (const char *n : scalars)
-      f.template create_dataset<double>(n, {0, P}, {H5S_UNLIMITED, P}, {1, P});
-    for (const char *n : steps)
-      f.template create_dataset<double>(n, {0}, {H5S_UNLIMITED}, {64});
+    for (unsigned int k = 0; k < n_scalars; ++k)
+      if (scalar_is_count[k])
+        f.template create_dataset<int>(scalars[k], {0, P}, {H5S_UNLIMITED, P}, {1, P});
+      else
+        f.template create_dataset<double>(scalars[k], {0, P}, {H5S_UNLIMITED, P}, {1, P});
+    f.template create_dataset<unsigned long long>(steps[0], {0}, {H5S_UNLIMITED}, {64});
+    for (unsigned int k = 1; k < n_steps; ++k)
+      f.template create_dataset<double>(steps[k], {0}, {H5S_UNLIMITED}, {64});
+    label_datasets(f);
     return;
   }
   // Restart: continue the histories of restart_dir with its first `rows` rows.
@@ -222,6 +267,7 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     f.set_extent(n, {rows, P});
   for (const char *n : steps)
     f.set_extent(n, {rows});
+  label_datasets(f);
   rows_ = rows;
 }
 
@@ -278,7 +324,10 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
   for (unsigned int k = 0; k < n_scalars; ++k)
   {
     f.set_extent(scalars[k], {row + 1, P});
-    f.write_blocks(scalars[k], s[k], st, ct);
+    if (scalar_is_count[k])
+      f.write_blocks(scalars[k], as_counts(s[k]), st, ct);
+    else
+      f.write_blocks(scalars[k], s[k], st, ct);
   }
   const double sv[n_steps] = {double(info.global_step),
                               info.load_factor,
@@ -286,7 +335,13 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
                               info.settlement,
                               info.pressure};
   const bool root = Utilities::MPI::this_mpi_process(problem_.communicator()) == 0;
-  for (unsigned int k = 0; k < n_steps; ++k)
+  f.set_extent(steps[0], {row + 1});
+  f.write_block(steps[0],
+                root ? std::vector<unsigned long long>{info.global_step}
+                     : std::vector<unsigned long long>{},
+                {row},
+                {root ? 1u : 0u});
+  for (unsigned int k = 1; k < n_steps; ++k)
   {
     f.set_extent(steps[k], {row + 1});
     f.write_block(steps[k],

@@ -56,6 +56,13 @@ void save_packing(const micro::Packing &p,
   if (!p.spin.empty())
     f.write("spin", flatten(p.spin), {n, 3});
   f.set_attribute("format", format_tag);
+  f.set_units("cell", "m");
+  f.set_units("position", "m");
+  f.set_units("radius", "m");
+  if (!p.velocity.empty())
+    f.set_units("velocity", "m/s");
+  if (!p.spin.empty())
+    f.set_units("spin", "rad/s");
   f.commit();
 }
 

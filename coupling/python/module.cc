@@ -3,6 +3,7 @@
 // rve runs from a .prm file. Cells: cells.cc; DEM material points: point.cc.
 #include "coupling/app/cli.h"
 #include "coupling/app/provenance.h"
+#include "coupling/io/csv_units.h"
 #include "coupling/io/packing_io.h"
 #include "coupling/python/bindings.h"
 #include "coupling/rve/bridge_command.h"
@@ -168,6 +169,14 @@ void bind_packing(py::module_ &m)
         &coupling::load_packing,
         py::arg("file"),
         "Read an HDF5 packing written by save_packing or rve's Packing/Save as.");
+  m.def(
+      "csv_units_line",
+      [](const std::string &header) { return coupling::csv_units_line(header); },
+      py::arg("header"),
+      "The '# units: ...' line (with its newline) that follows the header of every "
+      "CSV file of the programs: one unit per comma-separated column of `header` "
+      "(Pa, m, s, J, 1/s, deg; '-' dimensionless or a count; 'text'; '?' for a "
+      "column the project does not know). coupling/io/csv_units.h.");
 }
 
 void bind_bridge(py::module_ &m)

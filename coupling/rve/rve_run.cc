@@ -5,6 +5,7 @@
 #include "coupling/app/run_log.h"
 #include "coupling/io/cell_state_io.h"
 #include "coupling/io/checkpoint.h"
+#include "coupling/io/csv_units.h"
 #include "coupling/io/hdf5_file.h"
 #include "coupling/io/packing_io.h"
 #include "coupling/io/particle_output.h"
@@ -802,19 +803,20 @@ inline void advance(micro::WetCell &c, std::uint64_t n, Mat3 &L_last)
 void write_history(std::ostream &o, const std::vector<Row> &rows)
 {
   const char *c = "xyz";
-  o << "step,time";
+  std::ostringstream h;
+  h << "step,time";
   for (const char *t : {"eps", "sig"})
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        o << ',' << t << '_' << c[i] << c[j];
-  o << ",p,q,lode_deg,porosity,coordination,unbalanced,kinetic_energy,inertial_number";
+        h << ',' << t << '_' << c[i] << c[j];
+  h << ",p,q,lode_deg,porosity,coordination,unbalanced,kinetic_energy,inertial_number";
   if (!rows.empty() && !rows.front().wall.empty())
     for (const char *n : wall_columns)
-      o << ',' << n;
+      h << ',' << n;
   if (!rows.empty() && !rows.front().wet.empty())
     for (const std::string &n : wet_history_columns())
-      o << ',' << n;
-  o << '\n';
+      h << ',' << n;
+  o << h.str() << '\n' << csv_units_line(h.str()); // coupling/io/csv_units.h
   for (const Row &r : rows)
   {
     o << r.step << ',' << r.time;
@@ -1012,10 +1014,16 @@ void write_path_checkpoint(const std::string &file,
   m.insert(m.end(), ck.L_last.data(), ck.L_last.data() + 9);
   f.write("e0_and_L_last", m, {2, 3, 3});
   f.set_attribute("t0", ck.t0);
-  f.set_attribute("n0", static_cast<double>(ck.n0));
+  f.set_attribute("n0", ck.n0);
   f.set_attribute("porosity0", ck.porosity0);
   f.set_attribute("particle_steps", ck.particle_steps);
   f.set_attribute("wall_before", ck.wall_before);
+  f.set_units("parameters", "text");
+  f.set_units("summary_head", "text");
+  f.set_units("base_packing", "mixed: the packing record (SI: m, m/s, rad/s)");
+  f.set_units("cell_state", "mixed: the micro::CellState record (SI)");
+  f.set_units("rows", "the history.csv columns of each row (history.csv units line)");
+  f.set_units("e0_and_L_last", "- (strain), 1/s (velocity gradient)");
   f.commit();
 }
 

@@ -63,7 +63,7 @@ out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
 def curve(name):
     # (settlement, pressure) of the footing stage's steps
     return [(float(x["settlement_m"]), float(x["pressure_Pa"]))
-            for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))
+            for x in csv.DictReader(l for l in open(f"{out}/{name}/curve.csv") if l[:1] != "#")
             if x["stage"] == "footing"]
 def tail(name, span=0.03):
     # FE² curve over its last `span` of settlement: mean pressure and the slope

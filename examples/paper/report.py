@@ -146,7 +146,7 @@ def read_run(run):
         if "lode_limit_states" not in c["summary"]:
             sys.exit(f"report.py: {d}/summary.json has no lode_limit_states (an older rve: rerun the case)")
         with open(os.path.join(d, "history.csv")) as f:
-            c["rows"] = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+            c["rows"] = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(l for l in f if l[:1] != "#")]
         try:
             c["cpu"] = float(open(os.path.join(d, "cpu_s")).read())
         except (OSError, ValueError):

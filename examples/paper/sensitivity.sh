@@ -56,7 +56,7 @@ out, dst, variants = sys.argv[1], sys.argv[2], sys.argv[3:]
 def case(v, n):
     d = os.path.join(out, v, "seed1", "cases", n)
     s = json.load(open(os.path.join(d, "summary.json")))
-    r0 = next(csv.DictReader(open(os.path.join(d, "history.csv"))))
+    r0 = next(csv.DictReader(l for l in open(os.path.join(d, "history.csv")) if l[:1] != "#"))
     cpu = float(open(os.path.join(d, "cpu_s")).read())
     return s, r0, cpu
 L = ["# Sensitivity to the contact stiffness and the loading rate\n",

@@ -33,8 +33,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def read_curve(path):
     """curve.csv as {column: list}; numbers as float, other cells as text."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    with open(path, newline="") as f:  # the "# units:" line is a comment
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     if not rows:
         sys.exit(f"{path}: no rows")
 

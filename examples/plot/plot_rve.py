@@ -43,8 +43,8 @@ STRAINS = {
 
 def read_history(path):
     """Columns of a history.csv as float arrays; exits naming a missing column."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+    with open(path, newline="") as f:  # the "# units:" line is a comment
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
     if len(rows) < 2:
         sys.exit(f"{path}: no rows")
     header = rows[0]

@@ -106,6 +106,8 @@ def write_history(path, history):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
+        # the units line of every CSV of the programs (coupling/io/csv_units.h)
+        f.write(uf.csv_units_line(",".join(header)).rstrip("\n") + w.dialect.lineterminator)
         for r in history:
             row = [r["step"], r["time"]]
             row += list(r["strain"].reshape(9)) + list(r["stress"].reshape(9))

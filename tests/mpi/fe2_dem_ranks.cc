@@ -48,6 +48,8 @@ std::vector<std::vector<double>> curve(const std::string &dir)
   std::getline(in, line);
   while (std::getline(in, line))
   {
+    if (line.rfind("#", 0) == 0)
+      continue; // the units line (coupling/io/csv_units.h)
     std::stringstream ss(line);
     std::vector<double> r;
     for (std::string v; std::getline(ss, v, ',');)
@@ -74,6 +76,8 @@ run(MPI_Comm comm, const std::string &dir, const std::string &coupling = "")
     std::getline(in, line);
     while (std::getline(in, line))
     {
+      if (line.rfind("#", 0) == 0)
+        continue; // the units line
       std::stringstream ss(line);
       std::string v;
       for (int k = 0; k < 7; ++k)

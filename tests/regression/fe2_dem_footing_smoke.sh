@@ -29,7 +29,7 @@ grep -q "imbalance" log.txt || { echo "FAIL no DEM progress"; fail=1; }
 grep -q "dem_Sr" out/fields_0000.0.vtu || { echo "FAIL no DEM fields"; fail=1; }
 python3 - <<'PY' || fail=1
 import csv, json
-rows = list(csv.DictReader(open("out/curve.csv")))
+rows = list(csv.DictReader(l for l in open("out/curve.csv") if l[:1] != "#"))
 for c in ["dem_trials", "dem_steps", "dem_points_run", "dem_warnings", "dem_s_max",
           "dem_s_mean", "imbalance", "particle_steps_per_s"]:
     assert c in rows[0], c

@@ -54,7 +54,7 @@ import csv, json
 timing = {"wall_time_s", "dem_s_max", "dem_s_mean", "imbalance", "particle_steps_per_s",
           "weight_imbalance_before", "weight_imbalance_after", "weight_cell_max"}
 def curve(d):
-    return [{k: v for k, v in r.items() if k not in timing} for r in csv.DictReader(open(d + "/curve.csv"))]
+    return [{k: v for k, v in r.items() if k not in timing} for r in csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#")]
 keys = ["peak_pressure_Pa", "limit_reaction", "settlement_at_end_m", "steps", "newton_iterations"]
 dem_keys = ["trials", "steps", "warnings"]
 def summary(d):

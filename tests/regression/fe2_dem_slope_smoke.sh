@@ -20,7 +20,7 @@ for f in curve.csv summary.json fields.pvd histories.h5 used.prm; do
 done
 python3 - <<'PY' || fail=1
 import csv, json
-rows = [r for r in csv.DictReader(open("out/curve.csv")) if r["stage"] == "gravity"]
+rows = [r for r in csv.DictReader(l for l in open("out/curve.csv") if l[:1] != "#") if r["stage"] == "gravity"]
 assert rows and abs(float(rows[-1]["gravity_factor"]) - 0.5) < 1e-12, rows
 for r in rows:
     assert float(r["dem_trials"]) > 0, r

@@ -19,7 +19,7 @@ done
 grep -q "ETA" log.txt || { echo "FAIL no progress with ETA"; fail=1; }
 python3 - <<'PY' || fail=1
 import csv, json, sys
-rows = list(csv.DictReader(open("out/curve.csv")))
+rows = list(csv.DictReader(l for l in open("out/curve.csv") if l[:1] != "#"))
 need = ["step", "stage", "load_factor", "gravity_factor", "settlement_m", "reaction", "pressure_Pa",
         "newton_iterations", "newton_at_floor", "residual_ratio", "cuts", "failed_share", "new_failed_share", "max_utilisation",
         "band_to_surface", "wall_time_s", "max_displacement_m", "kinetic_energy_ratio"]

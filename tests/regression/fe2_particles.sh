@@ -55,7 +55,7 @@ for run, wet in (("dry", False), ("wet", True)):
     util = h["state/utilisation"][:]
     hc = h["state/contacts"][:]
     n = json.load(open(run + "/summary.json"))["dem"]["spheres_per_cell"]
-    rows = list(csv.DictReader(open(run + "/particles/points.csv")))
+    rows = list(csv.DictReader(l for l in open(run + "/particles/points.csv") if l[:1] != "#"))
     series = sorted({r["series"] for r in rows})
     want = ["point_0", "point_17", "point_31"] if not wet else ["largest_utilisation"]
     check(series == want, "%s: series %s, expected %s" % (run, series, want))

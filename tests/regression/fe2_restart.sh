@@ -36,7 +36,7 @@ run 1 r1b --restart r1 > r1.b.log 2>&1 || { echo "FAIL 1-rank restart"; tail -5 
 python3 - <<'PY' || fail=1
 import csv, json
 def curve(d):
-    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(open(d + "/curve.csv"))]
+    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#")]
 def summary(d):
     j = json.load(open(d + "/summary.json")); j.pop("wall_time_s"); j.pop("wall_time_split_s", None); j.pop("provenance"); return j
 ref, refs = curve("full"), summary("full")
@@ -67,7 +67,7 @@ PY
 # restarted runs' histories equal the uninterrupted one's (bit for bit).
 /usr/bin/python3 - <<'PY' || fail=1
 import csv, h5py, numpy as np
-rows = list(csv.DictReader(open("full/curve.csv")))
+rows = list(csv.DictReader(l for l in open("full/curve.csv") if l[:1] != "#"))
 f = h5py.File("full/histories.h5", "r")
 assert f.attrs["sign_convention"] == b"compression positive"
 S, P = len(rows), int(f.attrs["n_points"])

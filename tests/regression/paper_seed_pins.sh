@@ -33,7 +33,7 @@ assert ref["spheres"] == 500 and 1 in ref["seeds"], (ref["spheres"], ref["seeds"
 def summary(n):
     return json.load(open(os.path.join(cases, n, "summary.json")))
 def row0(n):
-    return next(csv.DictReader(open(os.path.join(cases, n, "history.csv"))))
+    return next(csv.DictReader(l for l in open(os.path.join(cases, n, "history.csv")) if l[:1] != "#"))
 lls = lambda n, m, c: summary(n)["lode_limit_states"][m][c]["friction_angle_deg"]
 got = {"case/tx_p_10/dry/none/phi_deg": lls("tx_p_10", "stress", "none")}
 for c in ("none", "mohr_coulomb", "matsuoka_nakai", "lade_duncan"):

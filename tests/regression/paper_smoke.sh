@@ -51,7 +51,7 @@ for n, sr in res["initial_Sr_percent"].items():
 for k in ("none", "mohr_coulomb", "matsuoka_nakai", "lade_duncan"):
     v = res["stats"]["case/ss_p_10/dry/%s/phi_deg" % k]["mean"]
     assert math.isfinite(v) and 0 < v < 60, "%s: %r" % (k, v)
-rows = list(csv.DictReader(open(os.path.join(work, "run", "seed1", "cases", "tx_w_10", "history.csv"))))
+rows = list(csv.DictReader(l for l in open(os.path.join(work, "run", "seed1", "cases", "tx_w_10", "history.csv")) if l[:1] != "#"))
 for c in ("lw_xx", "lw_p", "wall_identity_residual", "wall_contacts", "box_y"):
     assert c in rows[0], "wall column %s missing" % c
 for r in rows:

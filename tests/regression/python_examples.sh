@@ -36,8 +36,8 @@ fi
 # theta = 0, ~1e-17 Pa of round-off) against 1e-9 of the largest mean stress
 if ! /usr/bin/python3 - rve/history.csv py/history.csv <<'PY'
 import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
+a = list(csv.DictReader(l for l in open(sys.argv[1]) if l[:1] != "#"))
+b = list(csv.DictReader(l for l in open(sys.argv[2]) if l[:1] != "#"))
 assert len(a) == len(b), "rows: rve %d, python %d" % (len(a), len(b))
 P = max(abs(float(r["p"])) for r in a)
 missing = [k for k in b[0] if k not in a[0]]
@@ -66,8 +66,8 @@ if ! PYTHONPATH=$mod /usr/bin/python3 "$src/examples/python/wet_shear.py" --sphe
 fi
 if ! /usr/bin/python3 - shear/history.csv shear/isotropic/history.csv <<'PY'
 import csv, sys
-s = list(csv.DictReader(open(sys.argv[1])))
-i = list(csv.DictReader(open(sys.argv[2])))
+s = list(csv.DictReader(l for l in open(sys.argv[1]) if l[:1] != "#"))
+i = list(csv.DictReader(l for l in open(sys.argv[2]) if l[:1] != "#"))
 g = -2 * float(s[-1]["eps_xy"])
 assert abs(g - 0.02) < 1e-5, "final gamma %g" % g
 for c in ("sig_yy", "sig_zz"):

@@ -32,7 +32,11 @@ for ex in isotropic triaxial_dry simple_shear_dry calibration_dry; do
     [ -s "$f" ] || { echo "FAIL $ex: $f missing"; fail=1; }
   done
   head -1 "$hist" | grep -q "^$header" || { echo "FAIL $ex: bad header"; head -1 "$hist"; fail=1; }
-  [ "$(wc -l < "$hist")" -ge 4 ] || { echo "FAIL $ex: history too short"; fail=1; }
+  [ "$(grep -vc '^#' "$hist")" -ge 4 ] || { echo "FAIL $ex: history too short"; fail=1; }
+  # the units line after the header (coupling/io/csv_units.h): one known unit per column
+  sed -n 2p "$hist" | grep -q "^# units: " || { echo "FAIL $ex: no units line"; fail=1; }
+  [ "$(sed -n 2p "$hist" | sed 's/^# units: //' | awk -F, '{print NF}')" = "$(head -1 "$hist" | awk -F, '{print NF}')" ] &&
+    ! sed -n 2p "$hist" | grep -q '?' || { echo "FAIL $ex: units line does not match the header"; fail=1; }
   for key in peak_q wall_time particle_steps_per_second; do
     grep -q "\"$key\"" "$out/summary.json" || { echo "FAIL $ex: summary lacks $key"; fail=1; }
   done
@@ -51,8 +55,8 @@ out="$work/plane_strain"
 if "$bin/rve" "$src/examples/rve/triaxial_dry.prm" --output "$out" "${small[@]}" \
      --set "Loading/Path=plane strain" --set "Loading/Target strain=0.01" \
      > plane_strain.log 2>&1; then
-  # columns: 11 eps_zz, 12 sig_xx (header above); rows after the first
-  awk -F, 'NR > 2 { if ($11 != 0) bad = "eps_zz " $11;
+  # columns: 11 eps_zz, 12 sig_xx (header above); rows after the first (line 2: units)
+  awk -F, 'NR > 3 { if ($11 != 0) bad = "eps_zz " $11;
                     if ($12 < 0.97e5 || $12 > 1.03e5) bad = "sig_xx " $12 }
            END { if (bad != "") { print "FAIL plane strain: " bad; exit 1 } }' \
       "$out/history.csv" || fail=1

@@ -27,7 +27,7 @@ if ! "$bin/rve" "$ex" --output "$work/cycle" "${small[@]}" > cycle.log 2>&1; the
 fi
 python3 - "$work/cycle/history.csv" "$work/cycle/summary.json" <<'PY' || fail=1
 import csv, json, math, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[:1] != "#"))
 levels = [100e3, 70e3, 40e3, 10e3, 40e3, 70e3, 100e3]
 assert len(rows) == len(levels), "rows %d" % len(rows)
 for r, s in zip(rows, levels):

@@ -25,7 +25,7 @@ for ex in triaxial_wet simple_shear_wet; do
   fi
   if ! python3 - "$out/history.csv" "$out/summary.json" <<'PY'
 import csv, json, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[:1] != "#"))
 need = [t + "_" + k for t in ("sigc", "sigcap", "schi", "B", "M", "clamp", "sigtot", "sigeff")
         for k in ("xx", "yy", "zz", "xy", "xz", "yz", "p", "dyx")]
 need += ["Sr", "liquid_fraction", "bridges", "contact_bridges", "distant_bridges",
@@ -58,7 +58,7 @@ if "$bin/rve" "$src/examples/rve/triaxial_wet.prm" --output "$ex" "${small[@]}" 
      --set "Output/History rows=3" --set "Capillary bridges/Model=exact" > exact.log 2>&1; then
   if python3 - "$ex/history.csv" <<'PY'
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[:1] != "#"))
 res = max(float(r["identity_residual"]) for r in rows)
 print("exact: rows %d, max identity_residual %.3g" % (len(rows), res))
 assert len(rows) >= 2 and res < 1e-10

@@ -131,7 +131,7 @@ curve_py='
 import csv, sys
 skip = {"wall_time_s"}
 def rows(d):
-    return [{k: v for k, v in r.items() if k not in skip} for r in csv.DictReader(open(d + "/curve.csv"))]
+    return [{k: v for k, v in r.items() if k not in skip} for r in csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#")]
 '
 restarts=0; finished=0
 for k in $(seq 1 "$trials"); do

@@ -39,7 +39,7 @@ mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_fe2.prm" 
   || { echo "FAIL fe2 exit $?"; tail -20 log.txt; exit 1; }
 python3 - <<'PY'
 import csv, json, math, sys
-rows = [r for r in csv.DictReader(open("out/curve.csv")) if r["stage"] == "footing"]
+rows = [r for r in csv.DictReader(l for l in open("out/curve.csv") if l[:1] != "#") if r["stage"] == "footing"]
 js = json.load(open("out/summary.json"))
 ok = True
 def check(cond, msg):

@@ -84,7 +84,7 @@ def summary(d):
         j["envelope"].pop("seconds", None)  # the calibration's wall time
     return j
 def curve(d):
-    return [{k: v for k, v in r.items() if k not in timing} for r in csv.DictReader(open(d + "/curve.csv"))]
+    return [{k: v for k, v in r.items() if k not in timing} for r in csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#")]
 for ref, got, what in [("full", "split", "continuum"), ("dfull", "dsplit", "DEM")]:
     a, b = summary(ref), summary(got)
     assert a == b, (what, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)})

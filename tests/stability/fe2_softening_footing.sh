@@ -31,7 +31,7 @@ mpiexec -n 2 --oversubscribe "$bin/fe2" "$src/examples/footing/footing_fe2.prm" 
 python3 - <<'PY'
 import csv, json, math, sys
 def curve(d):
-    return [r for r in csv.DictReader(open(f"{d}/curve.csv")) if r["stage"] == "footing"]
+    return [r for r in csv.DictReader(l for l in open(f"{d}/curve.csv") if l[:1] != "#") if r["stage"] == "footing"]
 soft, res = curve("soft"), curve("res")
 js = json.load(open("soft/summary.json"))
 ok = True

@@ -104,7 +104,7 @@ def main():
     run = sys.argv[1]
     wet = "--wet" in sys.argv
     interval = int(sys.argv[sys.argv.index("--interval") + 1])
-    rows = list(csv.DictReader(open(os.path.join(run, "history.csv"))))
+    rows = list(csv.DictReader(l for l in open(os.path.join(run, "history.csv")) if l[:1] != "#"))
     summary = json.load(open(os.path.join(run, "summary.json")))
     n = summary["spheres"]
     pdir = os.path.join(run, "particles")

@@ -45,7 +45,7 @@ for h in 0.004 0.002 0.001; do run "ix_$h" impl-ex "$h"; done
 python3 - <<'PY'
 import csv, sys
 def curve(d):
-    return [r for r in csv.DictReader(open(f"{d}/curve.csv")) if r["stage"] == "footing"]
+    return [r for r in csv.DictReader(l for l in open(f"{d}/curve.csv") if l[:1] != "#") if r["stage"] == "footing"]
 def at(rows, s):
     for r in rows:
         if abs(float(r["settlement_m"]) - s) < 1e-9:

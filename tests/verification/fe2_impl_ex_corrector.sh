@@ -52,7 +52,7 @@ run acc_0 "${corrector[@]}" --set "Macro/IMPL-EX acceleration=0" \
 python3 - <<'PY'
 import csv, json, sys
 def curve(d):
-    return [r for r in csv.DictReader(open(f"{d}/curve.csv")) if r["stage"] == "footing"]
+    return [r for r in csv.DictReader(l for l in open(f"{d}/curve.csv") if l[:1] != "#") if r["stage"] == "footing"]
 def at(rows, s):
     for r in rows:
         if abs(float(r["settlement_m"]) - s) < 1e-9:
