@@ -57,6 +57,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unsat_fe2_version.h>
 #include <vector>
 
 namespace
@@ -291,6 +292,8 @@ void run_scene(const std::string &scene,
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("trial_cost", argc, argv))
+    return 0;
   try
   {
     if (argc < 2)

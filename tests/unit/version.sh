@@ -12,7 +12,7 @@ rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
 version=$(sed -n 's/^project(unsat_fe2 VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
 [ -n "$version" ] || { echo "FAIL: no project version in CMakeLists.txt"; exit 1; }
 fail=0
-for exe in rve fe2 dem_bench bridge_bench trial_roughness; do
+for exe in rve fe2 dem_bench bridge_bench trial_roughness trial_cost; do
   out=$("$bin/$exe" --version 2> err.txt); rc=$?
   if [ $rc != 0 ] || [ -s err.txt ]; then
     echo "FAIL $exe --version: exit $rc, stderr: $(cat err.txt)"; fail=1; continue
