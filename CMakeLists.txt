@@ -27,11 +27,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED) # summary.json (coupling/app/json.h)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
-# One HDF5 per process: the OpenMPI build that deal.II links (DESIGN.md).
+# One HDF5 per process: the OpenMPI build that deal.II links (docs/design.md).
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
+include(GNUInstallDirs)
+# Headers install under include/unsat_fe2 (#include "micro/cell.h" as in the tree).
+set(UNSAT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/unsat_fe2)
 include(cmake/UnsatTargets.cmake)
 
 # `--version` of every executable (and unsat_fe2.__version__): the project
@@ -78,12 +81,17 @@ inline bool print_version_if_asked(const char *name, int argc, char **argv)
 } // namespace unsat_fe2
 ]] @ONLY)
 add_library(unsat_version INTERFACE)
-target_include_directories(unsat_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(unsat_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                                                    $<INSTALL_INTERFACE:${UNSAT_INSTALL_INCLUDEDIR}>)
 
 add_subdirectory(micro)
 add_subdirectory(macro)
 add_subdirectory(coupling)
 add_subdirectory(benchmarks)
+
+# cmake --install: programs, headers, libraries, the Python module and the
+# package configuration of find_package(unsat_fe2) (docs/install.md).
+include(cmake/UnsatInstall.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -4,7 +4,8 @@
 file(GLOB_RECURSE COUPLING_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.cc)
 list(FILTER COUPLING_SOURCES EXCLUDE REGEX "^(apps|python)/")
 add_library(coupling STATIC ${COUPLING_SOURCES})
-target_include_directories(coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coupling PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                           $<INSTALL_INTERFACE:${UNSAT_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(coupling PRIVATE UNSAT_FE2_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coupling PUBLIC micro macro MPI::MPI_CXX PkgConfig::HDF5
                                       nlohmann_json::nlohmann_json)

@@ -21,3 +21,19 @@ unsat_warnings(unsat_fe2)
 target_compile_options(unsat_fe2 PRIVATE -Wno-maybe-uninitialized)
 set_target_properties(unsat_fe2 PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                            ${PROJECT_BINARY_DIR}/python)
+
+# cmake --install: the module goes where the interpreter it was built for looks for
+# packages under a prefix: lib/python3.X/dist-packages on Debian (on sys.path
+# for /usr and /usr/local), lib/python3.X/site-packages elsewhere.
+if(NOT DEFINED UNSAT_INSTALL_PYTHONDIR)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print('dist' if 'dist-packages' in sysconfig.get_path('platlib') else 'site')"
+    OUTPUT_VARIABLE _unsat_py_kind OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT _unsat_py_kind STREQUAL "dist")
+    set(_unsat_py_kind "site")
+  endif()
+  set(UNSAT_INSTALL_PYTHONDIR
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_unsat_py_kind}-packages"
+      CACHE STRING "Where cmake --install puts the Python module (relative to the prefix)")
+endif()
+install(TARGETS unsat_fe2 LIBRARY DESTINATION ${UNSAT_INSTALL_PYTHONDIR})
