@@ -11,7 +11,8 @@ find_package(pybind11 2.6 REQUIRED CONFIG)
 
 # NO_EXTRAS: no link-time optimisation across the static libraries (minutes
 # of linking for nothing measured) and no strip step.
-pybind11_add_module(unsat_fe2 MODULE NO_EXTRAS module.cc cells.cc point.cc)
+pybind11_add_module(unsat_fe2 MODULE NO_EXTRAS module.cc cells.cc point.cc
+                     particles.cc)
 target_link_libraries(unsat_fe2 PRIVATE coupling unsat_version)
 unsat_use_dealii(unsat_fe2)
 unsat_warnings(unsat_fe2)

@@ -60,5 +60,6 @@ using PyWetCell = PyCell<micro::WetScene>;
 
 void bind_cells(py::module_ &m);
 void bind_point(py::module_ &m);
+void bind_particles(py::module_ &m);
 
 } // namespace unsat_fe2_python

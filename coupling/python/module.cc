@@ -308,5 +308,6 @@ PYBIND11_MODULE(unsat_fe2, m)
   bind_bridge(m);
   bind_run_rve(m);
   bind_cells(m);
+  bind_particles(m);
   bind_point(m);
 }

@@ -32,11 +32,13 @@ def consolidate(cell, p, servo_stress="total", gain=0.05, tolerance=0.01, block=
             return steps
 
 
-def run_path(cell, control, progress, steps_to_target, rows):
+def run_path(cell, control, progress, steps_to_target, rows, on_row=None):
     """Run `control` until progress(strain since the start) >= 1, one row about
     every steps_to_target / rows steps (never past the target by more than one
     step), as rve's loading path. Each row: cell.measure() and
-    cell.decomposition(), with step, time and strain counted from the start."""
+    cell.decomposition(), with step, time and strain counted from the start.
+    on_row(k, cell, row), when given, is called with each row k as it is made
+    (e.g. to write particle files: unsat_fe2.ParticleWriter)."""
     cell.set_control(control)
     every = max(1, int(steps_to_target / rows))
     cell.measure_step()
@@ -48,6 +50,8 @@ def run_path(cell, control, progress, steps_to_target, rows):
         row = {**m, **d}
         row.update(step=m["step"] - n0, time=m["time"] - t0, strain=m["strain"] - e0)
         history.append(row)
+        if on_row is not None:
+            on_row(len(history) - 1, cell, row)
         f = progress(row["strain"])
         if f >= 1.0:
             return history

@@ -11,7 +11,11 @@
    servo holds sigma_yy = sigma_zz = 20 kPa, to gamma = 0.1 (history.csv);
 4. compresses a copy of the consolidated cell isotropically by 1 % volumetric strain,
    all three normal rates imposed (isotropic/history.csv);
-5. draws both with examples/plot/plot_rve.py (PNG files beside each history.csv) and
+5. writes the sheared cell every --particle-every rows for ParaView
+   (out/python/wet_shear/particles/spheres.pvd, interactions.pvd, box.pvd; the .pvd
+   time is the shear strain gamma; unsat_fe2.ParticleWriter, the files of rve's
+   Output/Particle interval);
+6. draws both with examples/plot/plot_rve.py (PNG files beside each history.csv) and
    prints the mobilised q/p, the decomposition and S_r.
 
 About 20 s of CPU. Every number is computed by the C++ cell (docs/python.md).
@@ -47,6 +51,8 @@ def main():
     ap.add_argument("--gamma", type=float, default=0.1, help="final shear strain [-]")
     ap.add_argument("--output", default="out/python/wet_shear")
     ap.add_argument("--table-cache", default="out/bridge_tables")
+    ap.add_argument("--particle-every", type=int, default=10,
+                    help="particle files every N rows of the shear (0: none)")
     args = ap.parse_args()
     os.makedirs(os.path.join(args.output, "isotropic"), exist_ok=True)
 
@@ -73,8 +79,21 @@ def main():
     shear = uf.Control(velocity_gradient=L, stress_controlled=held,
                        target_stress=args.pressure * np.diag([0.0, 1.0, 1.0]),
                        max_strain_rate=10 * rate)
+    written = []
+    if args.particle_every > 0:
+        particles = uf.ParticleWriter(os.path.join(args.output, "particles"))
+
+        def on_row(k, c, row):
+            if k % args.particle_every == 0:
+                written.append(particles.write(c, time=0.0 - 2 * row["strain"][0, 1]))  # no -0
     history = run_path(cell, shear, lambda e: -2 * e[0, 1] / args.gamma,
-                       args.gamma / (rate * cell.time_step), 100)
+                       args.gamma / (rate * cell.time_step), 100,
+                       on_row=on_row if args.particle_every > 0 else None)
+    if written:
+        w = written[-1]
+        print(f"particles: {len(written)} outputs in {args.output}/particles (spheres.pvd, "
+              f"interactions.pvd, box.pvd); last: {w['spheres']} spheres, {w['contacts']} "
+              f"contact lines, {w['bridges']} bridge lines")
     write_history(os.path.join(args.output, "history.csv"), history)
     report("simple shear", history)
 

@@ -11,7 +11,16 @@
 # of strain, about 1e-6 for gamma and 3e-6 for eps_v here),
 # the servo holds sigma_yy = sigma_zz = 20 kPa on average over the path within
 # 5 % (gain 0.05: the rows scatter by a few %), the isotropic history reaches
-# eps_v = 1 %, and both have their figures.
+# eps_v = 1 %, and both have their figures. Its particle files
+# (unsat_fe2.ParticleWriter, every 10 shear rows): the three .pvd list the same
+# outputs at the .pvd times gamma of rows 0, 10, 20, ...; each .vtu parses
+# (tests/support/check_particles.py's reader, xml.etree + zlib), has the 80
+# spheres with ids 0..79 and radii > 0, lines of kind contact and bridge only,
+# contacts compressive and bridges tensile, bridges with a volume, and a line
+# count within 5 % of the history row's contacts + bridges (the snapshot is the
+# state after the row's measured step, the row that of the step: a few pairs
+# may differ). examples/plot/plot_particles.py draws them (a PNG) and refuses a
+# directory without particle files.
 # About 30 s of CPU.
 # Usage: python_examples.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
@@ -80,6 +89,51 @@ PY
 then
   echo "FAIL: wet_shear.py histories"; exit 1
 fi
+if ! /usr/bin/python3 - "$src/tests/support" shear <<'PY'
+import csv, os, sys
+import xml.etree.ElementTree as ET
+sys.path.insert(0, sys.argv[1])
+from check_particles import read_vtu, per_cell
+run = sys.argv[2]
+rows = list(csv.DictReader(l for l in open(run + "/history.csv") if l[:1] != "#"))
+pdir = os.path.join(run, "particles")
+series = {w: [(float(d.get("timestep")), d.get("file"))
+              for d in ET.parse(os.path.join(pdir, w + ".pvd")).getroot().iter("DataSet")]
+          for w in ("spheres", "interactions", "box")}
+n = len(series["spheres"])
+assert n == len(range(0, len(rows), 10)), "%d outputs for %d rows" % (n, len(rows))
+assert all(len(v) == n for v in series.values()), "the .pvd files differ"
+for k, (t, f) in enumerate(series["spheres"]):
+    row = rows[10 * k]
+    g = -2 * float(row["eps_xy"])
+    assert abs(t - g) < 1e-9 + 1e-6 * g, "%s: pvd time %g, gamma %g" % (f, t, g)
+    sp = read_vtu(os.path.join(pdir, f))
+    li = read_vtu(os.path.join(pdir, series["interactions"][k][1]))
+    assert sp["points"] == 80 and sorted(int(i) for i in sp["arrays"]["id"][1]) == list(range(80)), f
+    assert min(sp["arrays"]["radius"][1]) > 0, f
+    kind, fn = per_cell(li, "kind"), per_cell(li, "normal_force")
+    vol = per_cell(li, "bridge_volume")
+    assert set(kind) <= {1, 2}, set(kind)
+    assert all(x >= 0 for c, x in zip(kind, fn) if c == 1), "tensile contact in " + f
+    assert all(x < 0 for c, x in zip(kind, fn) if c == 2), "compressive bridge in " + f
+    assert any(c == 2 and v > 0 for c, v in zip(kind, vol)), "no bridge with a volume in " + f
+    want = float(row["coordination"]) * 80 / 2 + float(row["bridges"])
+    assert abs(li["cells"] - want) <= 0.05 * want, "%s: %d lines, row %g" % (f, li["cells"], want)
+print("ok   wet_shear particles: %d outputs, %d lines in the last" % (n, li["cells"]))
+PY
+then
+  echo "FAIL: wet_shear.py particle files"; exit 1
+fi
+# examples/plot/plot_particles.py draws the last output (a PNG) and refuses a
+# directory without particle files, naming the missing .pvd
+/usr/bin/python3 "$src/examples/plot/plot_particles.py" shear/particles --output grains.png \
+  > grains.log 2>&1 && head -c 8 grains.png | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" ||
+  { echo "FAIL: plot_particles.py"; cat grains.log; exit 1; }
+if /usr/bin/python3 "$src/examples/plot/plot_particles.py" shear > bad.log 2>&1 ||
+   ! grep -q "spheres.pvd" bad.log; then
+  echo "FAIL: plot_particles.py on a directory without particles"; cat bad.log; exit 1
+fi
+echo "ok   plot_particles.py: grains.png; a wrong directory refused"
 for f in shear/rve_overview.png shear/isotropic/rve_overview.png; do
   head -c 8 "$f" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: $f"; exit 1; }
 done
