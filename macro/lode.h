@@ -1,6 +1,6 @@
 // Lode-angle dependence of the Mohr-Coulomb criterion, to compare limit
 // states reached at different Lode angles (triaxial compression, simple
-// shear, extension) on one envelope (PHYSICS.md §1). Pure functions.
+// shear, extension) on one envelope (docs/physics.md §1). Pure functions.
 //
 // Convention (as micro/tensor.h): compression positive, p = tr(sigma)/3,
 // q = sqrt(3/2)|dev sigma|, Lode angle theta in [0, pi/3] with

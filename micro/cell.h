@@ -80,7 +80,7 @@ struct CellMeasure
   std::uint64_t step     = 0;
 };
 
-/// The complete mutable state of a Cell as plain arrays (DESIGN.md: "copy,
+/// The complete mutable state of a Cell as plain arrays (docs/design.md: "copy,
 /// export/import its state as arrays"; no file format here). A cell built
 /// from the same parameters (any packing of the same sphere count is
 /// replaced) that imports it continues bit for bit like the exporting one.

@@ -1,4 +1,4 @@
-// Elastic-frictional contact between spheres (PHYSICS.md §1): linear normal
+// Elastic-frictional contact between spheres (docs/physics.md §1): linear normal
 // spring kn = 2 E R1 R2 / (R1 + R2) (or a constant kn), incremental tangential
 // spring ks = alpha kn capped by the Coulomb limit |f_t| <= tan(phi_mu) f_n.
 // The tangential spring is carried with the contact plane (projected on the

@@ -1,5 +1,5 @@
 // 3x3 tensor helpers of the micro library (Eigen; the only tensor convention in
-// micro/). Stresses handed to users are compression positive (PHYSICS.md §1).
+// micro/). Stresses handed to users are compression positive (docs/physics.md §1).
 #pragma once
 
 #include <Eigen/Dense>
@@ -21,7 +21,7 @@ struct Invariants
 /// p, q and Lode angle of a (symmetrised) stress tensor. The Lode angle obeys
 /// cos(3 theta) = (3 sqrt(3)/2) J3 / J2^(3/2) with J2, J3 of the deviator, so
 /// theta = 0 for triaxial compression (as in the study); it is the angle of
-/// PHYSICS.md §1 shifted by +30 degrees. For q == 0 the angle is 0.
+/// docs/physics.md §1 shifted by +30 degrees. For q == 0 the angle is 0.
 Invariants invariants(const Mat3 &sigma);
 
 /// Symmetric part (A + A^T)/2.

@@ -1,4 +1,4 @@
-// A non-periodic cell: six rigid frictionless planar walls (DESIGN.md
+// A non-periodic cell: six rigid frictionless planar walls (docs/design.md
 // "WallBox"), written as a body effect of the DEM cell (micro/effects.h).
 //
 // The spheres live in a periodic Cell that is larger than the box (no

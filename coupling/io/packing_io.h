@@ -1,5 +1,5 @@
 // HDF5 files of sphere packings (micro::Packing), through the HDF5 C API of
-// the one HDF5 library of the process (DESIGN.md).
+// the one HDF5 library of the process (docs/design.md).
 //
 // Layout of a packing file (all datasets double, SI units):
 //   /cell      3 x 3   cell matrix h, row-major, columns = edge vectors [m]

@@ -1,6 +1,6 @@
 // coupling::DemMaterialPoint: the seam between one FE Gauss point
 // (macro::MaterialPoint, 3D, tension positive) and one periodic DEM cell
-// (micro::Cell, compression positive). DESIGN.md "Data flow of one FE² step";
+// (micro::Cell, compression positive). docs/design.md "Data flow of one FE² step";
 // the derivations and the measured figures are in docs/coupling.md.
 //
 // trial(eps): restore the committed cell (a plain copy), impose the strain

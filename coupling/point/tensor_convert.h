@@ -1,5 +1,5 @@
 // Where tensors of a Gauss point cross the seam between the scales
-// (DESIGN.md "Conventions"): micro/ uses Eigen 3x3 matrices, compression (and
+// (docs/design.md "Conventions"): micro/ uses Eigen 3x3 matrices, compression (and
 // contraction) positive; macro/ uses deal.II SymmetricTensor, tension (and
 // extension) positive. Every conversion of a point's strain, stress and
 // tangent between the two goes through the functions of this header. Other

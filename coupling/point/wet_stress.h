@@ -1,4 +1,4 @@
-// The stress decomposition of a wet DEM cell as named columns (PHYSICS.md
+// The stress decomposition of a wet DEM cell as named columns (docs/physics.md
 // §3, docs/rve.md for the names: stresses in Pa, compression positive): the
 // history columns of `rve` and the record of a wet DEM point
 // (coupling/point/dem_material_point.cc).

@@ -57,7 +57,7 @@ CalibrationTest calibration_test(const std::string &name);
 /// The enum's name as in the parameter files.
 std::string calibration_test_name(CalibrationTest t);
 
-/// Least-squares line through (p, q) mapped to phi and c (PHYSICS.md §1).
+/// Least-squares line through (p, q) mapped to phi and c (docs/physics.md §1).
 /// Throws std::invalid_argument for fewer than 2 points or equal pressures.
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
                                 const std::vector<double> &q);

@@ -1,6 +1,6 @@
 // The wet part of the `rve` application: checks of the capillary settings
 // that need no bridge table. The history columns of a wet cell (the stress
-// decomposition of PHYSICS.md §3) are in coupling/point/wet_stress.h.
+// decomposition of docs/physics.md §3) are in coupling/point/wet_stress.h.
 #pragma once
 
 #include "coupling/io/bridge_table_io.h"

@@ -22,7 +22,7 @@
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
-#   (PHYSICS.md §4); taken from the continuum run's summary.json.
+#   (docs/physics.md §4); taken from the continuum run's summary.json.
 # Cost (Dec 18, 2 ranks, quiet): FE² dry 6 min, wet 4-6 min (they stall
 #   earlier); the continuum runs 5-10 s each (most of it the calibration);
 #   16 min in all.

@@ -54,7 +54,7 @@ struct MaterialParameters
   /// gravitational acceleration `gravity` [m/s^2].
   double unit_weight(double gravity = 9.81) const;
   /// Apparent cohesion of the suction stress at suction s, p_s(s) tan(phi)
-  /// [Pa] (PHYSICS.md §4).
+  /// [Pa] (docs/physics.md §4).
   double apparent_cohesion(double suction) const;
 };
 

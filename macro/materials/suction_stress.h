@@ -1,7 +1,7 @@
 // Suction stress p_s(s) = s chi(s) [Pa] of an unsaturated soil as a function of
 // the matric suction s = u_g - u_l [Pa], from a table of (s, s chi) pairs with
-// linear interpolation (PHYSICS.md §4; later filled by DEM calibration of the
-// capillary stress, PHYSICS.md §3). The suction stress enters the
+// linear interpolation (docs/physics.md §4; later filled by DEM calibration of the
+// capillary stress, docs/physics.md §3). The suction stress enters the
 // effective stress of the skeleton as an isotropic compression,
 // sigma'_c = sigma_c + p_s I (compression positive, Bishop with u_g = 0).
 #pragma once

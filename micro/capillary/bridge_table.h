@@ -1,6 +1,6 @@
 // Tabulated pendular bridges: dimensionless exact solutions (YoungLaplaceBridge)
 // over radius ratio, suction and gap for one contact angle, interpolated
-// (PHYSICS.md §2 "Tabulation"; the study's DEM code interpolated tables of
+// (docs/physics.md §2 "Tabulation"; the study's DEM code interpolated tables of
 // exact solutions linearly, here local cubic Lagrange interpolation is used).
 //
 // Scaling by the smaller radius R1: ratio = R2/R1 >= 1, s* = s R1 / gamma,

@@ -1,4 +1,4 @@
-// Per-bridge stress tensors of a pendular bridge (PHYSICS.md §3).
+// Per-bridge stress tensors of a pendular bridge (docs/physics.md §3).
 //
 // Conventions:
 // - e: unit vector along the line of centres from sphere 1 to sphere 2. Each
@@ -9,12 +9,12 @@
 //   liquid-gas surface only n (x) n enters, so its sign does not matter.
 // - gamma_vec: force per unit length that the meniscus exerts on the solid at
 //   the contact line, gamma [sin(delta + theta) a - cos(delta + theta) rho],
-//   a the cap axis, rho the radial unit vector (PHYSICS.md §3).
+//   a the cap axis, rho the radial unit vector (docs/physics.md §3).
 // - Contact-line dyad order: int_Gamma gamma_vec (x) n dl, as in the study's
 //   B. The integral is symmetric, so n (x) gamma_vec gives the same tensor.
 // - All "moment" tensors below are in [N m] (force x length): summed over the
 //   bridges of a cell and divided by its volume they give stresses in [Pa]
-//   with the signs of PHYSICS.md §3:
+//   with the signs of docs/physics.md §3:
 //     (1/V) sum suction_term = s chi,  (1/V) sum contact_line = B,
 //     (1/V) sum interface = M,
 //   and for each bridge  F L e(x)e = suction_term + contact_line + interface

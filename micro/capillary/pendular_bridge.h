@@ -1,5 +1,5 @@
 // PendularBridge: the pair effect of liquid bridges at a controlled matric
-// suction (PHYSICS.md §2-3; effect interface of micro/effects.h).
+// suction (docs/physics.md §2-3; effect interface of micro/effects.h).
 //
 // Bridge life on a wetting path (as in the study): a bridge forms when the two
 // spheres touch (gap <= 0), persists while gap <= D_rupt(s) of the pair

@@ -1,4 +1,4 @@
-// A suction change of a wet cell between steps (PHYSICS.md §2, "Suction
+// A suction change of a wet cell between steps (docs/physics.md §2, "Suction
 // paths"): every existing bridge follows the new suction, none forms.
 //
 // The bridges are suction controlled (the liquid of a bridge is in

@@ -4,7 +4,7 @@
 //   F = 2 pi R gamma cos(theta) / (1 + 2.1 S^ + 10 S^2^),  S^ = (S/2) sqrt(R/V),
 // and the rupture distance
 //   S_c = (1 + theta/2) (V*^(1/3) + 0.1 V*^(2/3)) R,  V* = V / R^3, theta [rad].
-// The forms are those quoted in PHYSICS.md §2 (and, with the same coefficients
+// The forms are those quoted in docs/physics.md §2 (and, with the same coefficients
 // written for the full separation, 1.05 S sqrt(R/V) + 2.5 S^2 R/V, in
 // MercuryDPM's LiquidBridgeWilletInteraction); the original paper was not at
 // hand to check. Unequal spheres use the Derjaguin radius R = 2 R1 R2/(R1+R2)

@@ -1,5 +1,5 @@
 // Exact pendular liquid bridge between two spheres at controlled suction
-// (Young-Laplace, gravity neglected), PHYSICS.md §2.
+// (Young-Laplace, gravity neglected), docs/physics.md §2.
 //
 // The meniscus is a surface of revolution about the line of centres (axis x,
 // from sphere 1 to sphere 2) with profile y(x) and tangent angle alpha. With
@@ -112,7 +112,7 @@ class YoungLaplaceBridge
   BridgeSolution solve(double gap) const;
 
   /// Grand potential Omega = gamma A_lg - gamma cos(theta) A_sl + s V [J] of
-  /// a profile (PHYSICS.md §2); F = dOmega/dD at fixed s.
+  /// a profile (docs/physics.md §2); F = dOmega/dD at fixed s.
   double grand_potential(const BridgeProfile &p) const;
 
  private:

@@ -7,7 +7,7 @@
 # Quantities and references, per point and step:
 # - every tensor and state column is finite (before the fix the wet and the
 #   adaptive points wrote NaN for B, M, S_r, porosity, contacts, bridges);
-# - wet: s chi is the tensor of PHYSICS.md §3, not p_s I: some off-diagonal
+# - wet: s chi is the tensor of docs/physics.md §3, not p_s I: some off-diagonal
 #   component differs from 0 and the diagonal is not isotropic (a DEM cell
 #   has a fabric); its mean is at least s S_r n, since
 #   chi = (V_l/V) I + (1/V) sum R int n(x)n dS (wetted caps, positive

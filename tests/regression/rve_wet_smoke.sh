@@ -51,7 +51,7 @@ PY
   echo "ok   $ex"
 done
 # Model = exact (60 spheres, 0.05 % strain): the identity holds to round-off
-# (PHYSICS.md §3; the per-bridge closed forms are exact), residual < 1e-10.
+# (docs/physics.md §3; the per-bridge closed forms are exact), residual < 1e-10.
 ex="$work/exact"
 if "$bin/rve" "$src/examples/rve/triaxial_wet.prm" --output "$ex" "${small[@]}" \
      --set "Packing/Number of spheres=60" --set "Loading/Target strain=0.0005" \

@@ -3,9 +3,9 @@
 # - s = 0, theta = 0, equal spheres: the catenoid y = c cosh(x/c),
 #   c = R sin^2(delta): F = 2 pi gamma c and
 #   D = 2 c asinh(cot delta) - 2 R (1 - cos delta) from the printed delta1
-#   (PHYSICS.md §2 closed form), 1e-8 relative;
+#   (docs/physics.md §2 closed form), 1e-8 relative;
 # - vanishing-volume limit at contact, s R / gamma = 1e5: F / (2 pi gamma R)
-#   in [0.997, 0.999] (PHYSICS.md §2: about 0.998);
+#   in [0.997, 0.999] (docs/physics.md §2: about 0.998);
 # - first integral at sphere 1 from the printed delta1 (unequal spheres,
 #   theta = 20 deg, s > 0): F = 2 pi gamma R1 sin d1 sin(d1 + theta)
 #   + pi s R1^2 sin^2 d1, 1e-8;

@@ -4,7 +4,7 @@
 // in-plane peaks (s, t).
 //
 // 1. Both fits recover phi and c of exact Mohr-Coulomb limit states to
-//    round-off (the envelope formulas of PHYSICS.md §1 and their inverses).
+//    round-off (the envelope formulas of docs/physics.md §1 and their inverses).
 // 2. The same triaxial limit states (sigma_2 = sigma_3) give the same phi and c
 //    through either fit: the in-plane circle of a triaxial state is its
 //    largest Mohr circle, so a Mohr-Coulomb material has one phi for both.

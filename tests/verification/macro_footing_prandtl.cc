@@ -1,8 +1,8 @@
 // Rigid strip footing on weightless Mohr-Coulomb soil (no surcharge), imposed
 // settlement, associated flow. Reference: Prandtl (1920), q_u = c N_c with
 // N_c = (N_q - 1) cot(phi), N_q = exp(pi tan phi) tan^2(45 deg + phi / 2)
-// (PHYSICS.md section 4). The cohesion is the apparent cohesion of a suction
-// stress, c = p_s tan(phi) with c' = 0 (PHYSICS.md section 4): the soil has no
+// (docs/physics.md section 4). The cohesion is the apparent cohesion of a suction
+// stress, c = p_s tan(phi) with c' = 0 (docs/physics.md section 4): the soil has no
 // strength of its own. phi = 20 deg, B = 2 m, half domain 10 m x 6 m.
 // Coarse mesh here (FE_Q(2), 4 cells under the half footing, 112 cells) with
 // reduced 2x2 integration, which removes the locking of full 3x3 integration

@@ -10,7 +10,7 @@
 // * peak in triaxial extension (axial stress the minor one, S1 = S2 = lateral):
 //     q_TE = 2 ((sigma_3 + p_s) sin phi + c cos phi) / (1 + sin phi);
 // * suction raises the strength exactly as an apparent cohesion
-//   c_app = p_s tan phi (PHYSICS.md §4): q_TC(c, p_s) = q_TC(c + p_s tan phi, 0);
+//   c_app = p_s tan phi (docs/physics.md §4): q_TC(c, p_s) = q_TC(c + p_s tan phi, 0);
 // * elastic slope dq/d eps_a = E (lateral stress constant);
 // * dilatancy on the plateau (perfect plasticity, elastic strains constant):
 //     d eps_v / d eps_a = -2 sin psi / (1 - sin psi) in compression (TC edge),
@@ -170,7 +170,7 @@ TEST(MohrCoulombTriaxial, ExtensionPeakAndDilatancy)
 }
 
 // Suction stress p_s raises the total-stress strength exactly as an apparent
-// cohesion p_s tan(phi) (PHYSICS.md §4), at every confinement.
+// cohesion p_s tan(phi) (docs/physics.md §4), at every confinement.
 TEST(MohrCoulombTriaxial, SuctionStressIsApparentCohesion)
 {
   const double phi = 28.0, c = 3e3, ps = 25e3;

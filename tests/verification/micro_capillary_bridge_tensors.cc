@@ -3,7 +3,7 @@
 //   quadrature (Gauss-Legendre in the polar angle, trapezoid in azimuth,
 //   spectrally accurate) on random axes, 1e-12;
 // - tr B = 2 pi gamma R^2 sin(delta) sin(theta), zero for theta = 0;
-// - the per-bridge identity of PHYSICS.md §3,
+// - the per-bridge identity of docs/physics.md §3,
 //   F L e(x)e = s V I + s sum R_i int_{S_i} nn + sum R_i int_Gamma n(x)gamma_vec
 //               + gamma (A_lg I - int_{S_lg} nn),
 //   with the exact solver (independent force: first integral), 1e-10 of F L;
@@ -165,13 +165,13 @@ TEST(BridgeTensors, PerBridgeIdentityWithExactSolver)
     EXPECT_LT(max_abs(lhs - rhs), 1e-10 * p.force * L)
         << "case " << t << " s* " << sp.suction * sp.r1 / sp.gamma;
     // Without the interface term M the identity fails visibly at low suction
-    // (PHYSICS.md: up to ~40 % of F L); M fades at high suction.
+    // (docs/physics.md: up to ~40 % of F L); M fades at high suction.
     if (sp.suction * sp.r1 / sp.gamma < 10)
     {
       EXPECT_GT(max_abs(lhs - bt.suction_term - bt.contact_line), 1e-2 * p.force * L);
     }
 
-    // Transverse balance (PHYSICS.md §3).
+    // Transverse balance (docs/physics.md §3).
     const double lhs_t =
         sp.suction * p.volume_rev + sp.gamma * (p.area_lg - p.nn_transverse);
     double rhs_t = 0;

@@ -4,7 +4,7 @@
 //   that gap), breaks just beyond, does not re-form on approach without
 //   contact, re-forms on the next touch;
 // - a wet periodic cell at rest: the Love-Weber stress of all forces equals
-//   sigma_c - (s chi + B + M + clamp) (PHYSICS.md §3; clamp = the overlap part
+//   sigma_c - (s chi + B + M + clamp) (docs/physics.md §3; clamp = the overlap part
 //   of the gap-0 bridges, stated in pendular_bridge.h): round-off (1e-10)
 //   with the exact model, and the table's residual reported and bounded
 //   (1e-3, its interpolation accuracy); bridge counts; menisci overlap check.

@@ -1,10 +1,10 @@
 // Exact Young-Laplace bridge (micro/capillary/young_laplace.h) against
 // references that do not use its code path:
-// - the catenoid at s = 0 (closed form, PHYSICS.md §2), 1e-10;
+// - the catenoid at s = 0 (closed form, docs/physics.md §2), 1e-10;
 // - direct RK4 integration of the arc-length ODE, 1e-9;
 // - F = dOmega/dD at fixed suction by finite differences, 1e-7;
 // - the vanishing-volume limit F -> 4 pi gamma cos(theta) R1 R2 / (R1 + R2)
-//   with the approach values quoted in PHYSICS.md §2 (0.95 at sR/gamma = 100,
+//   with the approach values quoted in docs/physics.md §2 (0.95 at sR/gamma = 100,
 //   0.998 at 1e5, equal spheres, theta = 0), +-0.005 / +-0.001;
 // - symmetry R1 <-> R2 and D_rupt = max D(delta1), 1e-9.
 #include "micro/capillary/young_laplace.h"

@@ -1,5 +1,5 @@
 // Two-sphere contact mechanics of the dry scene (micro/contact.h) against
-// closed forms of the linear spring-dashpot-free contact (PHYSICS.md §1):
+// closed forms of the linear spring-dashpot-free contact (docs/physics.md §1):
 // - normal impact, no damping: contact duration pi sqrt(m*/kn) (half period of
 //   the reduced-mass oscillator) and restitution coefficient 1;
 // - sliding: once the tangential spring saturates, |f_t| = mu f_n exactly;

@@ -1,4 +1,4 @@
-// Exact state export/import of micro::Cell (CellState, DESIGN.md "copy,
+// Exact state export/import of micro::Cell (CellState, docs/design.md "copy,
 // export/import its state as arrays"):
 // - a sheared cell exported mid-run and imported into a cell built fresh
 //   from the initial packing continues BIT FOR BIT like the original: after
