@@ -7,6 +7,12 @@ Everything numeric happens in the module; this file only orders the calls.
 """
 import csv
 import math
+import os
+import resource
+import shlex
+import socket
+import sys
+import time
 
 import numpy as np
 
@@ -122,3 +128,19 @@ def write_history(path, history):
                 row += [s[i, j] for _, i, j in COMPONENTS] + [np.trace(s) / 3, s[1, 1] - s[0, 0]]
             row += [r[k] for k in SCALARS]
             w.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
+
+
+def provenance(start_utc, wall_start):
+    """summary.json "provenance" of this script, with the keys rve and fe2 write
+    (docs/rve.md): version and git_describe of the module, the command line
+    (shell-quoted), working directory, start (UTC, ISO 8601), host, ranks (1),
+    wall and CPU time (user + system of this process) [s]. start_utc: the
+    time.gmtime() of the start, wall_start: time.time() then."""
+    ru = resource.getrusage(resource.RUSAGE_SELF)
+    return {"version": uf.__version__, "git_describe": uf.git_describe,
+            "command_line": shlex.join([sys.executable] + sys.argv),
+            "working_directory": os.getcwd(),
+            "start_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", start_utc),
+            "host": socket.gethostname(), "mpi_ranks": 1,
+            "wall_time_s": time.time() - wall_start,
+            "cpu_time_s": ru.ru_utime + ru.ru_stime}

@@ -38,7 +38,7 @@ import unsat_fe2 as uf
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from cell_paths import consolidate, run_path, summarise, write_history  # noqa: E402
+from cell_paths import consolidate, provenance, run_path, summarise, write_history  # noqa: E402
 PRM = os.path.join(HERE, "..", "rve", "triaxial_wet.prm")
 
 # The entries of triaxial_wet.prm this script reproduces (checked against the file).
@@ -141,7 +141,7 @@ def main():
                     help="bridge table cache (the .prm's Table cache directory)")
     args = ap.parse_args()
     check_prm(PRM)
-    t_start, cpu_start = time.time(), time.process_time()
+    t_start, cpu_start, start_utc = time.time(), time.process_time(), time.gmtime()
 
     # 1. the packing, generated dry as rve's Packing/Source = generate
     contact = uf.Contact(youngs_modulus=value("Material/Young modulus"),
@@ -180,7 +180,8 @@ def main():
     with open(os.path.join(args.output, "summary.json"), "w") as f:
         json.dump({**summary, "strain_rate": rate, "rows": len(history),
                    "wall_time": time.time() - t_start,
-                   "cpu_time": time.process_time() - cpu_start}, f, indent=2)
+                   "cpu_time": time.process_time() - cpu_start,
+                   "provenance": provenance(start_utc, t_start)}, f, indent=2)
     first, last = history[0], history[-1]
     print(f"triaxial: {len(history)} rows, strain rate {rate:.4g} 1/s")
     print(f"  peak q/p {summary['q_over_p_at_peak']:.4f} at eps_yy "

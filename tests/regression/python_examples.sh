@@ -39,6 +39,21 @@ if ! PYTHONPATH=$mod /usr/bin/python3 "$src/examples/python/triaxial_wet.py" \
      --output py --reference rve/summary.json --table-cache "$work/tables"; then
   echo "FAIL: the Python run differs from rve's (above)"; exit 1
 fi
+# the Python summary.json holds rve's provenance keys (issue #22 "Units and
+# provenance"), its git_describe the module's, its times positive
+if ! PYTHONPATH=$mod /usr/bin/python3 - py/summary.json <<'PY'
+import json, sys, unsat_fe2 as uf
+p = json.load(open(sys.argv[1]))["provenance"]
+keys = ["version", "git_describe", "command_line", "working_directory", "start_utc", "host",
+        "mpi_ranks", "wall_time_s", "cpu_time_s"]
+assert all(k in p for k in keys), [k for k in keys if k not in p]
+assert p["git_describe"] == uf.git_describe and p["version"] == uf.__version__, p
+assert p["wall_time_s"] > 0 and p["cpu_time_s"] > 0 and "triaxial_wet.py" in p["command_line"], p
+print("ok   Python summary.json provenance: %s, %s" % (p["git_describe"], p["start_utc"]))
+PY
+then
+  echo "FAIL: the Python summary.json provenance"; exit 1
+fi
 # every row and column of the Python history.csv (100 of rve's columns) against
 # rve's history.csv, relative to the column's largest value (1e-9: both are
 # printed with 10 digits); terms that vanish in exact arithmetic (tr B at
