@@ -358,7 +358,7 @@ int main(int argc, char **argv)
       std::fprintf(
           trials_out,
           "# scene spheres method step trial strain_steps relax_steps us cpu_us err "
-          "err_p\n");
+          "err_p\n# units: text - text - - - - us us - -\n");
     }
     std::fprintf(stderr,
                  "[trial_cost] %s: pressure %.4g Pa, increment %.3g, %u steps, "

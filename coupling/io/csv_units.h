@@ -9,7 +9,7 @@
 // indices, "text" for a column of words. It starts with '#', so that readers
 // that skip comments see the table unchanged: pandas read_csv(comment="#"),
 // numpy genfromtxt(names=True), gnuplot; Python's csv module needs the line
-// dropped (examples/plot/plot_rve.py: rows_of). The one table of units is
+// dropped (as examples/plot/plot_rve.py does). The one table of units is
 // here (csv_unit); docs/rve.md and docs/fe2.md describe the columns.
 #pragma once
 

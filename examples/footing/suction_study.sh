@@ -112,6 +112,10 @@ for s in suctions:
                 f"{r['peak_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
                 f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g},"
                 f"{r['calibration']['youngs_modulus']:.4g}")
+# the units line of every CSV of the project (docs/design.md): from the names' suffixes
+units = [next((u for suf, u in (("_Pa", "Pa"), ("_m", "m"), ("_s", "s"), ("_deg", "deg"))
+               if c.endswith(suf)), "-") for c in rows[0].split(",")]
+rows.insert(1, "# units: " + ",".join(units))
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY
