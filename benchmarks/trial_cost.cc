@@ -57,6 +57,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unsat_fe2_version.h>
 #include <vector>
 
 namespace
@@ -291,6 +292,8 @@ void run_scene(const std::string &scene,
 
 int main(int argc, char **argv)
 {
+  if (unsat_fe2::print_version_if_asked("trial_cost", argc, argv))
+    return 0;
   try
   {
     if (argc < 2)
@@ -355,7 +358,7 @@ int main(int argc, char **argv)
       std::fprintf(
           trials_out,
           "# scene spheres method step trial strain_steps relax_steps us cpu_us err "
-          "err_p\n");
+          "err_p\n# units: text - text - - - - us us - -\n");
     }
     std::fprintf(stderr,
                  "[trial_cost] %s: pressure %.4g Pa, increment %.3g, %u steps, "
