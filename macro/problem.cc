@@ -1240,6 +1240,11 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
         std::ostringstream os;
         os << "no equilibrium at load factor " << lnew << " with the minimum step "
            << ctl.min_step;
+        // the point that refused the last trial, on whichever rank it lives
+        // (collective: every rank cuts the same step)
+        const std::string why = point_failure();
+        if (why != "no point failed")
+          os << " (a point could not be evaluated: " << why << ")";
         res.message        = os.str();
         res.limit_detected = stage.limit != LimitMode::none;
         break;

@@ -73,3 +73,10 @@ endfunction()
 foreach(folder unit verification regression mpi stability)
   unsat_add_test_folder(${folder})
 endforeach()
+
+# a rank left alone in a collective hangs: these fail by ctest's timeout
+# instead of holding the suite for 900 s
+foreach(np 1 2)
+  set_tests_properties(mpi/macro_one_rank_failure/np${np} PROPERTIES TIMEOUT 120
+    LABELS "mpi;stability")
+endforeach()
