@@ -875,9 +875,16 @@ void Problem<dim>::revert_points()
 template <int dim>
 double Problem<dim>::compute_reaction() const
 {
+  // the force the footing applies: internal less external force at its dofs.
+  // The external force there is the surcharge and the body force that the
+  // shape functions of the footing's nodes pick up (the edge node's share of
+  // the surcharge on the face beside the footing); a constrained dof never
+  // applies it to the soil, so the footing carries it. -f_int alone credited
+  // the footing with it (+15 kPa, +40 %, on a footing cell beside a 4.5 m
+  // surface cell under 10 kPa; tests/stability/fe2_dem_3d_footing.sh).
   double r = 0.0;
   for (const auto i : footing_dofs_)
-    r -= f_int_(i);
+    r -= f_int_(i) - f_ext_(i);
   return Utilities::MPI::sum(r, comm_);
 }
 
