@@ -152,13 +152,15 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     : problem_(problem)
     , recorder_(std::move(recorder))
     , final_(dir + "/histories.h5")
+    , work_(dir + "/.histories.h5.part")
+    , snapshot_(dir + "/histories.h5.part")
 {
   std::vector<unsigned int> ids, qs;
   std::vector<double> xs;
   index_points(ids, qs, xs);
-  const MPI_Comm comm    = problem.communicator();
-  const std::string part = final_ + ".part";
-  const hsize_t P        = total_;
+  const MPI_Comm comm     = problem.communicator();
+  const std::string &part = work_;
+  const hsize_t P         = total_;
   if (restart_dir.empty())
   {
     using Id = CellId::binary_type;
@@ -195,20 +197,26 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
       f.template create_dataset<double>(n, {0}, {H5S_UNLIMITED}, {64});
     return;
   }
-  // Restart: continue the histories of restart_dir with its first `rows` rows.
-  namespace fs        = std::filesystem;
-  const fs::path done = fs::path(restart_dir) / "histories.h5";
+  // Restart: continue the histories of restart_dir with its first `rows` rows,
+  // from a copy of the snapshot of its last checkpoint (histories.h5.part)
+  // or of its histories.h5 (a run that stopped): the file itself stays as it
+  // is until this run publishes its own, so a kill of the restart loses
+  // nothing either.
+  namespace fs          = std::filesystem;
+  const fs::path latest = fs::path(restart_dir) / "histories.h5.part";
   const fs::path src =
-      fs::exists(done) ? done : fs::path(restart_dir) / "histories.h5.part";
+      fs::exists(latest) ? latest : fs::path(restart_dir) / "histories.h5";
+  std::string error;
   if (Utilities::MPI::this_mpi_process(comm) == 0 && fs::exists(src))
   {
     std::error_code ec;
-    if (fs::equivalent(src.parent_path(), fs::path(dir), ec))
-      fs::rename(src, part);
-    else if (!fs::equivalent(src, fs::path(part), ec))
-      fs::copy_file(src, part, fs::copy_options::overwrite_existing);
+    fs::copy_file(src, part, fs::copy_options::overwrite_existing, ec);
+    if (ec)
+      error = "cannot copy " + src.string() + " to " + part + ": " + ec.message();
   }
-  MPI_Barrier(comm);
+  if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
+    throw h5::Error("histories file " + src.string() + ": " +
+                    (error.empty() ? std::string("cannot be copied") : error));
   file_   = std::make_unique<h5::File>(h5::File::open(part, "histories", comm, true));
   auto &f = *file_;
   if (f.number_attribute("n_points") != double(P))
@@ -298,9 +306,46 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
 }
 
 template <int dim>
+void HistoryWriter<dim>::flush()
+{
+  if (!file_)
+    return; // finished: histories.h5 is complete (the checkpoint at the end)
+  file_->flush();
+  const MPI_Comm comm = problem_.communicator();
+  // rank 0 copies the flushed file while the others wait (no rank writes
+  // into it meanwhile); the copy becomes visible only when complete
+  std::string error;
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+  {
+    namespace fs         = std::filesystem;
+    const fs::path final = fs::path(snapshot_);
+    const fs::path tmp = final.parent_path() / ("." + final.filename().string() + ".tmp");
+    std::error_code ec;
+    fs::copy_file(work_, tmp, fs::copy_options::overwrite_existing, ec);
+    if (!ec)
+      fs::rename(tmp, final, ec);
+    if (ec)
+    {
+      error = "cannot copy " + work_ + " to " + snapshot_ + ": " + ec.message();
+      fs::remove(tmp, ec);
+    }
+  }
+  if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
+    throw h5::Error("histories file " + snapshot_ + ": " +
+                    (error.empty() ? std::string("cannot be written") : error));
+}
+
+template <int dim>
 void HistoryWriter<dim>::finish()
 {
   file_->commit_as(final_);
+  file_.reset();
+  // histories.h5 is complete: the checkpoint snapshot is not needed
+  if (Utilities::MPI::this_mpi_process(problem_.communicator()) == 0)
+  {
+    std::error_code ec;
+    std::filesystem::remove(snapshot_, ec);
+  }
 }
 
 template class HistoryWriter<2>;

@@ -3,9 +3,14 @@
 // positive, SI units. Points are numbered by cell id (sorted), then
 // quadrature index: the same numbering for any rank count, so a restart on
 // another rank count continues the same file. Each rank writes its own points
-// with collective hyperslab writes. The file is written as histories.h5.part and
-// renamed to histories.h5 when a run ends or stops; a restart reopens it and
-// drops the rows written after the checkpoint.
+// with collective hyperslab writes. The rows are appended in place to the
+// hidden DIR/.histories.h5.part, which is renamed to histories.h5 when a run
+// ends or stops. HDF5 is not safe against a kill in the middle of a write
+// (a killed append left the file unreadable), so at every checkpoint the
+// flushed file is copied to DIR/histories.h5.part (through a hidden temporary
+// and a rename): the visible files are always complete. A restart continues
+// from a copy of histories.h5.part (or histories.h5) and drops the rows
+// written after the checkpoint.
 #pragma once
 
 #include "coupling/io/hdf5_file.h"
@@ -68,7 +73,7 @@ template <int dim>
 class HistoryWriter
 {
  public:
-  /// Fresh: create DIR/histories.h5.part with the point table. Restart
+  /// Fresh: create DIR/.histories.h5.part with the point table. Restart
   /// (`restart_dir` non-empty): continue restart_dir's histories with its
   /// first `rows` steps.
   HistoryWriter(const std::string &dir,
@@ -78,16 +83,18 @@ class HistoryWriter
                 PointRecorder recorder         = {});
   /// One row: the committed state of every point after a converged step.
   void append(const macro::StepInfo &info);
-  /// Write buffered rows to disk (before a checkpoint).
-  void flush() { file_->flush(); }
+  /// Write buffered rows to disk and publish them as DIR/histories.h5.part,
+  /// a complete file (before a checkpoint). Collective.
+  void flush();
   unsigned long long rows() const { return rows_; }
-  /// Close and rename to DIR/histories.h5.
+  /// Close and rename to DIR/histories.h5; remove DIR/histories.h5.part.
   void finish();
 
  private:
   macro::Problem<dim> &problem_;
   PointRecorder recorder_;
-  std::string final_;
+  std::string final_, work_,
+      snapshot_; ///< DIR/histories.h5, .histories.h5.part, histories.h5.part
   std::unique_ptr<h5::File> file_;
   /// This rank's cells in point order, and its runs of consecutive points
   /// (first point, number of points).

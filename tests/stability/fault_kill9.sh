@@ -23,10 +23,14 @@
 # at most one checkpoint interval (one step) behind the rows curve.csv had
 # at the kill, and ends with the reference's curve.csv and summary.json
 # (same rank count: bit for bit at the printed digits, regression/fe2_restart).
-# Not covered: histories.h5 (Output/Histories = false here). A kill during
-# its in-place HDF5 append can leave histories.h5.part unreadable, and the
-# restart then fails ("cannot write dataset /stress/total", seen in 1 of 6
-# kills): coupling/io/histories.* is being reworked on another branch.
+# fe2 writes histories.h5 (Output/Histories = true): after every kill each
+# visible HDF5 file (checkpoint.h5, histories.h5.part, the snapshot of the
+# last checkpoint) reads completely (h5dump), and the restarted run's
+# histories.h5 equals the reference's (h5diff, every dataset). Before the
+# rows went to a hidden file with a snapshot at each checkpoint, they were
+# appended in place to histories.h5.part: a kill during the append could
+# leave it unreadable and the restart failed ("cannot write dataset
+# /stress/total", seen in 1 of 6 kills).
 # Finally a complete run in a directory with the leftovers of kills leaves no
 # temporaries at all (hidden ones included).
 # Usage: fault_kill9.sh BIN_DIR SOURCE_DIR WORK_DIR [TRIALS]
@@ -47,7 +51,7 @@ fe2_run() { # ARGS...
     --set "Loading/Maximum settlement=0.004" --set "Loading/Self weight=true" \
     --set "Macro/Finite element degree=1" --set "Macro/Quadrature=full" --set "Output/Write fields=true" \
     --set "Output/Checkpoint interval=1" --set "Loading/Maximum step=0.02" \
-    --set "Output/Histories=false" "$@"
+    --set "Output/Histories=true" "$@"
 }
 now() { date +%s.%N; }
 # kill_at SECONDS COMMAND...: start, kill -9 after SECONDS (if still running)
@@ -140,6 +144,10 @@ for k in $(seq 1 "$trials"); do
   [ -d f ] || continue
   no_visible_tmp f
   [ -n "$(find f -maxdepth 1 -empty -type f ! -name '.*')" ] && { echo "FAIL fe2 kill $k: 0-byte file: $(find f -maxdepth 1 -empty -type f ! -name '.*')"; fail=1; }
+  for h in f/*.h5*; do
+    [ -e "$h" ] || continue
+    h5dump "$h" > /dev/null 2>&1 || { echo "FAIL fe2 kill $k: $h is not readable"; fail=1; }
+  done
   n=0
   if [ -e f/curve.csv ]; then
     n=$(python3 -c "$curve_py
@@ -165,6 +173,9 @@ assert summary('f') == summary('fref')" || { echo "FAIL fe2 kill $k: f/summary.j
 $summary_py
 assert rows('f') == rows('fref')
 assert summary('f') == summary('fref')" || { echo "FAIL fe2 kill $k: restarted run differs"; fail=1; }
+  h5diff fref/histories.h5 f/histories.h5 > h5diff.log 2>&1 \
+    || { echo "FAIL fe2 kill $k: restarted histories.h5 differs"; head -5 h5diff.log; fail=1; }
+  [ -e f/histories.h5.part ] && { echo "FAIL fe2 kill $k: histories.h5.part left by a finished restart"; fail=1; }
   restarts=$((restarts + 1))
 done
 [ $fail -eq 0 ] && echo "ok   fe2: $trials kills in [0, $(printf %.2f "$(python3 -c "print(1.1*$T)")") s] after the first curve.csv: $restarts restarts from the checkpoint left, each lost at most one step and ended as the reference; $finished after the end ('already finished')"
