@@ -27,8 +27,8 @@
 #     1.0 <= FS / bound <= 1.08 (a displacement FE limit load lies above the
 #     exact one, and the exact one below the bound by ~1.4 % at phi = 0;
 #     measured +2.9 % at tol 0.05, tests/verification/macro_vertical_cut.sh).
-#     Fully integrated Q2 locks and gives ~+40 %: the test fails with
-#     Macro/Quadrature = full.
+#     Fully integrated Q2 locks: with Macro/Quadrature = full, FS = 1.65 at
+#     tol 0.04, 1.21 x the bound (measured), and the test fails.
 # Usage: fe2_slope_factor_of_safety.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; src=$2; work=$3
