@@ -30,6 +30,46 @@ const char *steps[]              = {"steps/global_step",
                                     "steps/settlement",
                                     "steps/pressure"};
 constexpr unsigned int n_tensors = 5, n_scalars = 9, n_steps = 5;
+// the units attribute of each dataset; counts and flags are integers (int32,
+// contacts and bridges -1 where the point has no DEM cell), the step number
+// unsigned 64-bit, the rest double
+const char *scalar_units[n_scalars]       = {"Pa",
+                                             "Pa",
+                                             "-",
+                                             "- (0 or 1)",
+                                             "-",
+                                             "-",
+                                             "-",
+                                             "- (count; -1: no DEM cell at the point)",
+                                             "- (count; -1: no DEM cell at the point)"};
+constexpr bool scalar_is_count[n_scalars] = {
+    false, false, false, true, false, false, false, true, true};
+const char *step_units[n_steps] = {"-", "-", "-", "m", "Pa"};
+
+/// The units attribute of every dataset of a histories file (also of a file
+/// written before they were added, when a restart continues it).
+void label_datasets(const h5::File &f)
+{
+  f.set_units("points/cell_id", "- (deal.II CellId binary)");
+  f.set_units("points/quadrature_index", "-");
+  f.set_units("points/x", "m");
+  for (const char *n : tensors)
+    f.set_units(n, "Pa (xx yy zz xy xz yz, compression positive)");
+  for (unsigned int k = 0; k < n_scalars; ++k)
+    f.set_units(scalars[k], scalar_units[k]);
+  for (unsigned int k = 0; k < n_steps; ++k)
+    f.set_units(steps[k], step_units[k]);
+}
+
+/// A count column as integers: NaN (a point without a DEM cell) as -1.
+std::vector<int> as_counts(const std::vector<double> &v)
+{
+  std::vector<int> c;
+  c.reserve(v.size());
+  for (const double x : v)
+    c.push_back(std::isfinite(x) ? int(std::lround(x)) : -1);
+  return c;
+}
 const unsigned int voigt[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
 
 /// Points that record themselves (DEM points), else the continuum record.
@@ -152,13 +192,15 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     : problem_(problem)
     , recorder_(std::move(recorder))
     , final_(dir + "/histories.h5")
+    , work_(dir + "/.histories.h5.part")
+    , snapshot_(dir + "/histories.h5.part")
 {
   std::vector<unsigned int> ids, qs;
   std::vector<double> xs;
   index_points(ids, qs, xs);
-  const MPI_Comm comm    = problem.communicator();
-  const std::string part = final_ + ".part";
-  const hsize_t P        = total_;
+  const MPI_Comm comm     = problem.communicator();
+  const std::string &part = work_;
+  const hsize_t P         = total_;
   if (restart_dir.empty())
   {
     using Id = CellId::binary_type;
@@ -166,9 +208,9 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     auto &f = *file_;
     f.set_attribute("format", format_tag);
     f.set_attribute("dimension", dim);
-    f.set_attribute("n_points", double(P));
+    f.set_attribute("n_points", P);
     f.set_attribute("sign_convention", "compression positive");
-    f.set_attribute("units", "Pa for stresses and suction, m for x and settlement");
+    f.set_attribute("units", "per dataset: the attribute units of each");
     f.set_attribute("tensor_components", "xx yy zz xy xz yz");
     {
       const auto pts  = f.create_group("points");
@@ -189,26 +231,37 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     }
     for (const char *n : tensors)
       f.template create_dataset<double>(n, {0, P, 6}, {H5S_UNLIMITED, P, 6}, {1, P, 6});
-    for (const char *n : scalars)
-      f.template create_dataset<double>(n, {0, P}, {H5S_UNLIMITED, P}, {1, P});
-    for (const char *n : steps)
-      f.template create_dataset<double>(n, {0}, {H5S_UNLIMITED}, {64});
+    for (unsigned int k = 0; k < n_scalars; ++k)
+      if (scalar_is_count[k])
+        f.template create_dataset<int>(scalars[k], {0, P}, {H5S_UNLIMITED, P}, {1, P});
+      else
+        f.template create_dataset<double>(scalars[k], {0, P}, {H5S_UNLIMITED, P}, {1, P});
+    f.template create_dataset<unsigned long long>(steps[0], {0}, {H5S_UNLIMITED}, {64});
+    for (unsigned int k = 1; k < n_steps; ++k)
+      f.template create_dataset<double>(steps[k], {0}, {H5S_UNLIMITED}, {64});
+    label_datasets(f);
     return;
   }
-  // Restart: continue the histories of restart_dir with its first `rows` rows.
-  namespace fs        = std::filesystem;
-  const fs::path done = fs::path(restart_dir) / "histories.h5";
+  // Restart: continue the histories of restart_dir with its first `rows` rows,
+  // from a copy of the snapshot of its last checkpoint (histories.h5.part)
+  // or of its histories.h5 (a run that stopped): the file itself stays as it
+  // is until this run publishes its own, so a kill of the restart loses
+  // nothing either.
+  namespace fs          = std::filesystem;
+  const fs::path latest = fs::path(restart_dir) / "histories.h5.part";
   const fs::path src =
-      fs::exists(done) ? done : fs::path(restart_dir) / "histories.h5.part";
+      fs::exists(latest) ? latest : fs::path(restart_dir) / "histories.h5";
+  std::string error;
   if (Utilities::MPI::this_mpi_process(comm) == 0 && fs::exists(src))
   {
     std::error_code ec;
-    if (fs::equivalent(src.parent_path(), fs::path(dir), ec))
-      fs::rename(src, part);
-    else if (!fs::equivalent(src, fs::path(part), ec))
-      fs::copy_file(src, part, fs::copy_options::overwrite_existing);
+    fs::copy_file(src, part, fs::copy_options::overwrite_existing, ec);
+    if (ec)
+      error = "cannot copy " + src.string() + " to " + part + ": " + ec.message();
   }
-  MPI_Barrier(comm);
+  if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
+    throw h5::Error("histories file " + src.string() + ": " +
+                    (error.empty() ? std::string("cannot be copied") : error));
   file_   = std::make_unique<h5::File>(h5::File::open(part, "histories", comm, true));
   auto &f = *file_;
   if (f.number_attribute("n_points") != double(P))
@@ -222,6 +275,7 @@ HistoryWriter<dim>::HistoryWriter(const std::string &dir,
     f.set_extent(n, {rows, P});
   for (const char *n : steps)
     f.set_extent(n, {rows});
+  label_datasets(f);
   rows_ = rows;
 }
 
@@ -278,7 +332,10 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
   for (unsigned int k = 0; k < n_scalars; ++k)
   {
     f.set_extent(scalars[k], {row + 1, P});
-    f.write_blocks(scalars[k], s[k], st, ct);
+    if (scalar_is_count[k])
+      f.write_blocks(scalars[k], as_counts(s[k]), st, ct);
+    else
+      f.write_blocks(scalars[k], s[k], st, ct);
   }
   const double sv[n_steps] = {double(info.global_step),
                               info.load_factor,
@@ -286,7 +343,13 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
                               info.settlement,
                               info.pressure};
   const bool root = Utilities::MPI::this_mpi_process(problem_.communicator()) == 0;
-  for (unsigned int k = 0; k < n_steps; ++k)
+  f.set_extent(steps[0], {row + 1});
+  f.write_block(steps[0],
+                root ? std::vector<unsigned long long>{info.global_step}
+                     : std::vector<unsigned long long>{},
+                {row},
+                {root ? 1u : 0u});
+  for (unsigned int k = 1; k < n_steps; ++k)
   {
     f.set_extent(steps[k], {row + 1});
     f.write_block(steps[k],
@@ -298,9 +361,46 @@ void HistoryWriter<dim>::append(const macro::StepInfo &info)
 }
 
 template <int dim>
+void HistoryWriter<dim>::flush()
+{
+  if (!file_)
+    return; // finished: histories.h5 is complete (the checkpoint at the end)
+  file_->flush();
+  const MPI_Comm comm = problem_.communicator();
+  // rank 0 copies the flushed file while the others wait (no rank writes
+  // into it meanwhile); the copy becomes visible only when complete
+  std::string error;
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+  {
+    namespace fs         = std::filesystem;
+    const fs::path final = fs::path(snapshot_);
+    const fs::path tmp = final.parent_path() / ("." + final.filename().string() + ".tmp");
+    std::error_code ec;
+    fs::copy_file(work_, tmp, fs::copy_options::overwrite_existing, ec);
+    if (!ec)
+      fs::rename(tmp, final, ec);
+    if (ec)
+    {
+      error = "cannot copy " + work_ + " to " + snapshot_ + ": " + ec.message();
+      fs::remove(tmp, ec);
+    }
+  }
+  if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
+    throw h5::Error("histories file " + snapshot_ + ": " +
+                    (error.empty() ? std::string("cannot be written") : error));
+}
+
+template <int dim>
 void HistoryWriter<dim>::finish()
 {
   file_->commit_as(final_);
+  file_.reset();
+  // histories.h5 is complete: the checkpoint snapshot is not needed
+  if (Utilities::MPI::this_mpi_process(problem_.communicator()) == 0)
+  {
+    std::error_code ec;
+    std::filesystem::remove(snapshot_, ec);
+  }
 }
 
 template class HistoryWriter<2>;

@@ -22,7 +22,7 @@
 #   q_u = c N_c + q N_q with the calibrated friction angle phi (plane-strain
 #   tests: Coupling/Calibration test = auto in 2D) and the
 #   apparent cohesion c = p_s tan phi of the calibrated suction stress p_s
-#   (PHYSICS.md §4); taken from the continuum run's summary.json.
+#   (docs/physics.md §4); taken from the continuum run's summary.json.
 # Cost (Dec 18, 2 ranks, quiet): FE² dry 6 min, wet 4-6 min (they stall
 #   earlier); the continuum runs 5-10 s each (most of it the calibration);
 #   16 min in all.
@@ -63,7 +63,7 @@ out, suctions = sys.argv[1], ["0"] + sys.argv[2:]
 def curve(name):
     # (settlement, pressure) of the footing stage's steps
     return [(float(x["settlement_m"]), float(x["pressure_Pa"]))
-            for x in csv.DictReader(open(f"{out}/{name}/curve.csv"))
+            for x in csv.DictReader(l for l in open(f"{out}/{name}/curve.csv") if l[:1] != "#")
             if x["stage"] == "footing"]
 def tail(name, span=0.03):
     # FE² curve over its last `span` of settlement: mean pressure and the slope
@@ -112,6 +112,10 @@ for s in suctions:
                 f"{r['peak_pressure_Pa']:.6g},{at(tag + '_softening', s_b):.6g},{r['analytic_residual']:.6g},"
                 f"{min(r['calibration']['residual_friction_angle_deg'], cal['friction_angle_deg']):.4g},"
                 f"{r['calibration']['youngs_modulus']:.4g}")
+# the units line of every CSV of the project (docs/design.md): from the names' suffixes
+units = [next((u for suf, u in (("_Pa", "Pa"), ("_m", "m"), ("_s", "s"), ("_deg", "deg"))
+               if c.endswith(suf)), "-") for c in rows[0].split(",")]
+rows.insert(1, "# units: " + ",".join(units))
 open(f"{out}/table.csv", "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY

@@ -7,6 +7,12 @@ Everything numeric happens in the module; this file only orders the calls.
 """
 import csv
 import math
+import os
+import resource
+import shlex
+import socket
+import sys
+import time
 
 import numpy as np
 
@@ -32,11 +38,13 @@ def consolidate(cell, p, servo_stress="total", gain=0.05, tolerance=0.01, block=
             return steps
 
 
-def run_path(cell, control, progress, steps_to_target, rows):
+def run_path(cell, control, progress, steps_to_target, rows, on_row=None):
     """Run `control` until progress(strain since the start) >= 1, one row about
     every steps_to_target / rows steps (never past the target by more than one
     step), as rve's loading path. Each row: cell.measure() and
-    cell.decomposition(), with step, time and strain counted from the start."""
+    cell.decomposition(), with step, time and strain counted from the start.
+    on_row(k, cell, row), when given, is called with each row k as it is made
+    (e.g. to write particle files: unsat_fe2.ParticleWriter)."""
     cell.set_control(control)
     every = max(1, int(steps_to_target / rows))
     cell.measure_step()
@@ -48,6 +56,8 @@ def run_path(cell, control, progress, steps_to_target, rows):
         row = {**m, **d}
         row.update(step=m["step"] - n0, time=m["time"] - t0, strain=m["strain"] - e0)
         history.append(row)
+        if on_row is not None:
+            on_row(len(history) - 1, cell, row)
         f = progress(row["strain"])
         if f >= 1.0:
             return history
@@ -106,6 +116,8 @@ def write_history(path, history):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
+        # the units line of every CSV of the programs (coupling/io/csv_units.h)
+        f.write(uf.csv_units_line(",".join(header)).rstrip("\n") + w.dialect.lineterminator)
         for r in history:
             row = [r["step"], r["time"]]
             row += list(r["strain"].reshape(9)) + list(r["stress"].reshape(9))
@@ -116,3 +128,19 @@ def write_history(path, history):
                 row += [s[i, j] for _, i, j in COMPONENTS] + [np.trace(s) / 3, s[1, 1] - s[0, 0]]
             row += [r[k] for k in SCALARS]
             w.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
+
+
+def provenance(start_utc, wall_start):
+    """summary.json "provenance" of this script, with the keys rve and fe2 write
+    (docs/rve.md): version and git_describe of the module, the command line
+    (shell-quoted), working directory, start (UTC, ISO 8601), host, ranks (1),
+    wall and CPU time (user + system of this process) [s]. start_utc: the
+    time.gmtime() of the start, wall_start: time.time() then."""
+    ru = resource.getrusage(resource.RUSAGE_SELF)
+    return {"version": uf.__version__, "git_describe": uf.git_describe,
+            "command_line": shlex.join([sys.executable] + sys.argv),
+            "working_directory": os.getcwd(),
+            "start_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", start_utc),
+            "host": socket.gethostname(), "mpi_ranks": 1,
+            "wall_time_s": time.time() - wall_start,
+            "cpu_time_s": ru.ru_utime + ru.ru_stime}
