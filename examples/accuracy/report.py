@@ -107,8 +107,8 @@ def summary(name):
 
 def table(path):
     try:
-        with open(path) as f:
-            rows = list(csv.DictReader(f))
+        with open(path) as f:  # the "# units:" line after the header is not a row
+            rows = list(csv.DictReader(l for l in f if l[:1] != "#"))
     except OSError:
         return None
     if not rows:
@@ -548,7 +548,7 @@ def study3():
     ferr = {}
     if fr is not None:
         with open(os.path.join(case_dir("bridge_forces"), "forces.csv")) as f:
-            for r in csv.DictReader(f):
+            for r in csv.DictReader(l for l in f if l[:1] != "#"):
                 if r["model"] == "exact":
                     continue
                 F, E = num(r["force_N"]), num(r["exact_force_N"])

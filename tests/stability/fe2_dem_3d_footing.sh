@@ -51,8 +51,8 @@ def check(cond, msg):
     print(("ok   " if cond else "FAIL ") + msg)
     ok = ok and cond
 W, D, B, L, q = 5.0, 2.5, 1.0, 1.0, 10e3
-c3 = list(csv.DictReader(open("d3/curve.csv")))
-c2 = list(csv.DictReader(open("d2/curve.csv")))
+c3 = list(csv.DictReader(l for l in open("d3/curve.csv") if l[:1] != "#"))
+c2 = list(csv.DictReader(l for l in open("d2/curve.csv") if l[:1] != "#"))
 p3 = [float(r["pressure_Pa"]) for r in c3]
 p2 = [float(r["pressure_Pa"]) for r in c2]
 check("end of stage reached" in open("d3.log").read() and len(c3) == 2, "3D: both steps, end of stage reached")

@@ -71,7 +71,7 @@ def check(cond, msg):
     print(("ok   " if cond else "FAIL ") + msg)
     ok = ok and cond
 def curve(d):
-    return list(csv.DictReader(open(d + "/curve.csv")))
+    return list(csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#"))
 def pressure(d):
     return float(curve(d)[-1]["pressure_Pa"])
 # 1. elastic

@@ -54,7 +54,7 @@ def check(cond, msg):
     ok = ok and cond
 def case(d, tol):
     j = json.load(open(d + "/summary.json"))
-    rows = list(csv.DictReader(open(d + "/curve.csv")))
+    rows = list(csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#"))
     f = [(float(r["strength_reduction_factor"]), r["stable"] == "1") for r in rows]
     stable = [x for x, s in f if s]
     unstable = [x for x, s in f if not s]
