@@ -921,7 +921,7 @@ L = ["# What accuracy costs in time", "",
      f"times of each case).", ""]
 if args.mode == "quick":
     L += ["**This is the quick mode**: small sweeps (listed per study), few packings, short FE² ramps. The full mode "
-          "(`--full`, the sweeps of the issue) has not been run; its cost is estimated below from these timings.", ""]
+          "(`--full`, the full sweeps of every study) has not been run; its cost is estimated below from these timings.", ""]
 elif args.mode == "smoke":
     L += ["**Smoke mode** (the ctest variant): sweeps too small for the numbers to mean anything.", ""]
 L += [f"Run: {I.get('start_utc', '?')} to {I.get('end_utc', '?')}, machine `{I.get('host', '?')}` "
