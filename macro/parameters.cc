@@ -184,50 +184,60 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "explicit with Explicit tolerance > 0: time steps of the hold at "
                     "most; a step still above the tolerance is kept and its "
                     "residual_ratio in curve.csv says so.");
+  prm.declare_entry("Explicit motion tolerance",
+                    "0",
+                    Double(0.0, 1.0),
+                    "explicit: the hold also runs until the largest nodal velocity of "
+                    "the free dofs is at most this share of the load step's velocity "
+                    "(its largest displacement component over Explicit substeps); 0: "
+                    "off. A local mechanism (a slope's sliding block) does not come to "
+                    "rest, so its step runs the whole hold and the collapse shows in "
+                    "the displacement (curve.csv motion_ratio; docs/fe2.md).");
   prm.leave_subsection();
 }
 
 void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Macro");
-  dimension               = prm.get_integer("Dimension");
-  geometry                = prm.get("Geometry");
-  mesh_file               = prm.get("Mesh file");
-  width                   = prm.get_double("Width");
-  depth                   = prm.get_double("Depth");
-  length                  = prm.get_double("Length");
-  footing_width           = prm.get_double("Footing width");
-  rough_footing           = prm.get_bool("Rough footing");
-  cells_under_footing     = prm.get_integer("Cells under footing");
-  cells_beside_footing    = prm.get_integer("Cells beside footing");
-  cells_in_depth          = prm.get_integer("Cells in depth");
-  cells_in_length         = prm.get_integer("Cells in length");
-  slope_height            = prm.get_double("Slope height");
-  slope_angle             = prm.get_double("Slope angle");
-  toe_distance            = prm.get_double("Toe distance");
-  depth_below_toe         = prm.get_double("Depth below toe");
-  cell_size               = prm.get_double("Cell size");
-  refinements             = prm.get_integer("Global refinements");
-  fe_degree               = prm.get_integer("Finite element degree");
-  b_bar                   = prm.get_bool("B-bar");
-  reduced_integration     = prm.get("Quadrature") == "reduced";
-  linear_solver           = prm.get("Linear solver");
-  linear_tolerance        = prm.get_double("Linear tolerance");
-  newton_tolerance        = prm.get_double("Newton tolerance");
-  newton_noise_tolerance  = prm.get_double("Newton noise tolerance");
-  newton_stagnation_ratio = prm.get_double("Newton stagnation ratio");
-  newton_patience         = prm.get_integer("Newton patience");
-  max_newton_iterations   = prm.get_integer("Max Newton iterations");
-  line_search             = prm.get_bool("Line search");
-  solution_strategy       = prm.get("Solution strategy");
-  impl_ex_tolerance       = prm.get_double("IMPL-EX tolerance");
-  impl_ex_iterations      = prm.get_integer("IMPL-EX iterations");
-  impl_ex_acceleration    = prm.get_integer("IMPL-EX acceleration");
-  explicit_substeps       = prm.get_integer("Explicit substeps");
-  explicit_mass_safety    = prm.get_double("Explicit mass safety");
-  explicit_damping        = prm.get_double("Explicit damping");
-  explicit_tolerance      = prm.get_double("Explicit tolerance");
-  explicit_hold_substeps  = prm.get_integer("Explicit hold substeps");
+  dimension                 = prm.get_integer("Dimension");
+  geometry                  = prm.get("Geometry");
+  mesh_file                 = prm.get("Mesh file");
+  width                     = prm.get_double("Width");
+  depth                     = prm.get_double("Depth");
+  length                    = prm.get_double("Length");
+  footing_width             = prm.get_double("Footing width");
+  rough_footing             = prm.get_bool("Rough footing");
+  cells_under_footing       = prm.get_integer("Cells under footing");
+  cells_beside_footing      = prm.get_integer("Cells beside footing");
+  cells_in_depth            = prm.get_integer("Cells in depth");
+  cells_in_length           = prm.get_integer("Cells in length");
+  slope_height              = prm.get_double("Slope height");
+  slope_angle               = prm.get_double("Slope angle");
+  toe_distance              = prm.get_double("Toe distance");
+  depth_below_toe           = prm.get_double("Depth below toe");
+  cell_size                 = prm.get_double("Cell size");
+  refinements               = prm.get_integer("Global refinements");
+  fe_degree                 = prm.get_integer("Finite element degree");
+  b_bar                     = prm.get_bool("B-bar");
+  reduced_integration       = prm.get("Quadrature") == "reduced";
+  linear_solver             = prm.get("Linear solver");
+  linear_tolerance          = prm.get_double("Linear tolerance");
+  newton_tolerance          = prm.get_double("Newton tolerance");
+  newton_noise_tolerance    = prm.get_double("Newton noise tolerance");
+  newton_stagnation_ratio   = prm.get_double("Newton stagnation ratio");
+  newton_patience           = prm.get_integer("Newton patience");
+  max_newton_iterations     = prm.get_integer("Max Newton iterations");
+  line_search               = prm.get_bool("Line search");
+  solution_strategy         = prm.get("Solution strategy");
+  impl_ex_tolerance         = prm.get_double("IMPL-EX tolerance");
+  impl_ex_iterations        = prm.get_integer("IMPL-EX iterations");
+  impl_ex_acceleration      = prm.get_integer("IMPL-EX acceleration");
+  explicit_substeps         = prm.get_integer("Explicit substeps");
+  explicit_mass_safety      = prm.get_double("Explicit mass safety");
+  explicit_damping          = prm.get_double("Explicit damping");
+  explicit_tolerance        = prm.get_double("Explicit tolerance");
+  explicit_hold_substeps    = prm.get_integer("Explicit hold substeps");
+  explicit_motion_tolerance = prm.get_double("Explicit motion tolerance");
   prm.leave_subsection();
   if (geometry == "footing" && !(footing_width > 0.0 && footing_width / 2 < width))
     throw std::invalid_argument("Macro/Footing width = " + std::to_string(footing_width) +

@@ -49,6 +49,7 @@ struct MacroParameters
   double explicit_damping             = 0.8; ///< see ExplicitSettings::damping
   double explicit_tolerance           = 0.0; ///< see ExplicitSettings::tolerance
   unsigned int explicit_hold_substeps = 1000; ///< see ExplicitSettings::hold_substeps
+  double explicit_motion_tolerance    = 0.0;  ///< see ExplicitSettings::motion_tolerance
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   void parse_parameters(dealii::ParameterHandler &prm);

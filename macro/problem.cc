@@ -751,12 +751,27 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
                                  const double lambda_old,
                                  const double lambda_new,
                                  unsigned int &time_steps,
-                                 double &residual_ratio)
+                                 double &residual_ratio,
+                                 double &motion_ratio)
 {
   const ExplicitSettings &ex = settings_.solver.explicit_dynamics;
   const unsigned int n_sub   = std::max(1u, ex.substeps);
-  const unsigned int n_hold  = ex.tolerance > 0.0 ? ex.hold_substeps : 0;
+  const bool hold_motion     = ex.motion_tolerance > 0.0;
+  const unsigned int n_hold  = ex.tolerance > 0.0 || hold_motion ? ex.hold_substeps : 0;
   time_steps                 = 0;
+  // the step's start, for the loading's velocity (the motion hold)
+  const LA::MPI::Vector u_start = owned_solution_;
+  double v_load = 0.0, v_max = 0.0;
+  // the largest velocity component of the free dofs (the prescribed ones move
+  // at the loading rate during the loading and are at rest in the hold)
+  auto free_speed = [&]
+  {
+    double v = 0.0;
+    for (const auto i : owned_)
+      if (!zero_constraints_.is_constrained(i))
+        v = std::max(v, std::abs(static_cast<double>(velocity_(i))));
+    return Utilities::MPI::max(v, comm_);
+  };
   // The committed state: its tangent scales the mass, its residual drives the
   // first time step.
   Norms n =
@@ -776,7 +791,16 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   for (unsigned int k = 1; k <= n_sub + n_hold; ++k)
   {
     const bool loading = k <= n_sub;
-    if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300))
+    if (k == n_sub + 1 && hold_motion)
+    {
+      LA::MPI::Vector d = owned_solution_;
+      d.add(-1.0, u_start);
+      v_load = d.linfty_norm() / n_sub;
+    }
+    if (!loading && hold_motion)
+      v_max = free_speed();
+    if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300) &&
+        (!hold_motion || v_max <= ex.motion_tolerance * v_load))
       break;
     if (k > 1)
       for (const auto &cell : tria_.active_cell_iterators())
@@ -828,6 +852,18 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
       ke += 0.5 * mass_(i) * velocity_(i) * velocity_(i);
   kinetic_energy_ = Utilities::MPI::sum(ke, comm_);
   residual_ratio  = n.residual / std::max(n.scale, 1e-300);
+  if (hold_motion)
+  {
+    if (v_load == 0.0) // no hold ran (n_hold = 0): the loading's own velocity
+    {
+      LA::MPI::Vector d = owned_solution_;
+      d.add(-1.0, u_start);
+      v_load = d.linfty_norm() / n_sub;
+    }
+    motion_ratio = free_speed() / std::max(v_load, 1e-300);
+  }
+  else
+    motion_ratio = 0.0;
   if (settings_.solver.verbose)
     pcout_ << "    explicit  |r| " << n.residual << "  scale " << n.scale
            << "  time steps " << time_steps << "  kinetic energy " << kinetic_energy_
@@ -1185,6 +1221,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     unsigned int its                = 0;
     bool at_floor                   = false;
     double ratio                    = 0.0;
+    double motion                   = 0.0;
     const SolutionStrategy strategy = settings_.solver.strategy;
     bool converged                  = false;
     if (strategy == SolutionStrategy::impl_ex)
@@ -1199,7 +1236,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
         if (cell->is_locally_owned())
           for (const auto &d : qp_data_.get_data(cell))
             d->point->save(start.emplace_back());
-      converged = explicit_step(stage, lambda, lnew, its, ratio);
+      converged = explicit_step(stage, lambda, lnew, its, ratio, motion);
       if (!converged)
       {
         // the points were committed at every time step: no step to cut
@@ -1283,6 +1320,7 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     info.cuts              = cuts;
     info.band_to_surface   = failed_band_reaches_surface();
     info.max_displacement  = committed_.linfty_norm();
+    info.motion_ratio      = motion;
     if (strategy == SolutionStrategy::explicit_dynamics)
       info.kinetic_energy_ratio =
           external_work_ > 0.0 ? kinetic_energy_ / external_work_ : 0.0;
@@ -1321,6 +1359,24 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     }
     if (callback)
       callback(info);
+    // a load-controlled stage whose hold ran out with the free dofs still
+    // moving at least as fast as the loading moved them has no equilibrium
+    // at this load: a mechanism slides (the step stays in the curve, so the
+    // rate rule of the failure detection finds the collapse before it)
+    const double motion_tol = settings_.solver.explicit_dynamics.motion_tolerance;
+    if (strategy == SolutionStrategy::explicit_dynamics && motion_tol > 0.0 &&
+        stage.limit == LimitMode::non_convergence && motion >= 1.0)
+    {
+      res.limit_detected = true;
+      std::ostringstream os;
+      os << "explicit dynamics: no rest at load factor " << lambda << " within " << its
+         << " time steps: the largest velocity was " << motion
+         << " times the loading's at the end of the hold (Macro/Explicit motion "
+            "tolerance "
+         << motion_tol << ")";
+      res.message = os.str();
+      break;
+    }
     if (peak)
     {
       res.limit_detected = true;

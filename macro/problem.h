@@ -93,6 +93,15 @@ struct ExplicitSettings
   /// Time steps of the hold at most; a step that ends above the tolerance is
   /// kept (the points are committed) and its residual_ratio says so.
   unsigned int hold_substeps = 0;
+  /// Equilibrium of the motion as well as of the forces (0: off). The hold
+  /// also continues until the largest nodal velocity (displacement per time
+  /// step, over the free dofs) is at most this share of the loading's
+  /// velocity (the largest displacement component of the load step over its
+  /// substeps). The out-of-balance force is a share of the forces of the whole
+  /// domain; a slope's mechanism is a local block, which can slide on while
+  /// that share is small. A sliding block does not come to rest, so its step
+  /// runs the whole hold and the collapse shows in the displacement rate.
+  double motion_tolerance = 0.0;
 };
 
 /// Linear solver and Newton settings.
@@ -218,6 +227,10 @@ struct StepInfo
   /// Largest displacement component |u_i| of the committed state [m] (slope
   /// collapse: it grows without bound).
   double max_displacement = 0.0;
+  /// Explicit dynamics: the largest nodal velocity of the free dofs at the
+  /// end of the step over the loading's velocity (ExplicitSettings::
+  /// motion_tolerance) [-]; 0 for the other strategies.
+  double motion_ratio = 0.0;
   /// Explicit dynamics: kinetic energy of the (scaled) mass at the end of the
   /// step over the external work done since the start of the stage [-]
   /// (quasi-static when small); 0 for the other strategies.
@@ -461,12 +474,15 @@ class Problem
   /// One load step of explicit dynamics (ExplicitSettings::substeps time
   /// steps, then the hold to ExplicitSettings::tolerance); the points are
   /// committed after every time step but the last (run_stage commits that
-  /// one). time_steps: the time steps taken. false when a point failed.
+  /// one). time_steps: the time steps taken; motion_ratio: the largest
+  /// nodal velocity at the end over the loading's (0 unless
+  /// ExplicitSettings::motion_tolerance > 0). false when a point failed.
   bool explicit_step(const LoadStage &stage,
                      double lambda_old,
                      double lambda_new,
                      unsigned int &time_steps,
-                     double &residual_ratio);
+                     double &residual_ratio,
+                     double &motion_ratio);
   /// Nodal masses of explicit dynamics from the matrix just assembled, never
   /// below the stage's earlier ones (run_stage zeroes them).
   void update_lumped_mass();

@@ -157,16 +157,17 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
                       : m.solution_strategy == "explicit"
                           ? macro::SolutionStrategy::explicit_dynamics
                           : macro::SolutionStrategy::newton;
-  s.solver.impl_ex_tolerance               = m.impl_ex_tolerance;
-  s.solver.impl_ex_iterations              = m.impl_ex_iterations;
-  s.solver.impl_ex_acceleration            = m.impl_ex_acceleration;
-  s.solver.explicit_dynamics.substeps      = m.explicit_substeps;
-  s.solver.explicit_dynamics.mass_safety   = m.explicit_mass_safety;
-  s.solver.explicit_dynamics.tolerance     = m.explicit_tolerance;
-  s.solver.explicit_dynamics.hold_substeps = m.explicit_hold_substeps;
-  s.solver.explicit_dynamics.damping       = m.explicit_damping;
-  s.solver.verbose                         = p.dem.print_newton;
-  const bool footing                       = m.geometry == "footing";
+  s.solver.impl_ex_tolerance                  = m.impl_ex_tolerance;
+  s.solver.impl_ex_iterations                 = m.impl_ex_iterations;
+  s.solver.impl_ex_acceleration               = m.impl_ex_acceleration;
+  s.solver.explicit_dynamics.substeps         = m.explicit_substeps;
+  s.solver.explicit_dynamics.mass_safety      = m.explicit_mass_safety;
+  s.solver.explicit_dynamics.tolerance        = m.explicit_tolerance;
+  s.solver.explicit_dynamics.hold_substeps    = m.explicit_hold_substeps;
+  s.solver.explicit_dynamics.motion_tolerance = m.explicit_motion_tolerance;
+  s.solver.explicit_dynamics.damping          = m.explicit_damping;
+  s.solver.verbose                            = p.dem.print_newton;
+  const bool footing                          = m.geometry == "footing";
   if (footing)
   {
     s.footing.half_width = 0.5 * m.footing_width;
@@ -399,22 +400,29 @@ void Fe2Run<dim>::setup_points()
 // over the whole domain, the mechanism is local, so a loose hold lets a
 // slope past its collapse creep on "in equilibrium" (the continuum slope of
 // verification/fe2_explicit_slope_collapse stands to gravity factor 2.25 at
-// 5e-3, 1.8 at 1e-3, and collapses as with Newton, 1.65-1.69, at 5e-4).
+// 5e-3, 1.8 at 1e-3, and collapses as with Newton, 1.65-1.69, at 5e-4). A
+// motion hold (the block must come to rest) finds it at 5e-3 too: 1.65 with
+// Explicit motion tolerance 0.1 or 0.02.
 template <int dim>
 void Fe2Run<dim>::warn_loose_slope_hold() const
 {
-  constexpr double slope_tolerance = 5e-4;
+  constexpr double slope_tolerance = 5e-4, motion_limit = 0.1;
+  const macro::ExplicitSettings &ex = s.solver.explicit_dynamics;
+  const bool force_hold  = ex.tolerance > 0.0 && ex.tolerance <= slope_tolerance;
+  const bool motion_hold = ex.motion_tolerance > 0.0 && ex.motion_tolerance <= motion_limit;
   if (root && ld.type != "settlement" &&
-      s.solver.strategy == macro::SolutionStrategy::explicit_dynamics &&
-      !(s.solver.explicit_dynamics.tolerance > 0.0 &&
-        s.solver.explicit_dynamics.tolerance <= slope_tolerance))
+      s.solver.strategy == macro::SolutionStrategy::explicit_dynamics && !force_hold &&
+      !motion_hold)
     std::fprintf(stderr,
-                 "[fe2] warning: Macro/Explicit tolerance = %g: a load-controlled stage "
-                 "(Loading/Type = %s) finds its collapse only with a hold to at most %g "
+                 "[fe2] warning: Macro/Explicit tolerance = %g, Explicit motion tolerance "
+                 "= %g: a load-controlled stage (Loading/Type = %s) finds its collapse "
+                 "only with a hold to at most %g or a motion hold to at most %g "
                  "(docs/fe2.md, \"Failure detection\")\n",
-                 s.solver.explicit_dynamics.tolerance,
+                 ex.tolerance,
+                 ex.motion_tolerance,
                  ld.type.c_str(),
-                 slope_tolerance);
+                 slope_tolerance,
+                 motion_limit);
 }
 
 /// The checkpoint to continue from (fe2 --restart) or curve.csv's header, the
@@ -449,7 +457,8 @@ void Fe2Run<dim>::open_outputs()
              "newton_iterations,newton_at_floor,residual_ratio,cuts,failed_share,new_"
              "failed_share,"
              "max_utilisation,"
-             "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
+             "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio,"
+             "motion_ratio"
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -522,7 +531,7 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         << i.residual_ratio << ',' << i.cuts << ',' << i.failed_share << ','
         << i.new_failed_share << ',' << i.max_utilisation << ','
         << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ',' << i.max_displacement
-        << ',' << i.kinetic_energy_ratio;
+        << ',' << i.kinetic_energy_ratio << ',' << i.motion_ratio;
   std::string extra;
   if (driver)
     driver->after_step(*problem, i, curve, extra);

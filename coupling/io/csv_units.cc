@@ -58,6 +58,7 @@ const std::map<std::string, std::string> &named_units()
       {"max_utilisation", "-"},
       {"band_to_surface", "-"},
       {"kinetic_energy_ratio", "-"},
+      {"motion_ratio", "-"},
       {"trial", "-"},
       {"strength_reduction_factor", "-"},
       {"stable", "-"},

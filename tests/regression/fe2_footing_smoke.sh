@@ -22,7 +22,7 @@ import csv, json, sys
 rows = list(csv.DictReader(l for l in open("out/curve.csv") if l[:1] != "#"))
 need = ["step", "stage", "load_factor", "gravity_factor", "settlement_m", "reaction", "pressure_Pa",
         "newton_iterations", "newton_at_floor", "residual_ratio", "cuts", "failed_share", "new_failed_share", "max_utilisation",
-        "band_to_surface", "wall_time_s", "max_displacement_m", "kinetic_energy_ratio"]
+        "band_to_surface", "wall_time_s", "max_displacement_m", "kinetic_energy_ratio", "motion_ratio"]
 assert list(rows[0].keys()) == need, rows[0].keys()
 s = [float(r["settlement_m"]) for r in rows]; q = [float(r["pressure_Pa"]) for r in rows]
 assert abs(s[-1] - 0.006) < 1e-12 and all(b > a for a, b in zip(q, q[1:])) and q[0] > 0, (s, q)
