@@ -2,16 +2,29 @@
 // (docs/design.md "Conventions"): micro/ uses Eigen 3x3 matrices, compression (and
 // contraction) positive; macro/ uses deal.II SymmetricTensor, tension (and
 // extension) positive. Every conversion of a point's strain, stress and
-// tangent between the two goes through the functions of this header. Other
-// places flip a sign on purpose, for what a user reads or for one scalar:
+// tangent between the two goes through the functions of this header (the DEM
+// point, coupling/point/dem_material_point.cc, and the Python point,
+// coupling/python/point.cc). This header is not the only place where a sign
+// flips: others flip it on purpose, for what a user reads or for one scalar:
 // - coupling/io/histories.cc writes every tensor compression positive
-//   (0 - value, so no -0);
-// - macro::Problem's field output (macro/problem.cc, the cell averages
-//   total_stress_*, effective_stress_*) writes them compression positive;
+//   (0 - value, so no -0), the continuum's s chi = p_s I included;
+// - macro::Problem's field output (macro/problem.cc, output_results: the cell
+//   averages total_stress_*, effective_stress_*) writes them compression
+//   positive;
+// - macro::Problem::compute_reaction (macro/problem.cc) returns the footing
+//   force compression positive (-(f_int - f_ext) summed over the footing dofs),
+//   hence curve.csv's reaction and pressure;
+// - coupling/fe2/run_loop.cc (context.initial_stress) builds the macro initial
+//   stress tension positive from the compression-positive surcharge q and
+//   depth: sigma_yy = -q + gamma y (y <= 0);
 // - coupling/fe2/dem_runs.cc (target_at) takes the cell's vertical target
-//   stress as -sigma_yy of the macro initial stress (compression positive);
-// - macro/materials/mohr_coulomb.cc orders the principal stresses
-//   compression positive inside the yield function.
+//   stress as -sigma_yy of that macro initial stress (compression positive);
+// - macro/materials/mohr_coulomb.cc (mohr_coulomb_utilisation) orders the
+//   principal stresses compression positive for the Lode-angle envelope.
+// Inside micro/ the velocity gradient L has the physical sign while strain is
+// compression positive (micro/cell_impl.h: strain -= dt sym(L)), so
+// coupling/rve/rve_run.cc imposes its compression-positive rate r as
+// L_yy = -r (isotropic: L = -r I).
 //
 // Tangents: d sigma_t / d eps_t = d(-sigma_c) / d(-eps_c) = d sigma_c / d eps_c,
 // so a stiffness is the same in both conventions; only its storage differs.
