@@ -1,14 +1,16 @@
 // Per-sphere storage of the DEM cell.
 //
-// Layout (chosen by measurement of the pair loop, see docs/rve.md "Speed"): one
-// packed record of 96 bytes per sphere, three rows of four doubles:
-// (x, radius), (v, 1/m), (w, 1/I). The pair loop reads position, radius,
-// velocity and spin (the vectorised kernel loads the three rows whole and
-// transposes them, micro/simd_kernels.h); only the integrator reads the
-// inverse mass and inertia. Forces and torques, which the pair loop writes,
-// live in a second array (Wrench, 48 bytes). At every neighbour-list rebuild the
-// records are re-sorted in spatial bin order (Sphere::id keeps the original
-// index, so exported arrays are always in the caller's order).
+// Layout (docs/performance.md, the pair kernel): one packed record of 96 bytes
+// per sphere (struct Sphere below), three rows of four doubles:
+// (x, radius), (v, 1/m), (w, 1/I); micro/simd_kernels.h static_asserts the size.
+// The pair loop reads position, radius, velocity and spin (the vectorised
+// kernel loads the three rows whole and transposes them, micro/simd_kernels.h);
+// only the integrator reads the inverse mass and inertia. Forces and torques,
+// which the pair loop writes, live in a second array (Wrench, 48 bytes). A
+// record carries no index: at every neighbour-list rebuild the records are
+// re-sorted in spatial bin order (Cell::rebuild, micro/cell_impl.h), and the
+// caller's index of record k is kept beside them in the Cell (Cell::id(k), the
+// array id_), so exported arrays are always in the caller's order.
 #pragma once
 
 #include "micro/tensor.h"
@@ -37,7 +39,7 @@ struct Wrench
 };
 
 /// A packing as plain arrays, in the caller's order: what micro exposes for
-/// files (written and read by coupling/packing_io, HDF5).
+/// files (written and read by coupling/io/packing_io, HDF5).
 struct Packing
 {
   Mat3 h = Mat3::Identity();  ///< cell matrix, columns = edge vectors [m]
