@@ -493,7 +493,8 @@ void Cell<S>::pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot)
       }
     }
   // The pair loop. Mirror: simd::pair_forces (micro/simd_kernels.h) repeats
-  // it for the dry scene and contact + X; change both together.
+  // it for the dry scene and contact + X; change both together;
+  // tests/unit/micro_dem_simd_kernels.cc checks both bit for bit.
   for (std::size_t k = first_pair; k < pairs_.size(); ++k)
   {
     PairEntry &p       = pairs_[k];
@@ -608,7 +609,8 @@ typename Cell<S>::IntegrationTotals Cell<S>::integrate()
   const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
                L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
   // The integration loop. Mirror: simd::integrate (micro/simd_kernels.h)
-  // repeats it for BodyModel<LocalDamping>; change both together.
+  // repeats it for BodyModel<LocalDamping>; change both together;
+  // tests/unit/micro_dem_simd_kernels.cc checks both bit for bit.
   IntegrationTotals it;
   it.A             = Mat3::Identity() + dt * L;
   it.F_rel         = it.A * h * h_build_inv_;

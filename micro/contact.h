@@ -60,7 +60,8 @@ struct LinearContact
   }
 
   // Mirror: simd::pair_forces (micro/simd_kernels.h) repeats this function
-  // four pairs at a time, bit for bit; change both together.
+  // four pairs at a time, bit for bit; change both together
+  // (tests/unit/micro_dem_simd_kernels.cc checks both).
   // Written component by component: this is the hot loop of every dry run
   // (scalar code is ~2x fewer instructions than Eigen's 2+1 packets on Vec3).
   static void apply(const Params &p, const PairGeometry &g, State &s, Vec3 &force)

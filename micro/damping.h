@@ -26,7 +26,8 @@ struct LocalDamping
     }
   };
 
-  // Mirror: simd::integrate (micro/simd_kernels.h) repeats this, bit for bit.
+  // Mirror: simd::integrate (micro/simd_kernels.h) repeats this, bit for bit;
+  // change both together (tests/unit/micro_dem_simd_kernels.cc checks both).
   static void
   apply(const Params &p, const Vec3 &v, const Vec3 &w, double, Vec3 &f, Vec3 &t)
   {

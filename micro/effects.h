@@ -692,7 +692,8 @@ struct PairModel
       E::apply(std::get<I>(p), g, std::get<I>(s), f);
     (void)c;
   }
-  // Mirror: simd::LaneEffect (micro/simd_kernels.h) repeats this per lane.
+  // Mirror: simd::LaneEffect (micro/simd_kernels.h) repeats this per lane;
+  // change both together (tests/unit/micro_dem_simd_kernels.cc checks both).
   template <bool Measure, bool Full, typename E, std::size_t I>
   static void evaluate_one(const Params &p,
                            const PairGeometry &g,

@@ -1,13 +1,17 @@
 // Vectorised kernels of the DEM step (AVX2, 256-bit registers), selected at
 // run time on x86-64 CPUs that have AVX2 (the build needs no -march flag):
-// - pair_forces: the pair loop of scenes whose only pair effect is
-//   LinearContact (micro::DryCell), four pairs at a time;
+// - pair_forces: the pair loop of scenes whose pair effects are LinearContact
+//   alone (micro::DryCell) or LinearContact and one more effect X without a
+//   couple or partner (the wet scene, X = PendularBridge; Cell::vectorised_pairs),
+//   four pairs at a time;
 // - integrate: the integration loop of scenes whose only body effect is
 //   LocalDamping, one sphere per register row.
+// Both run on unmeasured and servo steps (Cell::step_impl<Measure, false>).
 // The generic scalar loops of Cell::step_impl (Cell::pair_forces,
-// Cell::integrate) stay the reference: they run
-// on measured steps, on the last pair and sphere of the lists, for every
-// other scene (wet, any new effect) and on CPUs without AVX2.
+// Cell::integrate) stay the reference: they run on fully measured steps, on
+// the pairs and spheres the kernels leave (at least the last of each list),
+// for every other scene (rolling resistance, walls, any effect with a couple
+// or partner) and on CPUs without AVX2.
 //
 // Bit for bit the same result as the scalar loops: every lane performs the
 // scalar operations in the same order (no reassociation, no fused
@@ -15,7 +19,8 @@
 // -ffp-contract=off), branches become selects of the same values, and
 // forces are added to the spheres lane by lane in list order, so each
 // sphere's sums are formed in the same order.
-// tests/unit/micro_dem_simd_kernels.cc checks it.
+// tests/unit/micro_dem_simd_kernels.cc checks it (ContactKernel.*: dry and
+// wet scenes, both stiffness modes, servo steps).
 //
 // Mirrors (each kernel repeats these scalar functions; change both together,
 // the scalar sources name this file):
@@ -185,7 +190,10 @@ enum GeometryColumn
 /// geometry into a zero force, as PairModel::evaluate does, and X's state
 /// reset out of range, as the scalar loop does. ExtraFor<X> may name a
 /// faster equivalent (micro/capillary/bridge_kernel.h).
-/// Mirrors PairModel::evaluate_one (micro/effects.h).
+/// Mirrors PairModel::evaluate_one (micro/effects.h) and the scalar pair
+/// loop's reset of an out-of-range pair (Cell::pair_forces, micro/cell_impl.h);
+/// checked bit for bit by ContactKernel.WetSceneSameAsScalarLoop and
+/// WetServoStepsSameAsScalarLoop (tests/unit/micro_dem_simd_kernels.cc).
 template <typename X>
 struct LaneEffect
 {
@@ -417,7 +425,10 @@ struct BlockGeometry
 /// of squares in x, y, z order), so they are bit for bit the scalar loop's.
 /// Rows of 4 in registers: row i of a sum gets f_i l (a broadcast times the
 /// branch row), so no transposes are needed.
-// Mirrors Cell::pair_forces' scalar loop and LinearContact::apply (see the top).
+// Mirrors the scalar pair loop of Cell::pair_forces (micro/cell_impl.h, "The
+// pair loop", with its `if constexpr (Measure)` sums) and LinearContact::apply
+// (micro/contact.h); checked bit for bit by the ContactKernel tests of
+// tests/unit/micro_dem_simd_kernels.cc (SameAsScalarLoop*, ServoSteps*, Wet*).
 template <bool Measure = false, typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
 pair_forces(Entry *pairs,
@@ -731,7 +742,10 @@ pair_forces(Entry *pairs,
 /// since the build. Each sphere is one register row (x, y, z, -); the same
 /// scalar operations in the same order as the cell's loop. Call only if
 /// supported().
-// Mirrors Cell::integrate's scalar loop and LocalDamping::apply.
+// Mirrors the scalar integration loop of Cell::integrate (micro/cell_impl.h,
+// "The integration loop") and LocalDamping::apply (micro/damping.h); checked
+// bit for bit by the ContactKernel tests of tests/unit/micro_dem_simd_kernels.cc
+// (positions, velocities and spins after every run).
 template <bool Measure = false>
 __attribute__((target("avx2"), noinline)) IntegrateResult
 integrate(std::size_t n, const IntegrateInput &in)

@@ -8,7 +8,9 @@
 // BridgeTable::force_on_curve and PendularBridge::attraction in the same order
 // per lane, no fused multiply-add (compiled for "avx2" without "fma"), and the
 // same zero where the scalar code returns early.
-// tests/unit/micro_dem_simd_kernels.cc checks it against the scalar loop.
+// tests/unit/micro_dem_simd_kernels.cc checks it against the scalar loop
+// (ContactKernel.WetSceneSameAsScalarLoop, WetServoStepsSameAsScalarLoop,
+// WetServoOnContactStressSameAsScalarLoop).
 #pragma once
 
 #include "micro/capillary/pendular_bridge.h"
@@ -32,6 +34,9 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
   /// of range). The lanes of the common path are found with vector compares
   /// and evaluated in registers (table_lanes); the geometry is stored for
   /// scalar code only on blocks with a lane off it.
+  /// Mirrors PendularBridge::apply (micro/capillary/pendular_bridge.h) per
+  /// lane; checked bit for bit by ContactKernel.WetSceneSameAsScalarLoop
+  /// (tests/unit/micro_dem_simd_kernels.cc).
   template <typename Entry>
   __attribute__((target("avx2"), always_inline)) void
   block_registers(Entry *e, const simd::BlockGeometry &g, __m256d fe[3]) const
@@ -95,7 +100,11 @@ struct BridgeLanes : simd::LaneEffect<PendularBridge>
 
  private:
   // attraction() of the table model and force = 0 - A n on the lanes of
-  // `vec` into fe (the other lanes of fe kept).
+  // `vec` into fe (the other lanes of fe kept). Mirrors
+  // PendularBridge::attraction (micro/capillary/pendular_bridge.h) and
+  // BridgeTable::force_on_curve (micro/capillary/bridge_table.h), four lanes
+  // at a time; checked bit for bit by ContactKernel.WetSceneSameAsScalarLoop
+  // (tests/unit/micro_dem_simd_kernels.cc).
   template <typename Entry>
   __attribute__((target("avx2"), always_inline)) void
   table_lanes(Entry *e, int vec, const simd::BlockGeometry &g, __m256d fe[3]) const

@@ -96,7 +96,8 @@ class BridgeTable
   double pair_curve(double ratio, double sstar, std::vector<double> &curve) const;
   /// F* at gap D* from a pair curve with its D*_rupt (0 beyond rupture):
   /// cubic in w only, the same value as force(ratio, sstar, gap) up to
-  /// round-off. Mirror: micro/capillary/bridge_kernel.h repeats it per lane.
+  /// round-off. Mirror: micro/capillary/bridge_kernel.h repeats it per lane;
+  /// change both together (tests/unit/micro_dem_simd_kernels.cc checks both).
   double force_on_curve(const double *curve, double rupture_gap, double gap) const
   {
     if (gap > rupture_gap)

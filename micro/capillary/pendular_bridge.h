@@ -132,7 +132,8 @@ struct PendularBridge
   static double range(const Params &p, double r_max);
 
   /// Mirror: micro/capillary/bridge_kernel.h repeats it four pairs at a time
-  /// (table model, existing bridges), bit for bit; change both together.
+  /// (table model, existing bridges), bit for bit; change both together
+  /// (tests/unit/micro_dem_simd_kernels.cc checks both).
   static void apply(const Params &p, const PairGeometry &g, State &s, Vec3 &force)
   {
     if (!s.exists)
@@ -158,7 +159,8 @@ struct PendularBridge
   static bool active(const PairGeometry &, const State &s) { return s.exists; }
 
   /// Attractive force [N] of an existing bridge at the pair's current gap.
-  /// Mirror: micro/capillary/bridge_kernel.h repeats it (table model).
+  /// Mirror: micro/capillary/bridge_kernel.h repeats it (table model);
+  /// change both together (tests/unit/micro_dem_simd_kernels.cc checks both).
   static double attraction(const Params &p, const PairGeometry &g, const State &s)
   {
     switch (p.model)
