@@ -1002,6 +1002,11 @@ class CalibratedDriver : public Fe2Driver<dim>
   {
     return {};
   }
+  std::string material_angle_name() const override
+  {
+    return "the cells' calibrated " + r_.test +
+           " peak angle (Coupling/Fidelity = continuum)";
+  }
   void summary(macro::Problem<dim> &, Json &js) override
   {
     auto num = [](const double v) { return json_number(v); };

@@ -85,6 +85,9 @@ class Fe2Driver
   /// The cells' calibrated envelope, when the run uses one (the analytic
   /// reference then takes its angles instead of Material's).
   virtual std::optional<CellEnvelope> envelope() const { return std::nullopt; }
+  /// Where Material's friction angle came from, for the analytic reference's
+  /// description when no envelope() is given.
+  virtual std::string material_angle_name() const { return "Material/Friction angle"; }
   /// Extra summary.json members, added to `summary` (called on all ranks;
   /// rank 0's is written).
   virtual void summary(macro::Problem<dim> &, Json & /*summary*/) {}

@@ -364,7 +364,8 @@ void Fe2Run<dim>::setup_points()
       envelope ? envelope->residual_friction_angle_deg
                : (mat.softening_plastic_strain > 0.0 ? mat.residual_friction_angle : 0.0);
   phi_name = envelope ? "phi = the cells' calibrated " + envelope->test + " peak angle"
-                      : std::string("phi = Material/Friction angle");
+                      : "phi = " + (driver ? driver->material_angle_name()
+                                           : std::string("Material/Friction angle"));
   const double k0     = 1.0 - std::sin(mat.friction_angle * M_PI / 180.0);
   context.unit_weight = weight ? gamma : 0.0;
   context.geostatic   = geostatic;
@@ -408,21 +409,23 @@ void Fe2Run<dim>::warn_loose_slope_hold() const
 {
   constexpr double slope_tolerance = 5e-4, motion_limit = 0.1;
   const macro::ExplicitSettings &ex = s.solver.explicit_dynamics;
-  const bool force_hold  = ex.tolerance > 0.0 && ex.tolerance <= slope_tolerance;
-  const bool motion_hold = ex.motion_tolerance > 0.0 && ex.motion_tolerance <= motion_limit;
+  const bool force_hold = ex.tolerance > 0.0 && ex.tolerance <= slope_tolerance;
+  const bool motion_hold =
+      ex.motion_tolerance > 0.0 && ex.motion_tolerance <= motion_limit;
   if (root && ld.type != "settlement" &&
       s.solver.strategy == macro::SolutionStrategy::explicit_dynamics && !force_hold &&
       !motion_hold)
-    std::fprintf(stderr,
-                 "[fe2] warning: Macro/Explicit tolerance = %g, Explicit motion tolerance "
-                 "= %g: a load-controlled stage (Loading/Type = %s) finds its collapse "
-                 "only with a hold to at most %g or a motion hold to at most %g "
-                 "(docs/fe2.md, \"Failure detection\")\n",
-                 ex.tolerance,
-                 ex.motion_tolerance,
-                 ld.type.c_str(),
-                 slope_tolerance,
-                 motion_limit);
+    std::fprintf(
+        stderr,
+        "[fe2] warning: Macro/Explicit tolerance = %g, Explicit motion tolerance "
+        "= %g: a load-controlled stage (Loading/Type = %s) finds its collapse "
+        "only with a hold to at most %g or a motion hold to at most %g "
+        "(docs/fe2.md, \"Failure detection\")\n",
+        ex.tolerance,
+        ex.motion_tolerance,
+        ld.type.c_str(),
+        slope_tolerance,
+        motion_limit);
 }
 
 /// The checkpoint to continue from (fe2 --restart) or curve.csv's header, the

@@ -12,8 +12,10 @@ directory. Writes into --output (default: the directory of the first run):
                            settlement [mm] (the footing stage), with the analytic
                            reference of each run's summary.json when it has one
                            (`analytic`, `analytic_name`: Prandtl-Reissner q N_q ...)
-  fe2_gravity.png          gravity-increase runs: gravity factor and the share of
-                           points at failure against the step
+  fe2_gravity.png          gravity-increase runs: the largest displacement
+                           component [m, log axis] against the gravity factor, the
+                           limit of summary.json marked (v) and its analytic
+                           reference (`analytic`: the log-spiral bound) dashed
   fe2_strength_reduction.png  strength-reduction runs: each trial factor, stable or not
 
 Needs python3-matplotlib and python3-numpy.
@@ -83,29 +85,32 @@ def footing(ax, runs):
 
 
 def gravity(ax, runs):
+    """Largest displacement against the gravity factor (log axis: a collapse runs
+    away by orders of magnitude), the limit of summary.json marked, and its
+    analytic reference as a vertical line."""
     drawn = False
-    ax2 = None
-    for label, c, _ in runs:
+    for label, c, summary in runs:
         if "gravity_factor" not in c:
             continue
         rows = [k for k, s in enumerate(c["stage"]) if s == "gravity"]
         if not rows:
             continue
-        steps = [c["step"][k] for k in rows]
-        line, = ax.plot(steps, [c["gravity_factor"][k] for k in rows], marker=".",
-                        label=(label + ": " if label else "") + "gravity factor")
-        ax2 = ax2 or ax.twinx()
-        ax2.plot(steps, [c["failed_share"][k] for k in rows], ":", color=line.get_color(),
-                 label=(label + ": " if label else "") + "share at failure")
+        g = [c["gravity_factor"][k] for k in rows]
+        u = [c["max_displacement_m"][k] for k in rows]
+        tag = f" ({label})" if label else ""
+        line, = ax.semilogy(g, u, marker=".", label=(label or "largest |u_i|"))
+        lim = summary.get("limit_gravity_factor")
+        if summary.get("limit_detected") and isinstance(lim, (int, float)) and lim in g:
+            ax.plot([lim], [u[g.index(lim)]], "v", ms=9, color=line.get_color(),
+                    label=f"{summary.get('limit_kind', 'limit')} {lim:.3g}" + tag)
+        ref = summary.get("analytic")
+        if isinstance(ref, (int, float)) and ref > 0 and math.isfinite(ref):
+            ax.axvline(ref, ls="--", color=line.get_color(),
+                       label=f"log-spiral bound {ref:.3g}" + tag)
         drawn = True
-    ax.set_xlabel("step")
-    ax.set_ylabel("gravity factor [-]")
+    ax.set_xlabel("gravity factor [-]")
+    ax.set_ylabel("largest displacement component [m]")
     ax.set_title("gravity increase")
-    if ax2:
-        ax2.set_ylabel("share of points at failure [-]")
-        h1, l1 = ax.get_legend_handles_labels()
-        h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, fontsize="small")
     return drawn
 
 
@@ -147,11 +152,10 @@ def main():
         many = len(runs) > 1  # several runs: the legend beside the axes
         fig, ax = plt.subplots(figsize=(10, 4.5) if many else (6, 4.5))
         if draw(ax, runs):
-            if name == "fe2_load_settlement.png" or name == "fe2_strength_reduction.png":
-                if many:
-                    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1))
-                else:
-                    ax.legend(fontsize="small")
+            if many:
+                ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1))
+            else:
+                ax.legend(fontsize="small")
             ax.grid(alpha=0.3)
             fig.tight_layout()
             fig.savefig(os.path.join(out, name), dpi=args.dpi)
