@@ -1177,6 +1177,170 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
 }
 
 template <int dim>
+bool Problem<dim>::explicit_load_step(const LoadStage &stage,
+                                      const double lambda,
+                                      const double step,
+                                      unsigned int &its,
+                                      double &ratio,
+                                      double &motion,
+                                      StageResult &res)
+{
+  // its time steps commit the points: keep the step's start
+  std::vector<std::vector<double>> start;
+  for (const auto &cell : tria_.active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const auto &d : qp_data_.get_data(cell))
+        d->point->save(start.emplace_back());
+  const double lnew = lambda + step;
+  if (!explicit_step(stage, lambda, lnew, its, ratio, motion))
+  {
+    // the points were committed at every time step: no step to cut
+    // how far the state ran within the failed step: a point that fails
+    // while the displacement runs away marks a collapse (docs/fe2.md)
+    const double u_committed = committed_.linfty_norm();
+    const double u_failed    = owned_solution_.linfty_norm();
+    std::ostringstream os;
+    os << "explicit dynamics: a point could not be evaluated at load factor " << lnew
+       << " after " << its << " time steps of the step from " << lambda << " ("
+       << point_failure() << "); the largest displacement component went from "
+       << u_committed << " m to " << u_failed << " m in that step";
+    res.message              = os.str();
+    const unsigned int n_sub = std::max(1u, settings_.solver.explicit_dynamics.substeps);
+    res.failed_attempt_load_factor =
+        lambda + step * std::min(its, n_sub) / static_cast<double>(n_sub);
+    res.failed_attempt_displacement = u_failed;
+    // back to the last converged step: the outputs and the checkpoint
+    // written after the stage are of a state in equilibrium
+    std::size_t k = 0;
+    for (const auto &cell : tria_.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (auto &d : qp_data_.get_data(cell))
+          d->point->load(start[k++]);
+    owned_solution_ = committed_;
+    solution_       = owned_solution_;
+    velocity_       = 0.0;
+    reaction_       = committed_reaction_;
+    return false;
+  }
+  return true;
+}
+
+template <int dim>
+StepInfo Problem<dim>::commit_step(const LoadStage &stage,
+                                   const double lnew,
+                                   const unsigned int its,
+                                   const bool at_floor,
+                                   const double ratio,
+                                   const double motion,
+                                   const unsigned int cuts,
+                                   StageResult &res)
+{
+  committed_ = owned_solution_;
+  StepInfo info;
+  commit_points(info.failed_share, info.new_failed_share, info.max_utilisation);
+  reaction_           = compute_reaction();
+  committed_reaction_ = reaction_;
+  ++res.steps;
+  ++global_step_;
+  res.newton_iterations += its;
+  res.limit_load_factor = lnew;
+
+  info.stage             = stage.name;
+  info.step              = res.steps;
+  info.global_step       = global_step_;
+  info.load_factor       = lnew;
+  info.gravity           = eval(stage.gravity, lnew, 0.0);
+  info.settlement        = eval(stage.settlement, lnew, 0.0);
+  info.reaction          = reaction_;
+  info.pressure          = footing_area_ > 0.0 ? reaction_ / footing_area_ : 0.0;
+  info.newton_iterations = its;
+  info.at_noise_floor    = at_floor;
+  info.residual_ratio    = ratio;
+  info.cuts              = cuts;
+  info.band_to_surface   = failed_band_reaches_surface();
+  info.max_displacement  = committed_.linfty_norm();
+  info.motion_ratio      = motion;
+  if (settings_.solver.strategy == SolutionStrategy::explicit_dynamics)
+    info.kinetic_energy_ratio =
+        external_work_ > 0.0 ? kinetic_energy_ / external_work_ : 0.0;
+  info.wall_time = wall_.wall_time();
+  return info;
+}
+
+template <int dim>
+bool Problem<dim>::stage_stops(const LoadStage &stage,
+                               const bool peak,
+                               const unsigned int its,
+                               const double motion,
+                               const double lambda,
+                               StageResult &res)
+{
+  // a load-controlled stage whose hold ran out with the free dofs still
+  // moving at least as fast as the loading moved them has no equilibrium
+  // at this load: a mechanism slides (the step stays in the curve, so the
+  // rate rule of the failure detection finds the collapse before it)
+  const double motion_tol = settings_.solver.explicit_dynamics.motion_tolerance;
+  if (settings_.solver.strategy == SolutionStrategy::explicit_dynamics &&
+      motion_tol > 0.0 && stage.limit == LimitMode::non_convergence && motion >= 1.0)
+  {
+    res.limit_detected = true;
+    std::ostringstream os;
+    os << "explicit dynamics: no rest at load factor " << lambda << " within " << its
+       << " time steps: the largest velocity was " << motion
+       << " times the loading's at the end of the hold (Macro/Explicit motion "
+          "tolerance "
+       << motion_tol << ")";
+    res.message = os.str();
+    return true;
+  }
+  if (peak)
+  {
+    res.limit_detected = true;
+    std::ostringstream os;
+    if (stage.control.peak_window > 0.0)
+      os << "peak load: no larger reaction over " << stage.control.peak_window
+         << " m of settlement since its peak at " << stage_state_.peak_settlement << " m";
+    else
+      os << "peak load: the reaction rose by less than " << stage.control.plateau_ratio
+         << " of the initial rate in two consecutive steps";
+    res.message = os.str();
+    return true;
+  }
+  return false;
+}
+
+template <int dim>
+bool Problem<dim>::update_peak(const LoadStage &stage,
+                               const StepInfo &info,
+                               const double step)
+{
+  StageState &ss         = stage_state_;
+  const StepControl &ctl = stage.control;
+  if (reaction_ > ss.result.peak_reaction)
+  {
+    ss.result.peak_reaction = reaction_;
+    ss.result.peak_pressure = info.pressure;
+    ss.peak_settlement      = info.settlement;
+  }
+  bool peak = false;
+  if (stage.limit == LimitMode::peak_load && ctl.peak_window > 0.0)
+    peak = info.settlement - ss.peak_settlement >= ctl.peak_window;
+  else if (stage.limit == LimitMode::peak_load)
+  {
+    const double rate = (reaction_ - ss.previous_reaction) / step;
+    if (ss.first_rate < 0.0)
+      ss.first_rate = std::max(rate, 0.0);
+    else if (rate < ctl.plateau_ratio * ss.first_rate)
+      ++ss.plateau;
+    else
+      ss.plateau = 0;
+    peak = ss.plateau >= 2;
+  }
+  ss.previous_reaction = reaction_;
+  return peak;
+}
+
+template <int dim>
 StageResult Problem<dim>::run_stage(const LoadStage &stage,
                                     const StepCallback &callback,
                                     const StageState *resume)
@@ -1196,14 +1360,11 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
   }
   if (ss.finished)
     return ss.result;
-  mass_                 = 0.0; // explicit dynamics: the stage's lumped mass only grows
-  StageResult &res      = ss.result;
-  double &lambda        = ss.lambda;
-  double &dl            = ss.step;
-  double &prev_reaction = ss.previous_reaction;
-  double &first_rate    = ss.first_rate;
-  unsigned int &plateau = ss.plateau;
-  unsigned int cuts     = 0;
+  mass_             = 0.0; // explicit dynamics: the stage's lumped mass only grows
+  StageResult &res  = ss.result;
+  double &lambda    = ss.lambda;
+  double &dl        = ss.step;
+  unsigned int cuts = 0;
   while (lambda < stage.end - 1e-12 * std::max(1.0, std::abs(stage.end)))
   {
     if (res.steps >= ctl.max_steps)
@@ -1230,44 +1391,9 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     }
     else if (strategy == SolutionStrategy::explicit_dynamics)
     {
-      // its time steps commit the points: keep the step's start
-      std::vector<std::vector<double>> start;
-      for (const auto &cell : tria_.active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (const auto &d : qp_data_.get_data(cell))
-            d->point->save(start.emplace_back());
-      converged = explicit_step(stage, lambda, lnew, its, ratio, motion);
+      converged = explicit_load_step(stage, lambda, step, its, ratio, motion, res);
       if (!converged)
-      {
-        // the points were committed at every time step: no step to cut
-        // how far the state ran within the failed step: a point that fails
-        // while the displacement runs away marks a collapse (docs/fe2.md)
-        const double u_committed = committed_.linfty_norm();
-        const double u_failed    = owned_solution_.linfty_norm();
-        std::ostringstream os;
-        os << "explicit dynamics: a point could not be evaluated at load factor " << lnew
-           << " after " << its << " time steps of the step from " << lambda << " ("
-           << point_failure() << "); the largest displacement component went from "
-           << u_committed << " m to " << u_failed << " m in that step";
-        res.message = os.str();
-        const unsigned int n_sub =
-            std::max(1u, settings_.solver.explicit_dynamics.substeps);
-        res.failed_attempt_load_factor =
-            lambda + step * std::min(its, n_sub) / static_cast<double>(n_sub);
-        res.failed_attempt_displacement = u_failed;
-        // back to the last converged step: the outputs and the checkpoint
-        // written after the stage are of a state in equilibrium
-        std::size_t k = 0;
-        for (const auto &cell : tria_.active_cell_iterators())
-          if (cell->is_locally_owned())
-            for (auto &d : qp_data_.get_data(cell))
-              d->point->load(start[k++]);
-        owned_solution_ = committed_;
-        solution_       = owned_solution_;
-        velocity_       = 0.0;
-        reaction_       = committed_reaction_;
-        break;
-      }
+        break; // undone: the state is the last converged step's
     }
     else
       converged = solve_step(stage, lambda, lnew, its, at_floor, ratio);
@@ -1295,60 +1421,12 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
       }
       continue;
     }
-    committed_ = owned_solution_;
-    StepInfo info;
-    commit_points(info.failed_share, info.new_failed_share, info.max_utilisation);
-    reaction_           = compute_reaction();
-    committed_reaction_ = reaction_;
-    lambda              = lnew;
-    ++res.steps;
-    ++global_step_;
-    res.newton_iterations += its;
-    res.limit_load_factor = lambda;
-
-    info.stage             = stage.name;
-    info.step              = res.steps;
-    info.global_step       = global_step_;
-    info.load_factor       = lambda;
-    info.gravity           = eval(stage.gravity, lambda, 0.0);
-    info.settlement        = eval(stage.settlement, lambda, 0.0);
-    info.reaction          = reaction_;
-    info.pressure          = footing_area_ > 0.0 ? reaction_ / footing_area_ : 0.0;
-    info.newton_iterations = its;
-    info.at_noise_floor    = at_floor;
-    info.residual_ratio    = ratio;
-    info.cuts              = cuts;
-    info.band_to_surface   = failed_band_reaches_surface();
-    info.max_displacement  = committed_.linfty_norm();
-    info.motion_ratio      = motion;
-    if (strategy == SolutionStrategy::explicit_dynamics)
-      info.kinetic_energy_ratio =
-          external_work_ > 0.0 ? kinetic_energy_ / external_work_ : 0.0;
-    info.wall_time = wall_.wall_time();
-    cuts           = 0;
-    if (reaction_ > res.peak_reaction)
-    {
-      res.peak_reaction  = reaction_;
-      res.peak_pressure  = info.pressure;
-      ss.peak_settlement = info.settlement;
-    }
-    // Controller update before the callback, so that stage_state() there is
-    // the state a resumed loop continues from.
-    bool peak = false;
-    if (stage.limit == LimitMode::peak_load && ctl.peak_window > 0.0)
-      peak = info.settlement - ss.peak_settlement >= ctl.peak_window;
-    else if (stage.limit == LimitMode::peak_load)
-    {
-      const double rate = (reaction_ - prev_reaction) / step;
-      if (first_rate < 0.0)
-        first_rate = std::max(rate, 0.0);
-      else if (rate < ctl.plateau_ratio * first_rate)
-        ++plateau;
-      else
-        plateau = 0;
-      peak = plateau >= 2;
-    }
-    prev_reaction = reaction_;
+    StepInfo info = commit_step(stage, lnew, its, at_floor, ratio, motion, cuts, res);
+    lambda        = lnew;
+    cuts          = 0;
+    // the controller before the callback, so that stage_state() there is
+    // the state a resumed loop continues from
+    const bool peak = update_peak(stage, info, step);
     // explicit dynamics keeps its load step: it sets the loading rate
     if (strategy != SolutionStrategy::explicit_dynamics)
     {
@@ -1359,37 +1437,8 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
     }
     if (callback)
       callback(info);
-    // a load-controlled stage whose hold ran out with the free dofs still
-    // moving at least as fast as the loading moved them has no equilibrium
-    // at this load: a mechanism slides (the step stays in the curve, so the
-    // rate rule of the failure detection finds the collapse before it)
-    const double motion_tol = settings_.solver.explicit_dynamics.motion_tolerance;
-    if (strategy == SolutionStrategy::explicit_dynamics && motion_tol > 0.0 &&
-        stage.limit == LimitMode::non_convergence && motion >= 1.0)
-    {
-      res.limit_detected = true;
-      std::ostringstream os;
-      os << "explicit dynamics: no rest at load factor " << lambda << " within " << its
-         << " time steps: the largest velocity was " << motion
-         << " times the loading's at the end of the hold (Macro/Explicit motion "
-            "tolerance "
-         << motion_tol << ")";
-      res.message = os.str();
+    if (stage_stops(stage, peak, its, motion, lambda, res))
       break;
-    }
-    if (peak)
-    {
-      res.limit_detected = true;
-      std::ostringstream os;
-      if (ctl.peak_window > 0.0)
-        os << "peak load: no larger reaction over " << ctl.peak_window
-           << " m of settlement since its peak at " << ss.peak_settlement << " m";
-      else
-        os << "peak load: the reaction rose by less than " << ctl.plateau_ratio
-           << " of the initial rate in two consecutive steps";
-      res.message = os.str();
-      break;
-    }
   }
   if (lambda >= stage.end - 1e-12 * std::max(1.0, std::abs(stage.end)))
   {

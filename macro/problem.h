@@ -483,6 +483,39 @@ class Problem
                      unsigned int &time_steps,
                      double &residual_ratio,
                      double &motion_ratio);
+  /// run_stage's explicit load step from lambda by step: explicit_step, and
+  /// on a point's failure the points and the solution back at the step's
+  /// start with res.message and res.failed_attempt_* set. false then.
+  bool explicit_load_step(const LoadStage &stage,
+                          double lambda,
+                          double step,
+                          unsigned int &its,
+                          double &ratio,
+                          double &motion,
+                          StageResult &res);
+  /// run_stage after a converged step to lnew: commit the solution and the
+  /// points, the reaction, the step counters of res, and the step's row.
+  StepInfo commit_step(const LoadStage &stage,
+                       double lnew,
+                       unsigned int its,
+                       bool at_floor,
+                       double ratio,
+                       double motion,
+                       unsigned int cuts,
+                       StageResult &res);
+  /// run_stage's peak controller after a committed step of length step: the
+  /// peak reaction so far, the peak window or the plateau count of the stage
+  /// state. true when the stage's peak is reached.
+  bool update_peak(const LoadStage &stage, const StepInfo &info, double step);
+  /// run_stage after the step's callback: true (with res.message) when the
+  /// stage ends at this step: an explicit load-controlled step that did not
+  /// come to rest (ExplicitSettings::motion_tolerance), or the peak.
+  bool stage_stops(const LoadStage &stage,
+                   bool peak,
+                   unsigned int its,
+                   double motion,
+                   double lambda,
+                   StageResult &res);
   /// Nodal masses of explicit dynamics from the matrix just assembled, never
   /// below the stage's earlier ones (run_stage zeroes them).
   void update_lumped_mass();
