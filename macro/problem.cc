@@ -1010,12 +1010,12 @@ double Problem<dim>::balance_initial_state(const double gravity)
 }
 
 template <int dim>
-std::string Problem<dim>::point_failure() const
+std::optional<std::string> Problem<dim>::point_failure() const
 {
   for (const std::string &f : Utilities::MPI::all_gather(comm_, point_failure_))
     if (!f.empty())
       return f;
-  return "no point failed";
+  return std::nullopt;
 }
 
 template <int dim>
@@ -1202,8 +1202,9 @@ bool Problem<dim>::explicit_load_step(const LoadStage &stage,
     std::ostringstream os;
     os << "explicit dynamics: a point could not be evaluated at load factor " << lnew
        << " after " << its << " time steps of the step from " << lambda << " ("
-       << point_failure() << "); the largest displacement component went from "
-       << u_committed << " m to " << u_failed << " m in that step";
+       << point_failure().value_or("no point failed: the residual was not finite")
+       << "); the largest displacement component went from " << u_committed << " m to "
+       << u_failed << " m in that step";
     res.message              = os.str();
     const unsigned int n_sub = std::max(1u, settings_.solver.explicit_dynamics.substeps);
     res.failed_attempt_load_factor =
@@ -1412,9 +1413,8 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
            << ctl.min_step;
         // the point that refused the last trial, on whichever rank it lives
         // (collective: every rank cuts the same step)
-        const std::string why = point_failure();
-        if (why != "no point failed")
-          os << " (a point could not be evaluated: " << why << ")";
+        if (const auto why = point_failure())
+          os << " (a point could not be evaluated: " << *why << ")";
         res.message        = os.str();
         res.limit_detected = stage.limit != LimitMode::none;
         break;

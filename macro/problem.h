@@ -23,6 +23,7 @@
 #include <deal.II/lac/generic_linear_algebra.h>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -367,8 +368,8 @@ class Problem
 
   /// The first point (lowest rank) of the last assembly whose trial was not
   /// ok: its cell, position and, when known, why ("no equilibrium: ...", an
-  /// exception's message). Collective; "no point failed" when none did.
-  std::string point_failure() const;
+  /// exception's message). Collective; none when no point failed.
+  std::optional<std::string> point_failure() const;
 
   /// Weight of a locally owned active cell for repartition() (> 0).
   using CellWeight = std::function<unsigned int(
