@@ -68,5 +68,15 @@ class MaterialPoint
   virtual void output_fields(std::vector<double> &values) const { values.clear(); }
   /// Why the last trial was not ok, in words (default: nothing known).
   virtual std::string last_trial_problem() const { return {}; }
+  /// A stage that changes the suction (LoadStage::suction): the matric
+  /// suction s [Pa] >= 0 of the following trials. commit() makes it the
+  /// committed suction, revert() returns to the committed one, so a trial
+  /// path stays restorable. Returns false when the model cannot follow a
+  /// suction change (the default); throws std::invalid_argument on s < 0.
+  virtual bool set_suction(double suction)
+  {
+    (void)suction;
+    return false;
+  }
 };
 } // namespace macro

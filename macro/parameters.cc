@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace macro
 {
@@ -245,11 +246,13 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Type",
       "settlement",
-      Selection("settlement|gravity increase|strength reduction"),
+      Selection("settlement|gravity increase|strength reduction|suction change"),
       "settlement: footing pushed down to Maximum settlement, limit = peak load; "
       "gravity increase: gravity multiplied up to Maximum gravity factor, limit = "
       "no equilibrium; strength reduction: factor of safety by bisection on "
-      "c/F, tan(phi)/F under gravity.");
+      "c/F, tan(phi)/F under gravity; suction change (slope): gravity to 1, then "
+      "the suction field changes as Suction change says, limit = collapse (the "
+      "suction at failure).");
   prm.declare_entry(
       "Self weight",
       "false",
@@ -286,6 +289,31 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Water table depth", "1", Double(0.0), "[m] below y = 0.");
   prm.declare_entry(
       "Suction cap", "1e5", Double(0.0), "[Pa] maximum hydrostatic suction.");
+  prm.declare_entry(
+      "Suction change",
+      "uniform",
+      Selection("uniform|water table|wetting front"),
+      "Type = suction change: uniform: from the initial field linearly to Final "
+      "suction everywhere; water table: the table of the hydrostatic field moves "
+      "linearly from Water table depth to Final water table depth (a rise when "
+      "smaller; needs Suction distribution = hydrostatic); wetting front: a "
+      "horizontal front descends linearly from y = 0 to Final front depth, Final "
+      "suction above it, the initial field below.");
+  prm.declare_entry("Final suction",
+                    "0",
+                    Double(0.0),
+                    "[Pa] Type = suction change, uniform: the suction at the end; "
+                    "wetting front: the suction above the front. >= 0.");
+  prm.declare_entry("Final water table depth",
+                    "0",
+                    Double(0.0),
+                    "[m] below y = 0, Type = suction change, water table: where the "
+                    "table ends. >= 0.");
+  prm.declare_entry("Final front depth",
+                    "1",
+                    Double(0.0),
+                    "[m] below y = 0, Type = suction change, wetting front: where the "
+                    "front ends. > 0.");
   prm.declare_entry("Initial step",
                     "0.02",
                     Double(0.0, 1.0),
@@ -357,33 +385,37 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
 void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Loading");
-  type                  = prm.get("Type");
-  self_weight           = prm.get_bool("Self weight");
-  gravity               = prm.get_double("Gravitational acceleration");
-  surcharge             = prm.get_double("Surcharge");
-  max_settlement        = prm.get_double("Maximum settlement");
-  max_gravity_factor    = prm.get_double("Maximum gravity factor");
-  fs_low                = prm.get_double("FS lower bound");
-  fs_high               = prm.get_double("FS upper bound");
-  fs_tolerance          = prm.get_double("FS tolerance");
-  suction_distribution  = prm.get("Suction distribution");
-  suction               = prm.get_double("Suction");
-  water_table_depth     = prm.get_double("Water table depth");
-  suction_cap           = prm.get_double("Suction cap");
-  initial_step          = prm.get_double("Initial step");
-  min_step              = prm.get_double("Minimum step");
-  max_step              = prm.get_double("Maximum step");
-  growth                = prm.get_double("Growth factor");
-  fast_iterations       = prm.get_integer("Fast Newton iterations");
-  max_new_failure_share = prm.get_double("Max new failure share");
-  plateau_ratio         = prm.get_double("Plateau ratio");
-  peak_window           = prm.get_double("Peak window");
-  stop_at_peak          = prm.get_bool("Stop at peak");
-  max_steps             = prm.get_integer("Maximum steps");
-  limit_drop            = prm.get_double("Limit drop");
-  plateau_tolerance     = prm.get_double("Plateau tolerance");
-  plateau_window        = prm.get_double("Plateau window");
-  collapse_ratio        = prm.get_double("Collapse rate ratio");
+  type                    = prm.get("Type");
+  self_weight             = prm.get_bool("Self weight");
+  gravity                 = prm.get_double("Gravitational acceleration");
+  surcharge               = prm.get_double("Surcharge");
+  max_settlement          = prm.get_double("Maximum settlement");
+  max_gravity_factor      = prm.get_double("Maximum gravity factor");
+  fs_low                  = prm.get_double("FS lower bound");
+  fs_high                 = prm.get_double("FS upper bound");
+  fs_tolerance            = prm.get_double("FS tolerance");
+  suction_distribution    = prm.get("Suction distribution");
+  suction                 = prm.get_double("Suction");
+  water_table_depth       = prm.get_double("Water table depth");
+  suction_cap             = prm.get_double("Suction cap");
+  suction_change          = prm.get("Suction change");
+  final_suction           = prm.get_double("Final suction");
+  final_water_table_depth = prm.get_double("Final water table depth");
+  final_front_depth       = prm.get_double("Final front depth");
+  initial_step            = prm.get_double("Initial step");
+  min_step                = prm.get_double("Minimum step");
+  max_step                = prm.get_double("Maximum step");
+  growth                  = prm.get_double("Growth factor");
+  fast_iterations         = prm.get_integer("Fast Newton iterations");
+  max_new_failure_share   = prm.get_double("Max new failure share");
+  plateau_ratio           = prm.get_double("Plateau ratio");
+  peak_window             = prm.get_double("Peak window");
+  stop_at_peak            = prm.get_bool("Stop at peak");
+  max_steps               = prm.get_integer("Maximum steps");
+  limit_drop              = prm.get_double("Limit drop");
+  plateau_tolerance       = prm.get_double("Plateau tolerance");
+  plateau_window          = prm.get_double("Plateau window");
+  collapse_ratio          = prm.get_double("Collapse rate ratio");
   prm.leave_subsection();
   if (!(fs_low < fs_high))
     throw std::invalid_argument(
@@ -391,6 +423,50 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (!(min_step <= initial_step && initial_step <= max_step))
     throw std::invalid_argument(
         "Loading: need Minimum step <= Initial step <= Maximum step");
+  if (type == "suction change")
+  {
+    if (suction_change == "water table" && suction_distribution != "hydrostatic")
+      throw std::invalid_argument(
+          "Loading/Suction change = water table needs Loading/Suction distribution = "
+          "hydrostatic (allowed with uniform: Suction change = uniform or wetting "
+          "front)");
+    if (suction_change == "wetting front" && !(final_front_depth > 0.0))
+      throw std::invalid_argument(
+          "Loading/Final front depth = " + std::to_string(final_front_depth) +
+          " m is not allowed (> 0 m)");
+  }
+}
+
+double LoadingParameters::suction_change_at(const double y,
+                                            const double lambda,
+                                            const double water_density) const
+{
+  if (suction_change == "water table")
+  {
+    const double d =
+        (1.0 - lambda) * water_table_depth + lambda * final_water_table_depth;
+    return std::clamp(water_density * gravity * (y + d), 0.0, suction_cap);
+  }
+  if (suction_change == "wetting front")
+    return -y < lambda * final_front_depth ? final_suction : suction_at(y, water_density);
+  return (1.0 - lambda) * suction_at(y, water_density) + lambda * final_suction;
+}
+
+std::pair<double, double>
+LoadingParameters::suction_range(const double y_min, const double water_density) const
+{
+  // the fields are monotonic in y and linear in lambda: the ends and the
+  // extreme heights bound them
+  double lo = std::min(suction_at(0.0, water_density), suction_at(y_min, water_density));
+  double hi = std::max(suction_at(0.0, water_density), suction_at(y_min, water_density));
+  if (type == "suction change")
+    for (const double y : {0.0, y_min})
+    {
+      const double s = suction_change_at(y, 1.0, water_density);
+      lo             = std::min(lo, s);
+      hi             = std::max(hi, s);
+    }
+  return {lo, hi};
 }
 
 double LoadingParameters::suction_at(const double y, const double water_density) const

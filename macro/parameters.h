@@ -7,6 +7,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 #include <string>
+#include <utility>
 
 namespace macro
 {
@@ -68,6 +69,12 @@ struct LoadingParameters
   double suction                   = 0.0;                  ///< [Pa] uniform value
   double water_table_depth         = 1.0; ///< [m] below y = 0 (hydrostatic)
   double suction_cap               = 1e5; ///< [Pa] hydrostatic suction is capped here
+  /// Type = suction change: what the stage does to the suction field
+  /// (uniform | water table | wetting front), see suction_change_at().
+  std::string suction_change     = "uniform";
+  double final_suction           = 0.0; ///< [Pa] uniform: s_1; wetting front: above it
+  double final_water_table_depth = 0.0; ///< [m] water table: depth at the end
+  double final_front_depth       = 1.0; ///< [m] wetting front: depth at the end
   double initial_step = 0.02, min_step = 1e-4, max_step = 0.1, growth = 1.5;
   unsigned int fast_iterations = 6;
   double max_new_failure_share = 0.05;
@@ -85,6 +92,18 @@ struct LoadingParameters
   void parse_parameters(dealii::ParameterHandler &prm);
   /// Suction [Pa] at height y [m] (ground surface or crest at y = 0).
   double suction_at(double y, double water_density) const;
+  /// Type = suction change: the suction [Pa] at height y [m] at the stage's
+  /// load factor lambda in [0, 1] (lambda = 0: suction_at(y)):
+  /// uniform: (1 - lambda) suction_at(y) + lambda Final suction;
+  /// water table: the hydrostatic field with the table at depth
+  /// (1 - lambda) Water table depth + lambda Final water table depth;
+  /// wetting front: Final suction above the depth lambda Final front depth
+  /// (below y = 0), suction_at(y) below it.
+  double suction_change_at(double y, double lambda, double water_density) const;
+  /// Smallest and largest suction [Pa] of the field over the whole run (the
+  /// initial field and, with Type = suction change, the stage), over heights
+  /// y in [y_min, 0].
+  std::pair<double, double> suction_range(double y_min, double water_density) const;
 };
 
 /// Subsection `Output`.

@@ -312,11 +312,26 @@ void Problem<dim>::setup(const MaterialFactory<dim> &factory, const double reduc
 }
 
 template <int dim>
+typename Problem<dim>::Loads Problem<dim>::loads_at(const LoadStage &stage,
+                                                    const double lambda)
+{
+  Loads l;
+  l.gravity = eval(stage.gravity, lambda, 0.0);
+  if (stage.suction)
+  {
+    const auto field = stage.suction;
+    l.suction        = [field, lambda](const double y) { return field(y, lambda); };
+  }
+  return l;
+}
+
+template <int dim>
 typename Problem<dim>::Norms
 Problem<dim>::assemble_system(const bool with_matrix,
                               const AffineConstraints<double> &constraints,
-                              const double gravity)
+                              const Loads &loads)
 {
+  const double gravity = loads.gravity;
   TimerOutput::Scope t(timer_, "assembly");
   if (with_matrix)
     matrix_ = 0.0;
@@ -371,6 +386,16 @@ Problem<dim>::assemble_system(const bool with_matrix,
           e += (theta_bar[q] - theta[q]) / 3.0 * I3;
         MaterialResponse r;
         std::string why;
+        double suction = 0.0; // of this trial, when the stage changes it
+        if (loads.suction)
+        {
+          // the field is checked before the run (s >= 0): every rank gets here
+          suction = loads.suction(fv.quadrature_point(q)[1]);
+          if (!data[q]->point->set_suction(suction))
+            throw std::runtime_error(
+                "macro::Problem: a stage changes the suction, but the material "
+                "point at a quadrature point cannot follow a suction change");
+        }
         try
         {
           r = data[q]->point->trial(e);
@@ -399,7 +424,9 @@ Problem<dim>::assemble_system(const bool with_matrix,
         }
         const double jxw = fv.JxW(q);
         Tensor<1, dim> b;
-        if (settings_.body_force && gravity != 0.0)
+        if (loads.suction && settings_.body_force_at_suction && gravity != 0.0)
+          b = gravity * settings_.body_force_at_suction(fv.quadrature_point(q), suction);
+        else if (settings_.body_force && gravity != 0.0)
           b = gravity * settings_.body_force(fv.quadrature_point(q));
         for (unsigned int i = 0; i < n_dofs; ++i)
         {
@@ -503,8 +530,8 @@ bool Problem<dim>::solve_step(const LoadStage &stage,
 {
   at_noise_floor = false;
   make_constraints(step_constraints_, &stage, lambda_old, lambda_new);
-  const double gravity = eval(stage.gravity, lambda_new, 0.0);
-  const auto &s        = settings_.solver;
+  const Loads gravity = loads_at(stage, lambda_new);
+  const auto &s       = settings_.solver;
   LA::MPI::Vector du(owned_, comm_);
   double previous = -1.0;
   // The best admissible iterate (from iteration 1 on, where the step's
@@ -615,7 +642,7 @@ bool Problem<dim>::impl_ex_step(const LoadStage &stage,
                                 double &residual_ratio)
 {
   make_constraints(step_constraints_, &stage, lambda_old, lambda_new);
-  const double gravity = eval(stage.gravity, lambda_new, 0.0);
+  const Loads gravity = loads_at(stage, lambda_new);
   // The committed state's tangent, and its residual under the new loads: the
   // out-of-balance force the last step left is corrected in this solve.
   Norms n = assemble_system(true, step_constraints_, gravity);
@@ -759,8 +786,7 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   time_steps                 = 0;
   // The committed state: its tangent scales the mass, its residual drives the
   // first time step.
-  Norms n =
-      assemble_system(true, zero_constraints_, eval(stage.gravity, lambda_old, 0.0));
+  Norms n = assemble_system(true, zero_constraints_, loads_at(stage, lambda_old));
   if (!n.points_ok || !std::isfinite(n.residual))
     return false;
   update_lumped_mass();
@@ -812,7 +838,7 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
     external_work_ += Utilities::MPI::sum(w, comm_);
     owned_solution_.add(1.0, du);
     solution_ = owned_solution_;
-    n         = assemble_system(false, zero_constraints_, eval(stage.gravity, l1, 0.0));
+    n         = assemble_system(false, zero_constraints_, loads_at(stage, l1));
     ++time_steps;
     if (!n.points_ok || !std::isfinite(n.residual))
       return false;
@@ -961,8 +987,10 @@ double Problem<dim>::balance_initial_state(const double gravity)
 {
   if (!system_ready_)
     throw std::logic_error("macro::Problem::balance_initial_state before setup()");
-  balanced_     = false;
-  const Norms n = assemble_system(false, zero_constraints_, gravity);
+  balanced_ = false;
+  Loads loads;
+  loads.gravity = gravity;
+  const Norms n = assemble_system(false, zero_constraints_, loads);
   revert_points();
   if (!n.points_ok)
     throw std::runtime_error(

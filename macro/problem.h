@@ -189,6 +189,13 @@ struct LoadStage
   std::function<double(double)> gravity;    ///< multiplier of the body force
   std::function<double(double)> settlement; ///< footing settlement [m], downward positive
   std::function<double(double)> dirichlet;  ///< multiplier of DirichletCondition values
+  /// A stage that changes the suction (wetting or drying): the matric suction
+  /// [Pa] at height y [m] (the vertical coordinate x[1]) at load factor
+  /// lambda; before each trial every point gets set_suction() of its height
+  /// (MaterialPoint::set_suction; a model that cannot follow is an error),
+  /// and its body force is ProblemSettings::body_force_at_suction when set.
+  /// Empty: the points keep their suction.
+  std::function<double(double y, double lambda)> suction;
   LimitMode limit = LimitMode::none;
   StepControl control;
 };
@@ -270,6 +277,12 @@ struct ProblemSettings
   FootingSettings footing;
   /// Body force at gravity multiplier 1 [N/m^3] (e.g. (0, -gamma)); empty: none.
   std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &)> body_force;
+  /// Body force at gravity multiplier 1 [N/m^3] of a point at x with suction s
+  /// [Pa], used in stages with a suction field (LoadStage::suction), so that
+  /// the unit weight follows the degree of saturation S_r(s) of the point;
+  /// empty: body_force.
+  std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &, double)>
+      body_force_at_suction;
   /// Surcharge: a uniform pressure [Pa] on the faces with boundary id
   /// `surcharge_id` (the free ground surface beside a footing: 3), normal to
   /// the face and pointing into the body; a dead load, always fully applied
@@ -425,6 +438,16 @@ class Problem
   dealii::SymmetricTensor<2, 3> mean_stress() const;
 
  private:
+  /// The loads of one evaluation of the points: the body-force multiplier and,
+  /// in a stage that changes the suction, the suction [Pa] at height y.
+  struct Loads
+  {
+    double gravity = 0.0;
+    std::function<double(double)> suction; ///< empty: the points keep theirs
+  };
+  /// The loads of `stage` at load factor `lambda`.
+  static Loads loads_at(const LoadStage &stage, double lambda);
+
   struct Norms
   {
     double residual = 0.0; ///< |r| over free dofs [N]
@@ -441,7 +464,7 @@ class Problem
                         double lambda_new) const;
   Norms assemble_system(bool with_matrix,
                         const dealii::AffineConstraints<double> &constraints,
-                        double gravity);
+                        const Loads &loads);
   unsigned int solve(LA::MPI::Vector &increment,
                      const dealii::AffineConstraints<double> &constraints);
   /// Newton iterations for the loads at lambda_new; true when converged.

@@ -154,10 +154,18 @@ int main(int argc, char **argv)
       // the headline says what was found, and compares only a found limit
       std::cout << "fe2: " << r.limit_description << "\n";
       if (!r.limit_detected)
-        std::cout << "fe2: no limit reached";
+        std::cout << "fe2: no limit reached"
+                  << (r.type == "suction change"
+                          ? " (the suction at the end: " +
+                                std::to_string(r.failure_suction) + " Pa)"
+                          : std::string());
       else if (r.type == "settlement")
         std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure
                   << " Pa";
+      else if (r.type == "suction change")
+        std::cout << "fe2: failure suction (" << r.limit_kind << ") " << r.failure_suction
+                  << " Pa at y = 0 (suction stage load factor " << r.limit_load_factor
+                  << ")";
       else if (r.type == "gravity increase")
         std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
                   << r.limit_gravity_factor;

@@ -1059,6 +1059,30 @@ template std::unique_ptr<Fe2Driver<3>> make_fe2_dem_driver<3>(const Fe2Parameter
 
 // ----------------------------------------------------------- calibration ----
 
+std::vector<double> calibration_suctions(const macro::LoadingParameters &ld)
+{
+  std::vector<double> s;
+  if (ld.type != "suction change")
+  {
+    if (ld.suction_distribution == "uniform")
+      s = {ld.suction};
+    else
+      s = {ld.suction_cap / 3.0, 2.0 * ld.suction_cap / 3.0, ld.suction_cap};
+    return s;
+  }
+  // a suction stage: the largest suction of the run and 1/4, 1/2, 3/4 of it,
+  // and the smallest positive end of the stage
+  const double hi =
+      std::max({ld.suction_distribution == "uniform" ? ld.suction : ld.suction_cap,
+                ld.final_suction});
+  for (const double f : {0.25, 0.5, 0.75, 1.0})
+    if (f * hi > 0.0)
+      s.push_back(f * hi);
+  if (ld.final_suction > 0.0 && ld.final_suction < 0.25 * hi)
+    s.insert(s.begin(), ld.final_suction);
+  return s;
+}
+
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
@@ -1069,12 +1093,7 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
   std::vector<double> suctions;
   const auto &ld = p.loading;
   if (p.bridges.enabled)
-  {
-    if (ld.suction_distribution == "uniform")
-      suctions = {ld.suction};
-    else
-      suctions = {ld.suction_cap / 3.0, 2.0 * ld.suction_cap / 3.0, ld.suction_cap};
-  }
+    suctions = calibration_suctions(ld);
   std::vector<double> ps(suctions.size(), 0.0);
   const CalibrationTest test =
       p.dem.calibration_test == "auto"
@@ -1189,10 +1208,47 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 
 namespace
 {
+/// Loading/Type = suction change against the fidelity and the bridge table,
+/// before any work: DEM points do not follow a suction change yet; the
+/// continuum fidelity calibrates p_s(s) from wet cells over the stage's
+/// suctions, which the bridge table must cover (s* = s r / gamma for every
+/// radius). Throws InputError naming the entry and the allowed range.
+void check_suction_change(const Fe2Parameters &p)
+{
+  if (p.loading.type != "suction change" || p.dem.fidelity == Fidelity::material)
+    return;
+  if (p.dem.fidelity != Fidelity::continuum)
+    throw InputError("Loading/Type = suction change needs Coupling/Fidelity = material "
+                     "or continuum (allowed); the DEM points of fidelity " +
+                     to_string(p.dem.fidelity) + " do not follow a suction change yet");
+  if (!p.bridges.enabled)
+    return;
+  const auto [r_min, r_max] =
+      radius_range(make_contact_template<micro::DryScene>(p.micro).packing());
+  for (const double s : calibration_suctions(p.loading))
+  {
+    BridgeParameters b = p.bridges;
+    b.suction          = s;
+    try
+    {
+      check_bridge_parameters(b, r_min, r_max);
+    }
+    catch (const InputError &e)
+    {
+      std::ostringstream os;
+      os << "Loading/Final suction = " << p.loading.final_suction
+         << " Pa: the suction stage needs wet cells at s = " << s
+         << " Pa, outside the range of the bridge table: " << e.what();
+      throw InputError(os.str());
+    }
+  }
+}
+
 template <int dim>
 Fe2Result run_dim(const Fe2Parameters &p, MPI_Comm comm, const std::string &used)
 {
   check_particle_points(p, comm); // input, before any work
+  check_suction_change(p);
   switch (p.dem.fidelity)
   {
     case Fidelity::material:

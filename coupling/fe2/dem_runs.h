@@ -107,4 +107,11 @@ struct CalibrationReport
 /// same on every rank (rank 0 computes, the values are broadcast).
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &report);
+
+/// The suctions [Pa] at which calibrate_continuum() prepares wet cells:
+/// uniform: Loading/Suction; hydrostatic: 1/3, 2/3 and 1 of the cap;
+/// Type = suction change: 1/4, 1/2, 3/4 and 1 of the largest suction of the
+/// run (initial field or Final suction), and Final suction when it is
+/// positive and smaller (p_s is linear between them and from (0, 0)).
+std::vector<double> calibration_suctions(const macro::LoadingParameters &ld);
 } // namespace coupling

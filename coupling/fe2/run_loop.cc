@@ -182,15 +182,32 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
     s.dirichlet.push_back({4, mz, nullptr});
     s.dirichlet.push_back({5, mz, nullptr});
   }
-  const double gamma = p.material.unit_weight(ld.gravity); // [N/m^3]
-  const bool weight  = ld.self_weight || ld.type != "settlement";
+  const macro::MaterialParameters &mat = p.material;
+  const bool weight                    = ld.self_weight || ld.type != "settlement";
   if (weight)
-    s.body_force = [gamma](const Point<dim> &)
+  {
+    // gamma(s) = g [(1 - n) rho_s + n S_r(s) rho_w] at the point's suction
+    // (constant without Material/Degree of saturation table)
+    const double g = ld.gravity, rho_w = mat.water_density;
+    s.body_force = [mat, ld, g, rho_w](const Point<dim> &x)
     {
       Tensor<1, dim> b;
-      b[1] = -gamma;
+      b[1] = -mat.unit_weight_at(ld.suction_at(x[1], rho_w), g);
       return b;
     };
+    s.body_force_at_suction = [mat, g](const Point<dim> &, const double suction)
+    {
+      Tensor<1, dim> b;
+      b[1] = -mat.unit_weight_at(suction, g);
+      return b;
+    };
+  }
+  if (footing && weight && !mat.saturation_table.empty() &&
+      ld.suction_distribution != "uniform")
+    throw std::runtime_error(
+        "fe2: Material/Degree of saturation table with a footing under self weight "
+        "needs Loading/Suction distribution = uniform (the geostatic stress uses one "
+        "unit weight)");
 
   const double q0 = ld.surcharge;
   if (q0 > 0.0 && !(footing && ld.type == "settlement"))
@@ -261,6 +278,8 @@ class Fe2Run
   void run_gravity_increase(macro::LoadStage st);
   void run_strength_reduction(macro::LoadStage st);
   void run_load_control();
+  void run_suction_change();
+  void suction_reference();
   // analytic references and the summary
   std::pair<double, bool> analytic_cohesion(double phi) const;
   void footing_reference();
@@ -313,6 +332,10 @@ class Fe2Run
   unsigned int unbalanced_steps = 0;
   double worst_unbalance        = 0.0;
   unsigned int current_stage = 0, steps_this_run = 0;
+  // Type = suction change: the owned displacement at the start of the
+  // suction stage (its collapse is read from the displacement since then)
+  bool suction_stage = false;
+  std::vector<double> stage_start;
 };
 
 template <int dim>
@@ -330,7 +353,7 @@ Fe2Run<dim>::Fe2Run(const Fe2Parameters &p_,
     , mat(p_.material)
     , dir(p_.output.directory)
     , footing(m.geometry == "footing")
-    , gamma(mat.unit_weight(ld.gravity))
+    , gamma(mat.unit_weight_at(ld.suction_at(0.0, mat.water_density), ld.gravity))
     , weight(ld.self_weight || ld.type != "settlement")
     , q0(ld.surcharge)
     , geostatic(footing && weight)
@@ -450,6 +473,7 @@ void Fe2Run<dim>::open_outputs()
              "failed_share,"
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
+          << (ld.type == "suction change" ? ",suction_Pa,stage_displacement_m" : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -523,6 +547,21 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         << i.new_failed_share << ',' << i.max_utilisation << ','
         << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ',' << i.max_displacement
         << ',' << i.kinetic_energy_ratio;
+  if (ld.type == "suction change")
+  {
+    // the suction at y = 0 and the largest displacement since the suction
+    // stage began (0 in the gravity stage)
+    const double lambda = suction_stage ? i.load_factor : 0.0;
+    double du           = 0.0;
+    if (suction_stage)
+    {
+      std::size_t k = 0;
+      for (const auto j : problem->dof_handler().locally_owned_dofs())
+        du = std::max(du, std::abs(problem->solution()(j) - stage_start[k++]));
+      du = Utilities::MPI::max(du, comm);
+    }
+    curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du;
+  }
   std::string extra;
   if (driver)
     driver->after_step(*problem, i, curve, extra);
@@ -786,6 +825,121 @@ void Fe2Run<dim>::run_load_control()
     slope_reference();
 }
 
+/// Loading/Type = suction change (a slope): gravity to 1 at the initial
+/// suction field, then the suction stage (LoadingParameters::suction_change_at)
+/// in lambda from 0 to 1; its collapse is read from the largest displacement
+/// since the stage began (macro::find_collapse), the suction at failure is
+/// the field's at y = 0 at the last lambda that stood.
+template <int dim>
+void Fe2Run<dim>::run_suction_change()
+{
+  if (!mc || footing)
+    throw std::runtime_error("fe2: Loading/Type = suction change needs Macro/Geometry = "
+                             "slope and Material/Model = mohr coulomb");
+  if (resumed)
+    throw std::runtime_error("fe2 --restart: Loading/Type = suction change cannot be "
+                             "continued from a checkpoint (not implemented)");
+  macro::LoadStage g;
+  g.name    = "gravity";
+  g.gravity = [](double l) { return l; };
+  g.limit   = macro::LimitMode::non_convergence;
+  // the gravity ramp in steps of 0.25 (cut when needed); Loading's step
+  // sizes are the suction stage's (they set how finely the failure suction
+  // is found)
+  g.control              = ctl;
+  g.control.initial_step = g.control.max_step = 0.25;
+  stage_end                                   = 1.0;
+  auto r                                      = run_stage(0, g);
+  res.steps                                   = r.steps;
+  res.newton_iterations                       = r.newton_iterations;
+  if (!r.reached_end)
+    throw std::runtime_error(
+        "fe2: Loading/Type = suction change: the slope does not stand under its own "
+        "weight at the initial suction (" +
+        r.message + "); raise Loading/Suction or lower the slope");
+  for (const auto j : problem->dof_handler().locally_owned_dofs())
+    stage_start.push_back(problem->solution()(j));
+  suction_stage = true;
+
+  macro::LoadStage st;
+  st.name                                = "suction";
+  st.gravity                             = [](double) { return 1.0; };
+  const macro::LoadingParameters loading = ld;
+  const double rho_w                     = mat.water_density;
+  st.suction = [loading, rho_w](const double y, const double lambda)
+  { return loading.suction_change_at(y, lambda, rho_w); };
+  st.limit   = macro::LimitMode::non_convergence;
+  st.control = ctl;
+  r          = run_stage(1, st);
+  res.steps += r.steps;
+  res.newton_iterations += r.newton_iterations;
+  res.message                       = r.message;
+  res.band_to_surface               = last.band_to_surface;
+  const std::vector<double> lambdas = curve_values(curve.str(), "suction", "load_factor");
+  const std::vector<double> du =
+      curve_values(curve.str(), "suction", "stage_displacement_m");
+  const macro::LimitFinding f = macro::find_collapse(lambdas, du, criteria);
+  res.limit_description       = "suction stage load factor " + f.description;
+  if (f.kind == macro::LimitKind::collapse)
+  {
+    res.limit_kind        = "collapse";
+    res.limit_load_factor = f.value;
+  }
+  else if (r.limit_detected && last.band_to_surface)
+  {
+    res.limit_kind        = "no equilibrium";
+    res.limit_load_factor = r.limit_load_factor;
+    res.limit_description = "suction stage: no equilibrium beyond load factor " +
+                            std::to_string(r.limit_load_factor) +
+                            " at the minimum step, with a band of failed points "
+                            "from the base of the slope to its surface";
+  }
+  else
+    res.limit_load_factor = r.limit_load_factor; // the last that stood
+  res.limit_detected  = res.limit_kind != "none";
+  res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
+  if (m.slope_angle >= 90.0 && ld.suction_distribution == "uniform" &&
+      ld.suction_change == "uniform")
+    suction_reference();
+}
+
+/// The suction s_c at which the vertical cut's log-spiral bound equals its
+/// height, N_s(phi) c(s) / gamma(s) = H with c = c' + p_s(s) tan(phi) and
+/// gamma(s) from S_r(s) (bisection between the stage's end suctions; 0 when
+/// the bound does not cross H there), and the bound at the failure suction.
+template <int dim>
+void Fe2Run<dim>::suction_reference()
+{
+  const double phi = phi_ref * M_PI / 180.0;
+  const double ns  = macro::vertical_cut_stability_number(phi);
+  auto height      = [&](const double suction)
+  {
+    const double c = c_prime + mat.suction_stress(suction) * std::tan(phi);
+    return ns * c / mat.unit_weight_at(suction, ld.gravity);
+  };
+  const double H                  = m.slope_height;
+  double lo                       = std::min(ld.suction, ld.final_suction),
+         hi                       = std::max(ld.suction, ld.final_suction);
+  res.analytic_friction_angle_deg = phi_ref;
+  res.critical_height_at_failure  = height(res.failure_suction);
+  res.unit_weight_at_failure      = mat.unit_weight_at(res.failure_suction, ld.gravity);
+  if ((height(lo) - H) * (height(hi) - H) > 0.0)
+    return; // the bound does not reach H within the stage
+  for (int k = 0; k < 200 && hi - lo > 1e-9 * std::max(1.0, hi); ++k)
+  {
+    const double mid                                        = 0.5 * (lo + hi);
+    ((height(mid) - H) * (height(lo) - H) <= 0.0 ? hi : lo) = mid;
+  }
+  res.analytic          = 0.5 * (lo + hi);
+  res.analytic_cohesion = c_prime + mat.suction_stress(res.analytic) * std::tan(phi);
+  res.analytic_name =
+      "suction s_c [Pa] at which the vertical cut's critical height N_s c(s) / "
+      "gamma(s) equals Macro/Slope height, N_s the log-spiral upper bound (Chen 1975; "
+      "6.687 at phi = 30 deg), c = c' + p_s(s) tan(phi), gamma(s) = g [(1-n) rho_s + "
+      "n S_r(s) rho_w], " +
+      phi_name;
+}
+
 /// The vertical cut's log-spiral upper bound (Chen 1975) at the reference's
 /// angle: the critical gravity factor, or the factor of safety.
 template <int dim>
@@ -848,6 +1002,8 @@ Fe2Result Fe2Run<dim>::run()
   {
     if (ld.type == "settlement")
       run_settlement();
+    else if (ld.type == "suction change")
+      run_suction_change();
     else
       run_load_control();
   }
@@ -901,9 +1057,10 @@ void Fe2Run<dim>::write_summary()
   if (!root)
     return;
   macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
-  const double measured = srm                       ? res.factor_of_safety
-                          : ld.type == "settlement" ? res.limit_pressure
-                                                    : res.limit_gravity_factor;
+  const double measured = srm                           ? res.factor_of_safety
+                          : ld.type == "settlement"     ? res.limit_pressure
+                          : ld.type == "suction change" ? res.failure_suction
+                                                        : res.limit_gravity_factor;
   auto num              = [](const double v) { return json_number(v); };
   Json js;
   js["type"]              = res.type;
@@ -935,6 +1092,26 @@ void Fe2Run<dim>::write_summary()
   // a relative error only of a limit that was found
   if (res.analytic > 0.0 && res.limit_detected)
     js["relative_error"] = num(measured / res.analytic - 1.0);
+  if (ld.type == "suction change")
+  {
+    Json &sc                 = js["suction_change"];
+    sc["kind"]               = ld.suction_change;
+    sc["limit_load_factor"]  = num(res.limit_load_factor);
+    sc["failure_suction_Pa"] = num(res.failure_suction);
+    if (ld.suction_change == "water table")
+      sc["failure_water_table_depth_m"] =
+          num((1.0 - res.limit_load_factor) * ld.water_table_depth +
+              res.limit_load_factor * ld.final_water_table_depth);
+    if (ld.suction_change == "wetting front")
+      sc["failure_front_depth_m"] = num(res.limit_load_factor * ld.final_front_depth);
+    sc["unit_weight_initial_N_m3"] = num(gamma);
+    if (res.unit_weight_at_failure > 0.0)
+    {
+      sc["unit_weight_at_failure_N_m3"]  = num(res.unit_weight_at_failure);
+      sc["critical_height_at_failure_m"] = num(res.critical_height_at_failure);
+      sc["suction_stress_at_failure_Pa"] = num(mat.suction_stress(res.failure_suction));
+    }
+  }
   js["steps"]             = res.steps;
   js["newton_iterations"] = res.newton_iterations;
   js["fidelity"]          = to_string(p.dem.fidelity);

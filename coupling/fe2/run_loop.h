@@ -84,8 +84,14 @@ struct Fe2Result
   double settlement_at_end    = 0.0; ///< [m]
   double limit_gravity_factor = 0.0; ///< [-] gravity increase
   double factor_of_safety     = 0.0; ///< [-] strength reduction
-  bool band_to_surface        = false;
-  double analytic             = 0.0; ///< analytic reference (see analytic_name), 0: none
+  /// Type = suction change: the suction stage's load factor at the limit (the
+  /// last that stood) and the suction at y = 0 there [Pa]
+  double limit_load_factor = 0.0, failure_suction = 0.0;
+  /// Type = suction change of a vertical cut: the unit weight gamma(s) at the
+  /// failure suction [N/m^3] and the log-spiral critical height there [m]
+  double unit_weight_at_failure = 0.0, critical_height_at_failure = 0.0;
+  bool band_to_surface = false;
+  double analytic      = 0.0; ///< analytic reference (see analytic_name), 0: none
   /// the friction angle of the analytic reference [deg]: the cells' calibrated
   /// peak angle in a DEM run with Coupling/Envelope = calibrated, else
   /// Material/Friction angle

@@ -9,7 +9,43 @@ namespace macro
 namespace
 {
 constexpr double pi = 3.14159265358979323846;
+
+/// "s1:v1, s2:v2, ..." as pairs; throws std::invalid_argument naming
+/// `entry` on a malformed pair, suctions not strictly increasing or < 0, or a
+/// degree of saturation outside [0, 1].
+std::vector<std::pair<double, double>> parse_saturation_table(const std::string &text,
+                                                              const std::string &entry)
+{
+  std::vector<std::pair<double, double>> table;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+  {
+    if (item.find_first_not_of(" \t") == std::string::npos && table.empty() && ss.eof())
+      break; // an empty entry
+    std::istringstream is(item);
+    double s = 0, v = 0;
+    char colon = 0;
+    std::string rest;
+    if (!(is >> s >> colon >> v) || colon != ':' || (is >> rest))
+      throw std::invalid_argument(entry + ": '" + item +
+                                  "' is not of the form suction:S_r (e.g. "
+                                  "\"0:1, 10e3:0.5, 100e3:0.2\")");
+    std::ostringstream where;
+    where << entry << ": pair " << table.size() + 1 << " (" << s << ":" << v << ")";
+    if (!(s >= 0.0) || !std::isfinite(s))
+      throw std::invalid_argument(where.str() +
+                                  " has a suction < 0 (allowed: s >= 0 Pa)");
+    if (!(v >= 0.0 && v <= 1.0))
+      throw std::invalid_argument(where.str() +
+                                  " has a degree of saturation outside 0 <= S_r <= 1");
+    if (!table.empty() && !(s > table.back().first))
+      throw std::invalid_argument(where.str() + ": suctions must be strictly increasing");
+    table.emplace_back(s, v);
+  }
+  return table;
 }
+} // namespace
 
 void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
@@ -78,6 +114,16 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 1.0),
                     "Degree of saturation S_r [-], 0 <= S_r <= 1 (enters the unit weight "
                     "only).");
+  prm.declare_entry(
+      "Degree of saturation table",
+      "",
+      Anything(),
+      "Retention curve S_r(s) as pairs 'suction:S_r' [Pa:-] separated by commas, "
+      "e.g. '0:1, 10e3:0.5, 100e3:0.2'; suctions strictly increasing and >= 0, "
+      "0 <= S_r <= 1; linear interpolation, constant beyond the first and last "
+      "pairs. Each point's unit weight is g [(1-n) rho_s + n S_r(s) rho_w] at its "
+      "suction (a stage that changes the suction changes it). Empty: Degree of "
+      "saturation everywhere.");
   prm.declare_entry("Water density",
                     "1000",
                     Double(0.0),
@@ -101,9 +147,11 @@ void MaterialParameters::parse_parameters(dealii::ParameterHandler &prm)
   solid_density            = prm.get_double("Solid density");
   porosity                 = prm.get_double("Porosity");
   degree_of_saturation     = prm.get_double("Degree of saturation");
+  const std::string sr     = prm.get("Degree of saturation table");
   water_density            = prm.get_double("Water density");
   prm.leave_subsection();
-  suction_stress = SuctionStress::parse(t, "Material/Suction stress table");
+  suction_stress   = SuctionStress::parse(t, "Material/Suction stress table");
+  saturation_table = parse_saturation_table(sr, "Material/Degree of saturation table");
   validate();
 }
 
@@ -173,6 +221,29 @@ double MaterialParameters::unit_weight(const double gravity) const
                     porosity * degree_of_saturation * water_density);
 }
 
+double MaterialParameters::degree_of_saturation_at(const double suction) const
+{
+  if (saturation_table.empty())
+    return degree_of_saturation;
+  if (suction <= saturation_table.front().first)
+    return saturation_table.front().second;
+  for (std::size_t k = 1; k < saturation_table.size(); ++k)
+    if (suction <= saturation_table[k].first)
+    {
+      const auto &[s0, v0] = saturation_table[k - 1];
+      const auto &[s1, v1] = saturation_table[k];
+      return v0 + (v1 - v0) * (suction - s0) / (s1 - s0);
+    }
+  return saturation_table.back().second;
+}
+
+double MaterialParameters::unit_weight_at(const double suction,
+                                          const double gravity) const
+{
+  return gravity * ((1.0 - porosity) * solid_density +
+                    porosity * degree_of_saturation_at(suction) * water_density);
+}
+
 double MaterialParameters::apparent_cohesion(const double suction) const
 {
   return suction_stress(suction) * std::tan(friction_angle * pi / 180.0);
@@ -190,6 +261,7 @@ std::unique_ptr<MaterialPoint> make_material_point(const MaterialParameters &par
         parameters.youngs_modulus, parameters.poisson_ratio, initial_stress);
   auto mp = std::make_unique<MohrCoulombPoint>(
       parameters.mohr_coulomb(), suction, parameters.suction_stress(suction));
+  mp->set_suction_curve(parameters.suction_stress);
   if (strength_reduction != 1.0)
     mp->set_strength_reduction(strength_reduction);
   mp->set_initial_stress(initial_stress, project_initial_stress);

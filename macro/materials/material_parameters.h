@@ -9,6 +9,8 @@
 #include <macro/materials/suction_stress.h>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace macro
 {
@@ -35,8 +37,12 @@ struct MaterialParameters
   SuctionStress suction_stress;          ///< p_s(s) = s chi(s) [Pa]
   double solid_density        = 2650.0;  ///< rho_s [kg/m^3]
   double porosity             = 0.4;     ///< n [-]
-  double degree_of_saturation = 0.0;     ///< S_r [-]
-  double water_density        = 1000.0;  ///< rho_w [kg/m^3]
+  double degree_of_saturation = 0.0;     ///< S_r [-] (without a table)
+  /// Retention curve S_r(s) as (s [Pa], S_r [-]) pairs, suctions strictly
+  /// increasing; linear between the pairs, constant beyond the ends; empty:
+  /// S_r = degree_of_saturation at every suction.
+  std::vector<std::pair<double, double>> saturation_table;
+  double water_density = 1000.0; ///< rho_w [kg/m^3]
 
   /// Declare the entries of subsection `Material` with defaults, ranges and
   /// documentation.
@@ -53,6 +59,12 @@ struct MaterialParameters
   /// Unit weight gamma = g [(1 - n) rho_s + n S_r rho_w] [N/m^3] for the
   /// gravitational acceleration `gravity` [m/s^2].
   double unit_weight(double gravity = 9.81) const;
+  /// S_r(s) [-] at suction s [Pa] >= 0: the saturation table, else the
+  /// constant degree_of_saturation.
+  double degree_of_saturation_at(double suction) const;
+  /// Unit weight at suction s, gamma(s) = g [(1 - n) rho_s + n S_r(s) rho_w]
+  /// [N/m^3].
+  double unit_weight_at(double suction, double gravity = 9.81) const;
   /// Apparent cohesion of the suction stress at suction s, p_s(s) tan(phi)
   /// [Pa] (docs/physics.md §4).
   double apparent_cohesion(double suction) const;

@@ -456,6 +456,19 @@ void MohrCoulombPoint::update_parameters()
   params.validate();
 }
 
+bool MohrCoulombPoint::set_suction(const double suction)
+{
+  if (!suction_curve)
+    return false;
+  if (!(suction >= 0.0) || !std::isfinite(suction))
+    throw std::invalid_argument("Mohr-Coulomb point: suction s = " +
+                                std::to_string(suction) + " Pa is not allowed (s >= 0)");
+  suction_pending = true;
+  suction_trial   = suction;
+  p_s_trial       = (*suction_curve)(suction);
+  return true;
+}
+
 MaterialResponse MohrCoulombPoint::trial(const Strain3 &strain)
 {
   const Strain3 de          = strain - strain_n;
@@ -470,14 +483,21 @@ MaterialResponse MohrCoulombPoint::trial(const Strain3 &strain)
   trial_region = r.region;
 
   MaterialResponse out;
-  out.stress  = r.stress + p_s * dealii::unit_symmetric_tensor<3>();
-  out.tangent = r.tangent;
-  out.ok      = std::isfinite(out.stress.norm());
+  const double ps = suction_pending ? p_s_trial : p_s;
+  out.stress      = r.stress + ps * dealii::unit_symmetric_tensor<3>();
+  out.tangent     = r.tangent;
+  out.ok          = std::isfinite(out.stress.norm());
   return out;
 }
 
 void MohrCoulombPoint::commit()
 {
+  if (suction_pending)
+  {
+    suction_value   = suction_trial;
+    p_s             = p_s_trial;
+    suction_pending = false;
+  }
   if (!has_trial)
     return;
   strain_n     = strain_t;
@@ -491,8 +511,9 @@ void MohrCoulombPoint::commit()
 
 void MohrCoulombPoint::revert()
 {
-  has_trial    = false;
-  trial_region = MohrCoulombRegion::elastic;
+  suction_pending = false;
+  has_trial       = false;
+  trial_region    = MohrCoulombRegion::elastic;
 }
 
 MaterialState MohrCoulombPoint::state() const
@@ -550,7 +571,8 @@ void MohrCoulombPoint::load(const std::vector<double> &data)
   suction_value = data[k++];
   p_s           = data[k++];
   set_strength_reduction(data[k++]); // also softens to plastic_n
-  has_trial = false;
+  has_trial       = false;
+  suction_pending = false;
 }
 
 std::unique_ptr<MaterialPoint> MohrCoulombPoint::clone() const

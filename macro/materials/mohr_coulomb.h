@@ -24,7 +24,9 @@
 
 #include <array>
 #include <macro/material_point.h>
+#include <macro/materials/suction_stress.h>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace macro
@@ -131,6 +133,15 @@ class MohrCoulombPoint : public MaterialPoint
   /// strain first). Affects subsequent trials only.
   void set_strength_reduction(double factor);
 
+  /// The suction stress curve p_s(s) that set_suction() reads (without it,
+  /// set_suction() returns false: the point keeps its constant p_s).
+  void set_suction_curve(const SuctionStress &curve) { suction_curve = curve; }
+  /// The suction of the following trials, p_s = p_s(s) from the curve; the
+  /// effective stress is kept, so the total stress sigma = sigma' + p_s I
+  /// follows p_s (a drop in p_s at fixed strain loads the skeleton through
+  /// equilibrium). Committed by commit(), undone by revert().
+  bool set_suction(double suction) override;
+
   MaterialResponse trial(const Strain3 &strain) override;
   void commit() override;
   void revert() override;
@@ -148,12 +159,17 @@ class MohrCoulombPoint : public MaterialPoint
   const Strain3 &committed_strain() const { return strain_n; }
 
  private:
-  MohrCoulombParameters original; // as given (strength reduction 1)
-  MohrCoulombParameters params;   // in use: softened to plastic_n, reduced
-  double reduction_factor = 1.0;  // F [-]
-  double suction_value    = 0.0;  // s [Pa]
-  double p_s              = 0.0;  // suction stress [Pa]
-  Tangent3 stiffness;             // [Pa]
+  MohrCoulombParameters original;             // as given (strength reduction 1)
+  MohrCoulombParameters params;               // in use: softened to plastic_n, reduced
+  double reduction_factor = 1.0;              // F [-]
+  double suction_value    = 0.0;              // s [Pa]
+  double p_s              = 0.0;              // suction stress [Pa]
+  std::optional<SuctionStress> suction_curve; // p_s(s) for set_suction()
+  // suction of the trials since the last commit (set_suction), if changed
+  bool suction_pending = false;
+  double suction_trial = 0.0; // s [Pa]
+  double p_s_trial     = 0.0; // p_s [Pa]
+  Tangent3 stiffness;         // [Pa]
 
   // committed state
   Strain3 strain_n;       // [-]
