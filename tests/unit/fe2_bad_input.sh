@@ -2,7 +2,12 @@
 # fe2 rejects bad input before any work (no curve.csv written), with a clear
 # message: an unknown .prm entry (names entry, file, line; exit 2), a suction
 # stress table that is not monotonic (names the entry; exit 2), a mesh file
-# with an inverted (self-intersecting) cell (names the mesh; exit != 0).
+# with an inverted (self-intersecting) cell (names the mesh; exit != 0); a
+# suction stage (Loading/Type = suction change) with a negative Final suction
+# (names the file, the entry and the range; exit 2), one whose wet-cell
+# calibration suctions fall outside the bridge table's s* range (names
+# Loading/Final suction and the s* range; exit 2, before the calibration),
+# and a water-table stage on a uniform field (names both entries; exit 2).
 # Usage: fe2_bad_input.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; work=$3
@@ -38,4 +43,21 @@ cat > bad.ucd <<'UCD'
 UCD
 printf 'subsection Macro\n  set Mesh file = bad.ucd\nend\nsubsection Loading\n  set Self weight = false\nend\nsubsection Output\n  set Directory = o3\nend\n' > mesh.prm
 check "inverted mesh cell" nonzero "mesh" o3 "$bin/fe2" mesh.prm
+# suction stages (examples/slope/slope_wetting_continuum.prm, slope_fe2.prm)
+ex=$2/examples
+sed -e 's/Final suction *= *0/Final suction = -5e3/' -e 's|out/slope_wetting_continuum|o4|' \
+  "$ex/slope/slope_wetting_continuum.prm" > negative.prm
+check "negative final suction: entry" 2 "Final suction" o4 "$bin/fe2" negative.prm
+check "negative final suction: file" 2 "negative.prm" o4 "$bin/fe2" negative.prm
+check "negative final suction: range" 2 "Double 0\.\.\.MAX_DOUBLE" o4 "$bin/fe2" negative.prm
+check "negative final suction (--set): range" 2 "Double 0\.\.\.MAX_DOUBLE" o4 "$bin/fe2" \
+  "$ex/slope/slope_wetting_continuum.prm" --output o4 --set "Loading/Final suction=-5e3"
+# D50 = 20 um: s* = s R / gamma = 0.027 at 200 Pa, below Table smallest s* = 0.1
+sstar=(--output o5 --set "Coupling/Fidelity=continuum" --set "Loading/Type=suction change"
+       --set "Loading/Final suction=200" --set "Capillary bridges/Table cache directory=")
+check "suction stage outside s* range: entry" 2 "Loading/Final suction" o5 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${sstar[@]}"
+check "suction stage outside s* range: range" 2 "s\*" o5 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${sstar[@]}"
+if grep -q "calibrating" err.txt; then echo "FAIL s* range: checked only after the calibration"; fail=1; fi
+check "water table stage on a uniform field" 2 "Suction distribution" o6 "$bin/fe2" "$ex/slope/slope_wetting_continuum.prm" \
+  --output o6 --set "Loading/Suction change=water table"
 exit $fail
