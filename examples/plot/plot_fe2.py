@@ -15,6 +15,10 @@ directory. Writes into --output (default: the directory of the first run):
   fe2_gravity.png          gravity-increase runs: gravity factor and the share of
                            points at failure against the step
   fe2_strength_reduction.png  strength-reduction runs: each trial factor, stable or not
+  fe2_wetting.png          suction-change runs: the largest displacement since the
+                           suction stage began [mm] against the suction at y = 0
+                           [kPa] (falling to the right), the failure suction and,
+                           for a vertical cut, the bound s_c of summary.json
 
 Needs python3-matplotlib and python3-numpy.
 """
@@ -127,6 +131,35 @@ def strength_reduction(ax, runs):
     return drawn
 
 
+def wetting(ax, runs):
+    drawn = False
+    for label, c, summary in runs:
+        if "suction_Pa" not in c or "stage_displacement_m" not in c:
+            continue
+        rows = [k for k, s in enumerate(c["stage"]) if s == "suction"]
+        if not rows:
+            continue
+        s = [c["suction_Pa"][k] / 1e3 for k in rows]
+        u = [1e3 * c["stage_displacement_m"][k] for k in rows]
+        line, = ax.plot(s, u, marker=".", ms=3, label=label or "suction stage")
+        block = summary.get("suction_change", {})
+        sf = block.get("failure_suction_Pa")
+        if summary.get("limit_detected") and isinstance(sf, (int, float)):
+            ax.axvline(sf / 1e3, ls=":", color=line.get_color(),
+                       label=f"failure {sf / 1e3:.1f} kPa" + (f" ({label})" if label else ""))
+        ref = summary.get("analytic")
+        if isinstance(ref, (int, float)) and ref > 0 and math.isfinite(ref):
+            ax.axvline(ref / 1e3, ls="--", color="0.4",
+                       label=f"vertical-cut bound s_c {ref / 1e3:.1f} kPa")
+        drawn = True
+    ax.invert_xaxis()  # wetting: the suction falls
+    ax.set_yscale("log")
+    ax.set_xlabel("suction at y = 0 [kPa]")
+    ax.set_ylabel("largest displacement since the suction stage began [mm]")
+    ax.set_title("wetting")
+    return drawn
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("curves", nargs="+", help="curve.csv files or run directories")
@@ -143,11 +176,13 @@ def main():
     os.makedirs(out, exist_ok=True)
     written = []
     for name, draw in (("fe2_load_settlement.png", footing), ("fe2_gravity.png", gravity),
-                       ("fe2_strength_reduction.png", strength_reduction)):
+                       ("fe2_strength_reduction.png", strength_reduction),
+                       ("fe2_wetting.png", wetting)):
         many = len(runs) > 1  # several runs: the legend beside the axes
         fig, ax = plt.subplots(figsize=(10, 4.5) if many else (6, 4.5))
         if draw(ax, runs):
-            if name == "fe2_load_settlement.png" or name == "fe2_strength_reduction.png":
+            if name in ("fe2_load_settlement.png", "fe2_strength_reduction.png",
+                        "fe2_wetting.png"):
                 if many:
                     ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1))
                 else:
@@ -158,7 +193,7 @@ def main():
             written.append(name)
         plt.close(fig)
     if not written:
-        sys.exit("plot_fe2: no footing, gravity or strength-reduction rows in "
+        sys.exit("plot_fe2: no footing, gravity, strength-reduction or suction rows in "
                  + ", ".join(paths))
     print(f"plot_fe2: wrote {', '.join(written)} in {out}")
 
