@@ -156,7 +156,7 @@ int main(int argc, char **argv)
       if (!r.limit_detected)
         std::cout << "fe2: no limit reached"
                   << (r.type == "suction change"
-                          ? " (the suction at the end: " +
+                          ? " (the last suction that stood at y = 0: " +
                                 std::to_string(r.failure_suction) + " Pa)"
                           : std::string());
       else if (r.type == "settlement")

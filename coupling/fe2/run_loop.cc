@@ -336,6 +336,8 @@ class Fe2Run
   // suction stage (its collapse is read from the displacement since then)
   bool suction_stage = false;
   std::vector<double> stage_start;
+  double stage_start_suction = 0.0; ///< mean suction of the points then [Pa]
+  double mean_point_suction() const;
 };
 
 template <int dim>
@@ -473,7 +475,9 @@ void Fe2Run<dim>::open_outputs()
              "failed_share,"
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
-          << (ld.type == "suction change" ? ",suction_Pa,stage_displacement_m" : "")
+          << (ld.type == "suction change"
+                  ? ",suction_Pa,stage_displacement_m,mean_suction_Pa"
+                  : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -560,7 +564,8 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         du = std::max(du, std::abs(problem->solution()(j) - stage_start[k++]));
       du = Utilities::MPI::max(du, comm);
     }
-    curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du;
+    curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du
+          << ',' << mean_point_suction();
   }
   std::string extra;
   if (driver)
@@ -859,7 +864,8 @@ void Fe2Run<dim>::run_suction_change()
         r.message + "); raise Loading/Suction or lower the slope");
   for (const auto j : problem->dof_handler().locally_owned_dofs())
     stage_start.push_back(problem->solution()(j));
-  suction_stage = true;
+  stage_start_suction = mean_point_suction();
+  suction_stage       = true;
 
   macro::LoadStage st;
   st.name                                = "suction";
@@ -873,17 +879,39 @@ void Fe2Run<dim>::run_suction_change()
   r          = run_stage(1, st);
   res.steps += r.steps;
   res.newton_iterations += r.newton_iterations;
-  res.message                       = r.message;
-  res.band_to_surface               = last.band_to_surface;
+  res.message         = r.message;
+  res.band_to_surface = last.band_to_surface;
+  // The collapse rule on the displacement against the change of the mean
+  // suction of the points, |s_mean - s_mean(start)|, not against lambda: a
+  // water table or a wetting front changes no point in its first steps (the
+  // first rate would be 0), and per unit of suction change the elastic
+  // response is of one size. Steps that changed no suction are skipped.
   const std::vector<double> lambdas = curve_values(curve.str(), "suction", "load_factor");
   const std::vector<double> du =
       curve_values(curve.str(), "suction", "stage_displacement_m");
-  const macro::LimitFinding f = macro::find_collapse(lambdas, du, criteria);
-  res.limit_description       = "suction stage load factor " + f.description;
+  const std::vector<double> means =
+      curve_values(curve.str(), "suction", "mean_suction_Pa");
+  std::vector<double> change, moved, at;
+  const double tiny = 1e-9 * std::max(1.0, stage_start_suction);
+  for (std::size_t k = 0; k < lambdas.size(); ++k)
+  {
+    const double x = std::abs(means[k] - stage_start_suction);
+    if (x > (change.empty() ? 0.0 : change.back()) + tiny)
+    {
+      change.push_back(x);
+      moved.push_back(du[k]);
+      at.push_back(lambdas[k]);
+    }
+  }
+  const macro::LimitFinding f = macro::find_collapse(change, moved, criteria);
+  res.limit_description =
+      "suction stage, against the change of the points' mean suction [Pa]: " +
+      f.description;
   if (f.kind == macro::LimitKind::collapse)
   {
-    res.limit_kind        = "collapse";
-    res.limit_load_factor = f.value;
+    res.limit_kind = "collapse";
+    res.limit_load_factor =
+        at[std::find(change.begin(), change.end(), f.value) - change.begin()];
   }
   else if (r.limit_detected && last.band_to_surface)
   {
@@ -895,12 +923,34 @@ void Fe2Run<dim>::run_suction_change()
                             "from the base of the slope to its surface";
   }
   else
+  {
     res.limit_load_factor = r.limit_load_factor; // the last that stood
+    if (r.limit_detected)
+      res.limit_description += "; the stage stopped: " + r.message +
+                               " (no band of failed points from the base to the "
+                               "surface: not counted as a collapse)";
+  }
   res.limit_detected  = res.limit_kind != "none";
   res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
   if (m.slope_angle >= 90.0 && ld.suction_distribution == "uniform" &&
       ld.suction_change == "uniform")
     suction_reference();
+}
+
+/// The mean committed suction of the Gauss points [Pa] (collective).
+template <int dim>
+double Fe2Run<dim>::mean_point_suction() const
+{
+  double sum = 0.0, n = 0.0;
+  for (const auto &cell : problem->triangulation().active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const auto &d : problem->point_data(cell))
+      {
+        sum += d->point->state().suction;
+        n += 1.0;
+      }
+  n = Utilities::MPI::sum(n, comm);
+  return n > 0.0 ? Utilities::MPI::sum(sum, comm) / n : 0.0;
 }
 
 /// The suction s_c at which the vertical cut's log-spiral bound equals its
