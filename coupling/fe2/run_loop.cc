@@ -220,6 +220,24 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
   return s;
 }
 
+/// The collapse rule of a suction stage (docs/fe2.md, "Suction change"): the
+/// last step k whose rate (u_k - u_{k-1}) / (x_k - x_{k-1}) exceeds `ratio`
+/// times the first step's, u_0 / x_0 (from u = 0 at x = 0); 0 when none. The
+/// last, not the first: a slope that runs away at the end may have had a
+/// local snap before (a rate jump it recovered from). x strictly increasing.
+std::size_t
+last_rate_jump(const std::vector<double> &x, const std::vector<double> &u, double ratio)
+{
+  if (x.size() < 2 || !(x[0] > 0.0))
+    return 0;
+  const double r0  = u[0] / x[0];
+  std::size_t last = 0;
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (r0 > 0.0 && (u[k] - u[k - 1]) / (x[k] - x[k - 1]) > ratio * r0)
+      last = k;
+  return last;
+}
+
 /// Loading's step control and limit criteria.
 macro::StepControl step_control(const macro::LoadingParameters &ld)
 {
@@ -336,8 +354,8 @@ class Fe2Run
   // suction stage (its collapse is read from the displacement since then)
   bool suction_stage = false;
   std::vector<double> stage_start;
-  double stage_start_suction = 0.0; ///< mean suction of the points then [Pa]
-  double mean_point_suction() const;
+  double stage_start_suction = 0.0; ///< mean p_s of the points then [Pa]
+  double mean_point_suction_stress() const;
 };
 
 template <int dim>
@@ -476,7 +494,7 @@ void Fe2Run<dim>::open_outputs()
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio"
           << (ld.type == "suction change"
-                  ? ",suction_Pa,stage_displacement_m,mean_suction_Pa"
+                  ? ",suction_Pa,stage_displacement_m,mean_suction_stress_Pa"
                   : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
@@ -565,7 +583,7 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
       du = Utilities::MPI::max(du, comm);
     }
     curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du
-          << ',' << mean_point_suction();
+          << ',' << mean_point_suction_stress();
   }
   std::string extra;
   if (driver)
@@ -864,7 +882,7 @@ void Fe2Run<dim>::run_suction_change()
         r.message + "); raise Loading/Suction or lower the slope");
   for (const auto j : problem->dof_handler().locally_owned_dofs())
     stage_start.push_back(problem->solution()(j));
-  stage_start_suction = mean_point_suction();
+  stage_start_suction = mean_point_suction_stress();
   suction_stage       = true;
 
   macro::LoadStage st;
@@ -882,15 +900,17 @@ void Fe2Run<dim>::run_suction_change()
   res.message         = r.message;
   res.band_to_surface = last.band_to_surface;
   // The collapse rule on the displacement against the change of the mean
-  // suction of the points, |s_mean - s_mean(start)|, not against lambda: a
-  // water table or a wetting front changes no point in its first steps (the
-  // first rate would be 0), and per unit of suction change the elastic
-  // response is of one size. Steps that changed no suction are skipped.
+  // suction stress of the points, |p_s,mean - p_s,mean(start)| (the load the
+  // stage puts on the skeleton), not against lambda: a water table or a
+  // wetting front changes no point in its first steps (the first rate would
+  // be 0), and p_s(s) may be flat at the start (cells' bridges: dp_s/ds small
+  // at high suction), which would make any later rate look like a collapse.
+  // Steps that changed no suction stress are skipped.
   const std::vector<double> lambdas = curve_values(curve.str(), "suction", "load_factor");
   const std::vector<double> du =
       curve_values(curve.str(), "suction", "stage_displacement_m");
   const std::vector<double> means =
-      curve_values(curve.str(), "suction", "mean_suction_Pa");
+      curve_values(curve.str(), "suction", "mean_suction_stress_Pa");
   std::vector<double> change, moved, at;
   const double tiny = 1e-9 * std::max(1.0, stage_start_suction);
   for (std::size_t k = 0; k < lambdas.size(); ++k)
@@ -903,17 +923,26 @@ void Fe2Run<dim>::run_suction_change()
       at.push_back(lambdas[k]);
     }
   }
-  const macro::LimitFinding f = macro::find_collapse(change, moved, criteria);
-  res.limit_description =
-      "suction stage, against the change of the points' mean suction [Pa]: " +
-      f.description;
-  if (f.kind == macro::LimitKind::collapse)
+  const std::size_t k = last_rate_jump(change, moved, criteria.collapse_ratio);
+  std::ostringstream os;
+  if (k > 0 && !r.reached_end)
   {
-    res.limit_kind = "collapse";
-    res.limit_load_factor =
-        at[std::find(change.begin(), change.end(), f.value) - change.begin()];
+    res.limit_kind        = "collapse";
+    res.limit_load_factor = at[k - 1];
+    os << "suction stage collapse: the rate of the displacement per unit change of the "
+          "points' mean suction stress exceeded "
+       << criteria.collapse_ratio << " times its initial value last between load factors "
+       << at[k - 1] << " and " << at[k];
   }
-  else if (r.limit_detected && last.band_to_surface)
+  else
+  {
+    os << "suction stage: no collapse";
+    if (k > 0)
+      os << " (the displacement rate jumped between load factors " << at[k - 1] << " and "
+         << at[k] << ", but the slope stood to the end of the stage)";
+  }
+  res.limit_description = os.str();
+  if (res.limit_kind != "collapse" && r.limit_detected && last.band_to_surface)
   {
     res.limit_kind        = "no equilibrium";
     res.limit_load_factor = r.limit_load_factor;
@@ -922,7 +951,7 @@ void Fe2Run<dim>::run_suction_change()
                             " at the minimum step, with a band of failed points "
                             "from the base of the slope to its surface";
   }
-  else
+  else if (res.limit_kind != "collapse")
   {
     res.limit_load_factor = r.limit_load_factor; // the last that stood
     if (r.limit_detected)
@@ -937,16 +966,16 @@ void Fe2Run<dim>::run_suction_change()
     suction_reference();
 }
 
-/// The mean committed suction of the Gauss points [Pa] (collective).
+/// The mean committed suction stress p_s of the Gauss points [Pa] (collective).
 template <int dim>
-double Fe2Run<dim>::mean_point_suction() const
+double Fe2Run<dim>::mean_point_suction_stress() const
 {
   double sum = 0.0, n = 0.0;
   for (const auto &cell : problem->triangulation().active_cell_iterators())
     if (cell->is_locally_owned())
       for (const auto &d : problem->point_data(cell))
       {
-        sum += d->point->state().suction;
+        sum += d->point->state().suction_stress;
         n += 1.0;
       }
   n = Utilities::MPI::sum(n, comm);
