@@ -452,23 +452,6 @@ double LoadingParameters::suction_change_at(const double y,
   return (1.0 - lambda) * suction_at(y, water_density) + lambda * final_suction;
 }
 
-std::pair<double, double>
-LoadingParameters::suction_range(const double y_min, const double water_density) const
-{
-  // the fields are monotonic in y and linear in lambda: the ends and the
-  // extreme heights bound them
-  double lo = std::min(suction_at(0.0, water_density), suction_at(y_min, water_density));
-  double hi = std::max(suction_at(0.0, water_density), suction_at(y_min, water_density));
-  if (type == "suction change")
-    for (const double y : {0.0, y_min})
-    {
-      const double s = suction_change_at(y, 1.0, water_density);
-      lo             = std::min(lo, s);
-      hi             = std::max(hi, s);
-    }
-  return {lo, hi};
-}
-
 double LoadingParameters::suction_at(const double y, const double water_density) const
 {
   if (suction_distribution == "uniform")

@@ -7,7 +7,6 @@
 
 #include <deal.II/base/parameter_handler.h>
 #include <string>
-#include <utility>
 
 namespace macro
 {
@@ -100,10 +99,6 @@ struct LoadingParameters
   /// wetting front: Final suction above the depth lambda Final front depth
   /// (below y = 0), suction_at(y) below it.
   double suction_change_at(double y, double lambda, double water_density) const;
-  /// Smallest and largest suction [Pa] of the field over the whole run (the
-  /// initial field and, with Type = suction change, the stage), over heights
-  /// y in [y_min, 0].
-  std::pair<double, double> suction_range(double y_min, double water_density) const;
 };
 
 /// Subsection `Output`.

@@ -131,7 +131,4 @@ TEST(SuctionChange, StageFields)
   ld.final_suction        = 10e3;
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-2.9, 0.5, 1000.0), 10e3);
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-3.1, 0.5, 1000.0), 100e3);
-  const auto [lo, hi] = ld.suction_range(-6.0, 1000.0);
-  EXPECT_DOUBLE_EQ(lo, 10e3);
-  EXPECT_DOUBLE_EQ(hi, 100e3);
 }
