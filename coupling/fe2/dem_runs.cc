@@ -1209,23 +1209,43 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 namespace
 {
 /// Loading/Type = suction change against the fidelity and the bridge table,
-/// before any work: DEM points do not follow a suction change yet; the
-/// continuum fidelity calibrates p_s(s) from wet cells over the stage's
-/// suctions, which the bridge table must cover (s* = s r / gamma for every
-/// radius). Throws InputError naming the entry and the allowed range.
+/// before any work: fidelity full follows the suction in every wet cell
+/// (DemMaterialPoint::set_suction; the cells must stay wet), adaptive does
+/// not yet; the continuum fidelity calibrates p_s(s) from wet cells over the
+/// stage's suctions. The bridge table must cover the suctions (s* = s r /
+/// gamma for every radius). Throws InputError naming the entry and the
+/// allowed range.
 void check_suction_change(const Fe2Parameters &p)
 {
   if (p.loading.type != "suction change" || p.dem.fidelity == Fidelity::material)
     return;
-  if (p.dem.fidelity != Fidelity::continuum)
-    throw InputError("Loading/Type = suction change needs Coupling/Fidelity = material "
-                     "or continuum (allowed); the DEM points of fidelity " +
+  const auto &ld  = p.loading;
+  const bool full = p.dem.fidelity == Fidelity::full;
+  if (p.dem.fidelity != Fidelity::continuum && !full)
+    throw InputError("Loading/Type = suction change needs Coupling/Fidelity = material, "
+                     "continuum or full (allowed); the points of fidelity " +
                      to_string(p.dem.fidelity) + " do not follow a suction change yet");
+  if (full &&
+      !(p.bridges.enabled && ld.suction_distribution == "uniform" &&
+        ld.suction_change != "water table" && ld.suction >= p.dem.minimum_suction &&
+        ld.final_suction >= p.dem.minimum_suction))
+  {
+    std::ostringstream os;
+    os << "Loading/Final suction = " << ld.final_suction
+       << " Pa: a suction change with Coupling/Fidelity = full needs wet cells that "
+          "stay wet (allowed: Capillary bridges/Enabled = true, Suction distribution = "
+          "uniform, Suction change = uniform or wetting front, Suction and Final "
+          "suction >= Coupling/Minimum suction = "
+       << p.dem.minimum_suction << " Pa)";
+    throw InputError(os.str());
+  }
   if (!p.bridges.enabled)
     return;
   const auto [r_min, r_max] =
       radius_range(make_contact_template<micro::DryScene>(p.micro).packing());
-  for (const double s : calibration_suctions(p.loading))
+  const std::vector<double> suctions =
+      full ? std::vector<double>{ld.suction, ld.final_suction} : calibration_suctions(ld);
+  for (const double s : suctions)
   {
     BridgeParameters b = p.bridges;
     b.suction          = s;

@@ -2,6 +2,7 @@
 
 #include "coupling/io/cell_state_io.h"
 #include "coupling/point/wet_stress.h"
+#include "micro/capillary/suction.h"
 
 #include <algorithm>
 #include <chrono>
@@ -601,7 +602,7 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
   try
   {
     if (!reuse)
-      trial_ = committed_;
+      trial_ = suction_pending_ ? *suction_start_ : committed_;
     has_trial_   = true;
     info_.reused = reuse;
     info_.run    = impose_and_relax(
@@ -678,8 +679,60 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
 }
 
 template <typename S>
+bool DemMaterialPoint<S>::set_suction(const double suction)
+{
+  if constexpr (!std::is_same_v<S, micro::WetScene>)
+  {
+    (void)suction;
+    return false;
+  }
+  else
+  {
+    if (suction == (suction_pending_ ? suction_t_ : suction_))
+      return true;      // the iterations of one step: the same start
+    has_trial_ = false; // the next trial starts from the new start
+    if (suction == suction_)
+    {
+      suction_pending_ = false;
+      suction_start_.reset();
+      return true;
+    }
+    Cell c = committed_;
+    micro::capillary::set_suction(c, suction);
+    // relaxed at the committed strain (fixed box, L = 0), as a trial relaxes:
+    // a trial with no strain increment would otherwise return the stale
+    // measure of the cell before the change
+    c.measure_step();
+    const double tol = control_.unbalanced_tolerance;
+    auto stop        = [tol](const micro::CellMeasure &m)
+    { return m.unbalanced < tol || m.interactions == 0; };
+    if (!stop(c.measure()))
+    {
+      if (control_.relaxation == RelaxationMethod::fire)
+        c.relax_fire(
+            stop, control_.check_interval, control_.max_relaxation_steps, control_.fire);
+      else
+        c.run_until(stop, control_.check_interval, control_.max_relaxation_steps);
+    }
+    suction_start_   = std::move(c);
+    suction_t_       = suction;
+    suction_pending_ = true;
+    return true;
+  }
+}
+
+template <typename S>
 void DemMaterialPoint<S>::commit()
 {
+  if (suction_pending_)
+  {
+    // the committed cell at the new suction (the trial started from it)
+    if (!has_trial_)
+      committed_ = *suction_start_;
+    suction_         = suction_t_;
+    suction_pending_ = false;
+    suction_start_.reset();
+  }
   if (!has_trial_)
     return;
   const macro::Strain3 d = strain_t_ - strain_n_;
@@ -709,7 +762,9 @@ void DemMaterialPoint<S>::commit()
 template <typename S>
 void DemMaterialPoint<S>::revert()
 {
-  has_trial_ = false;
+  has_trial_       = false;
+  suction_pending_ = false;
+  suction_start_.reset();
 }
 
 template <typename S>
@@ -796,6 +851,14 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
     bad("record of " + std::to_string(data.size()) + " numbers has " +
         std::to_string(data.size() - k) + " left over after the cell state");
   Cell c = committed_;
+  if constexpr (std::is_same_v<S, micro::WetScene>)
+    if (suction > 0.0)
+    {
+      // a suction changed in the run: the bridges of the record are at it
+      using Pair = typename Cell::Pair;
+      std::get<Pair::template index<micro::capillary::PendularBridge>()>(c.pair_params())
+          .suction = suction;
+    }
   try
   {
     c.import_state(st);
@@ -804,9 +867,11 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
   {
     bad(e.what());
   }
-  committed_     = c;
-  trial_         = c;
-  has_trial_     = false;
+  committed_       = c;
+  trial_           = c;
+  has_trial_       = false;
+  suction_pending_ = false;
+  suction_start_.reset();
   strain_n_      = eps;
   strain_t_      = eps;
   secant_n_      = secant;

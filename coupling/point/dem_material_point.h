@@ -33,6 +33,7 @@
 #include <micro/capillary/wet.h>
 #include <micro/cell.h>
 #include <micro/dry.h>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -205,6 +206,13 @@ class DemMaterialPoint : public DemPoint
   macro::MaterialResponse trial(const macro::Strain3 &strain) override;
   void commit() override;
   void revert() override;
+  /// A suction change of a wet cell (macro::MaterialPoint::set_suction): the
+  /// following trials start from the committed cell with its bridges at the
+  /// new suction (micro::capillary::set_suction: existing bridges follow it,
+  /// none forms), commit() keeps that suction, revert() goes back to the
+  /// committed cell and suction. Dry scenes: false. Throws std::out_of_range
+  /// when the bridge table does not cover the suction.
+  bool set_suction(double suction) override;
   macro::MaterialState state() const override;
   /// Exact restart (docs/coupling.md §save): tag, version, committed strain
   /// (6), committed stress (6), secant ratio, suction, past-peak flag (0/1),
@@ -269,6 +277,11 @@ class DemMaterialPoint : public DemPoint
  private:
   DemControl control_;
   double suction_ = 0.0; // [Pa]
+  // a suction change since the last commit (set_suction): its suction and
+  // the committed cell with the bridges at it (the start of the trials)
+  bool suction_pending_ = false;
+  double suction_t_     = 0.0; // [Pa]
+  std::optional<Cell> suction_start_;
   Cell committed_;
   Cell trial_;
   bool has_trial_ = false;
