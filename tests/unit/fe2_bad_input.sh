@@ -7,7 +7,9 @@
 # (names the file, the entry and the range; exit 2), one whose wet-cell
 # calibration suctions fall outside the bridge table's s* range (names
 # Loading/Final suction and the s* range; exit 2, before the calibration),
-# and a water-table stage on a uniform field (names both entries; exit 2).
+# a water-table stage on a uniform field (names both entries; exit 2), an
+# FE² suction stage that would dry the cells (below Coupling/Minimum suction)
+# and one with adaptive fidelity (names the allowed fidelities).
 # Usage: fe2_bad_input.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; work=$3
@@ -58,6 +60,13 @@ sstar=(--output o5 --set "Coupling/Fidelity=continuum" --set "Loading/Type=sucti
 check "suction stage outside s* range: entry" 2 "Loading/Final suction" o5 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${sstar[@]}"
 check "suction stage outside s* range: range" 2 "s\*" o5 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${sstar[@]}"
 if grep -q "calibrating" err.txt; then echo "FAIL s* range: checked only after the calibration"; fail=1; fi
+# FE² cells must stay wet: Final suction below Coupling/Minimum suction (100 Pa)
+full=(--output o7 --set "Coupling/Fidelity=full" --set "Loading/Type=suction change"
+      --set "Loading/Final suction=50" --set "Capillary bridges/Table cache directory=")
+check "FE² suction stage below Minimum suction: entry" 2 "Loading/Final suction" o7 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${full[@]}"
+check "FE² suction stage below Minimum suction: range" 2 "Minimum suction = 100 Pa" o7 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${full[@]}"
+check "adaptive suction stage" 2 "material, continuum or full" o7 "$bin/fe2" "$ex/slope/slope_fe2.prm" \
+  --output o7 --set "Coupling/Fidelity=adaptive" --set "Loading/Type=suction change"
 check "water table stage on a uniform field" 2 "Suction distribution" o6 "$bin/fe2" "$ex/slope/slope_wetting_continuum.prm" \
   --output o6 --set "Loading/Suction change=water table"
 exit $fail
