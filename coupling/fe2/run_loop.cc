@@ -961,8 +961,8 @@ void Fe2Run<dim>::run_suction_change()
   }
   res.limit_detected  = res.limit_kind != "none";
   res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
-  if (m.slope_angle >= 90.0 && ld.suction_distribution == "uniform" &&
-      ld.suction_change == "uniform")
+  if (p.dem.fidelity != Fidelity::full && m.slope_angle >= 90.0 &&
+      ld.suction_distribution == "uniform" && ld.suction_change == "uniform")
     suction_reference();
 }
 
