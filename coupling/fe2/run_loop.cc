@@ -183,15 +183,32 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
     s.dirichlet.push_back({4, mz, nullptr});
     s.dirichlet.push_back({5, mz, nullptr});
   }
-  const double gamma = p.material.unit_weight(ld.gravity); // [N/m^3]
-  const bool weight  = ld.self_weight || ld.type != "settlement";
+  const macro::MaterialParameters &mat = p.material;
+  const bool weight                    = ld.self_weight || ld.type != "settlement";
   if (weight)
-    s.body_force = [gamma](const Point<dim> &)
+  {
+    // gamma(s) = g [(1 - n) rho_s + n S_r(s) rho_w] at the point's suction
+    // (constant without Material/Degree of saturation table)
+    const double g = ld.gravity, rho_w = mat.water_density;
+    s.body_force = [mat, ld, g, rho_w](const Point<dim> &x)
     {
       Tensor<1, dim> b;
-      b[1] = -gamma;
+      b[1] = -mat.unit_weight_at(ld.suction_at(x[1], rho_w), g);
       return b;
     };
+    s.body_force_at_suction = [mat, g](const Point<dim> &, const double suction)
+    {
+      Tensor<1, dim> b;
+      b[1] = -mat.unit_weight_at(suction, g);
+      return b;
+    };
+  }
+  if (footing && weight && !mat.saturation_table.empty() &&
+      ld.suction_distribution != "uniform")
+    throw std::runtime_error(
+        "fe2: Material/Degree of saturation table with a footing under self weight "
+        "needs Loading/Suction distribution = uniform (the geostatic stress uses one "
+        "unit weight)");
 
   const double q0 = ld.surcharge;
   if (q0 > 0.0 && !(footing && ld.type == "settlement"))
@@ -202,6 +219,24 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
   if (driver)
     s.point_field_names = driver->point_fields();
   return s;
+}
+
+/// The collapse rule of a suction stage (docs/fe2.md, "Suction change"): the
+/// last step k whose rate (u_k - u_{k-1}) / (x_k - x_{k-1}) exceeds `ratio`
+/// times the first step's, u_0 / x_0 (from u = 0 at x = 0); 0 when none. The
+/// last, not the first: a slope that runs away at the end may have had a
+/// local snap before (a rate jump it recovered from). x strictly increasing.
+std::size_t
+last_rate_jump(const std::vector<double> &x, const std::vector<double> &u, double ratio)
+{
+  if (x.size() < 2 || !(x[0] > 0.0))
+    return 0;
+  const double r0  = u[0] / x[0];
+  std::size_t last = 0;
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (r0 > 0.0 && (u[k] - u[k - 1]) / (x[k] - x[k - 1]) > ratio * r0)
+      last = k;
+  return last;
 }
 
 /// Loading's step control and limit criteria.
@@ -262,6 +297,8 @@ class Fe2Run
   void run_gravity_increase(macro::LoadStage st);
   void run_strength_reduction(macro::LoadStage st);
   void run_load_control();
+  void run_suction_change();
+  void suction_reference();
   // analytic references and the summary
   std::pair<double, bool> analytic_cohesion(double phi) const;
   void footing_reference();
@@ -314,6 +351,12 @@ class Fe2Run
   unsigned int unbalanced_steps = 0;
   double worst_unbalance        = 0.0;
   unsigned int current_stage = 0, steps_this_run = 0;
+  // Type = suction change: the owned displacement at the start of the
+  // suction stage (its collapse is read from the displacement since then)
+  bool suction_stage = false;
+  std::vector<double> stage_start;
+  double stage_start_suction = 0.0; ///< mean p_s of the points then [Pa]
+  double mean_point_suction_stress() const;
 };
 
 template <int dim>
@@ -331,7 +374,7 @@ Fe2Run<dim>::Fe2Run(const Fe2Parameters &p_,
     , mat(p_.material)
     , dir(p_.output.directory)
     , footing(m.geometry == "footing")
-    , gamma(mat.unit_weight(ld.gravity))
+    , gamma(mat.unit_weight_at(ld.suction_at(0.0, mat.water_density), ld.gravity))
     , weight(ld.self_weight || ld.type != "settlement")
     , q0(ld.surcharge)
     , geostatic(footing && weight)
@@ -462,6 +505,9 @@ void Fe2Run<dim>::open_outputs()
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio,"
              "motion_ratio"
+          << (ld.type == "suction change"
+                  ? ",suction_Pa,stage_displacement_m,mean_suction_stress_Pa"
+                  : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -535,6 +581,22 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         << i.new_failed_share << ',' << i.max_utilisation << ','
         << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ',' << i.max_displacement
         << ',' << i.kinetic_energy_ratio << ',' << i.motion_ratio;
+  if (ld.type == "suction change")
+  {
+    // the suction at y = 0 and the largest displacement since the suction
+    // stage began (0 in the gravity stage)
+    const double lambda = suction_stage ? i.load_factor : 0.0;
+    double du           = 0.0;
+    if (suction_stage)
+    {
+      std::size_t k = 0;
+      for (const auto j : problem->dof_handler().locally_owned_dofs())
+        du = std::max(du, std::abs(problem->solution()(j) - stage_start[k++]));
+      du = Utilities::MPI::max(du, comm);
+    }
+    curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du
+          << ',' << mean_point_suction_stress();
+  }
   std::string extra;
   if (driver)
     driver->after_step(*problem, i, curve, extra);
@@ -798,6 +860,177 @@ void Fe2Run<dim>::run_load_control()
     slope_reference();
 }
 
+/// Loading/Type = suction change (a slope): gravity to 1 at the initial
+/// suction field, then the suction stage (LoadingParameters::suction_change_at)
+/// in lambda from 0 to 1; its collapse is read from the largest displacement
+/// since the stage began (macro::find_collapse), the suction at failure is
+/// the field's at y = 0 at the last lambda that stood.
+template <int dim>
+void Fe2Run<dim>::run_suction_change()
+{
+  if (!mc || footing)
+    throw std::runtime_error("fe2: Loading/Type = suction change needs Macro/Geometry = "
+                             "slope and Material/Model = mohr coulomb");
+  if (resumed)
+    throw std::runtime_error("fe2 --restart: Loading/Type = suction change cannot be "
+                             "continued from a checkpoint (not implemented)");
+  macro::LoadStage g;
+  g.name    = "gravity";
+  g.gravity = [](double l) { return l; };
+  g.limit   = macro::LimitMode::non_convergence;
+  // the gravity ramp in steps of 0.25 (cut when needed); Loading's step
+  // sizes are the suction stage's (they set how finely the failure suction
+  // is found)
+  g.control              = ctl;
+  g.control.initial_step = g.control.max_step = 0.25;
+  stage_end                                   = 1.0;
+  auto r                                      = run_stage(0, g);
+  res.steps                                   = r.steps;
+  res.newton_iterations                       = r.newton_iterations;
+  if (!r.reached_end)
+    throw std::runtime_error(
+        "fe2: Loading/Type = suction change: the slope does not stand under its own "
+        "weight at the initial suction (" +
+        r.message + "); raise Loading/Suction or lower the slope");
+  for (const auto j : problem->dof_handler().locally_owned_dofs())
+    stage_start.push_back(problem->solution()(j));
+  stage_start_suction = mean_point_suction_stress();
+  suction_stage       = true;
+
+  macro::LoadStage st;
+  st.name                                = "suction";
+  st.gravity                             = [](double) { return 1.0; };
+  const macro::LoadingParameters loading = ld;
+  const double rho_w                     = mat.water_density;
+  st.suction = [loading, rho_w](const double y, const double lambda)
+  { return loading.suction_change_at(y, lambda, rho_w); };
+  st.limit   = macro::LimitMode::non_convergence;
+  st.control = ctl;
+  r          = run_stage(1, st);
+  res.steps += r.steps;
+  res.newton_iterations += r.newton_iterations;
+  res.message         = r.message;
+  res.band_to_surface = last.band_to_surface;
+  // The collapse rule on the displacement against the change of the mean
+  // suction stress of the points, |p_s,mean - p_s,mean(start)| (the load the
+  // stage puts on the skeleton), not against lambda: a water table or a
+  // wetting front changes no point in its first steps (the first rate would
+  // be 0), and p_s(s) may be flat at the start (cells' bridges: dp_s/ds small
+  // at high suction), which would make any later rate look like a collapse.
+  // Steps that changed no suction stress are skipped.
+  const std::vector<double> lambdas = curve_values(curve.str(), "suction", "load_factor");
+  const std::vector<double> du =
+      curve_values(curve.str(), "suction", "stage_displacement_m");
+  const std::vector<double> means =
+      curve_values(curve.str(), "suction", "mean_suction_stress_Pa");
+  std::vector<double> change, moved, at;
+  const double tiny = 1e-9 * std::max(1.0, stage_start_suction);
+  for (std::size_t k = 0; k < lambdas.size(); ++k)
+  {
+    const double x = std::abs(means[k] - stage_start_suction);
+    if (x > (change.empty() ? 0.0 : change.back()) + tiny)
+    {
+      change.push_back(x);
+      moved.push_back(du[k]);
+      at.push_back(lambdas[k]);
+    }
+  }
+  const std::size_t k = last_rate_jump(change, moved, criteria.collapse_ratio);
+  std::ostringstream os;
+  if (k > 0 && !r.reached_end)
+  {
+    res.limit_kind        = "collapse";
+    res.limit_load_factor = at[k - 1];
+    os << "suction stage collapse: the rate of the displacement per unit change of the "
+          "points' mean suction stress exceeded "
+       << criteria.collapse_ratio << " times its initial value last between load factors "
+       << at[k - 1] << " and " << at[k];
+  }
+  else
+  {
+    os << "suction stage: no collapse";
+    if (k > 0)
+      os << " (the displacement rate jumped between load factors " << at[k - 1] << " and "
+         << at[k] << ", but the slope stood to the end of the stage)";
+  }
+  res.limit_description = os.str();
+  if (res.limit_kind != "collapse" && r.limit_detected && last.band_to_surface)
+  {
+    res.limit_kind        = "no equilibrium";
+    res.limit_load_factor = r.limit_load_factor;
+    res.limit_description = "suction stage: no equilibrium beyond load factor " +
+                            std::to_string(r.limit_load_factor) +
+                            " at the minimum step, with a band of failed points "
+                            "from the base of the slope to its surface";
+  }
+  else if (res.limit_kind != "collapse")
+  {
+    res.limit_load_factor = r.limit_load_factor; // the last that stood
+    if (r.limit_detected)
+      res.limit_description += "; the stage stopped: " + r.message +
+                               " (no band of failed points from the base to the "
+                               "surface: not counted as a collapse)";
+  }
+  res.limit_detected  = res.limit_kind != "none";
+  res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
+  if (p.dem.fidelity != Fidelity::full && m.slope_angle >= 90.0 &&
+      ld.suction_distribution == "uniform" && ld.suction_change == "uniform")
+    suction_reference();
+}
+
+/// The mean committed suction stress p_s of the Gauss points [Pa] (collective).
+template <int dim>
+double Fe2Run<dim>::mean_point_suction_stress() const
+{
+  double sum = 0.0, n = 0.0;
+  for (const auto &cell : problem->triangulation().active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const auto &d : problem->point_data(cell))
+      {
+        sum += d->point->state().suction_stress;
+        n += 1.0;
+      }
+  n = Utilities::MPI::sum(n, comm);
+  return n > 0.0 ? Utilities::MPI::sum(sum, comm) / n : 0.0;
+}
+
+/// The suction s_c at which the vertical cut's log-spiral bound equals its
+/// height, N_s(phi) c(s) / gamma(s) = H with c = c' + p_s(s) tan(phi) and
+/// gamma(s) from S_r(s) (bisection between the stage's end suctions; 0 when
+/// the bound does not cross H there), and the bound at the failure suction.
+template <int dim>
+void Fe2Run<dim>::suction_reference()
+{
+  const double phi = phi_ref * M_PI / 180.0;
+  const double ns  = macro::vertical_cut_stability_number(phi);
+  auto height      = [&](const double suction)
+  {
+    const double c = c_prime + mat.suction_stress(suction) * std::tan(phi);
+    return ns * c / mat.unit_weight_at(suction, ld.gravity);
+  };
+  const double H                  = m.slope_height;
+  double lo                       = std::min(ld.suction, ld.final_suction),
+         hi                       = std::max(ld.suction, ld.final_suction);
+  res.analytic_friction_angle_deg = phi_ref;
+  res.critical_height_at_failure  = height(res.failure_suction);
+  res.unit_weight_at_failure      = mat.unit_weight_at(res.failure_suction, ld.gravity);
+  if ((height(lo) - H) * (height(hi) - H) > 0.0)
+    return; // the bound does not reach H within the stage
+  for (int k = 0; k < 200 && hi - lo > 1e-9 * std::max(1.0, hi); ++k)
+  {
+    const double mid                                        = 0.5 * (lo + hi);
+    ((height(mid) - H) * (height(lo) - H) <= 0.0 ? hi : lo) = mid;
+  }
+  res.analytic          = 0.5 * (lo + hi);
+  res.analytic_cohesion = c_prime + mat.suction_stress(res.analytic) * std::tan(phi);
+  res.analytic_name =
+      "suction s_c [Pa] at which the vertical cut's critical height N_s c(s) / "
+      "gamma(s) equals Macro/Slope height, N_s the log-spiral upper bound (Chen 1975; "
+      "6.687 at phi = 30 deg), c = c' + p_s(s) tan(phi), gamma(s) = g [(1-n) rho_s + "
+      "n S_r(s) rho_w], " +
+      phi_name;
+}
+
 /// The vertical cut's log-spiral upper bound (Chen 1975) at the reference's
 /// angle: the critical gravity factor, or the factor of safety.
 template <int dim>
@@ -860,6 +1093,8 @@ Fe2Result Fe2Run<dim>::run()
   {
     if (ld.type == "settlement")
       run_settlement();
+    else if (ld.type == "suction change")
+      run_suction_change();
     else
       run_load_control();
   }
@@ -913,9 +1148,10 @@ void Fe2Run<dim>::write_summary()
   if (!root)
     return;
   macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
-  const double measured = srm                       ? res.factor_of_safety
-                          : ld.type == "settlement" ? res.limit_pressure
-                                                    : res.limit_gravity_factor;
+  const double measured = srm                           ? res.factor_of_safety
+                          : ld.type == "settlement"     ? res.limit_pressure
+                          : ld.type == "suction change" ? res.failure_suction
+                                                        : res.limit_gravity_factor;
   auto num              = [](const double v) { return json_number(v); };
   Json js;
   js["type"]              = res.type;
@@ -947,6 +1183,26 @@ void Fe2Run<dim>::write_summary()
   // a relative error only of a limit that was found
   if (res.analytic > 0.0 && res.limit_detected)
     js["relative_error"] = num(measured / res.analytic - 1.0);
+  if (ld.type == "suction change")
+  {
+    Json &sc                 = js["suction_change"];
+    sc["kind"]               = ld.suction_change;
+    sc["limit_load_factor"]  = num(res.limit_load_factor);
+    sc["failure_suction_Pa"] = num(res.failure_suction);
+    if (ld.suction_change == "water table")
+      sc["failure_water_table_depth_m"] =
+          num((1.0 - res.limit_load_factor) * ld.water_table_depth +
+              res.limit_load_factor * ld.final_water_table_depth);
+    if (ld.suction_change == "wetting front")
+      sc["failure_front_depth_m"] = num(res.limit_load_factor * ld.final_front_depth);
+    sc["unit_weight_initial_N_m3"] = num(gamma);
+    if (res.unit_weight_at_failure > 0.0)
+    {
+      sc["unit_weight_at_failure_N_m3"]  = num(res.unit_weight_at_failure);
+      sc["critical_height_at_failure_m"] = num(res.critical_height_at_failure);
+      sc["suction_stress_at_failure_Pa"] = num(mat.suction_stress(res.failure_suction));
+    }
+  }
   js["steps"]             = res.steps;
   js["newton_iterations"] = res.newton_iterations;
   js["fidelity"]          = to_string(p.dem.fidelity);
