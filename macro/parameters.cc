@@ -192,8 +192,10 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "the free dofs is at most this share of the load step's velocity "
                     "(its largest displacement component over Explicit substeps); 0: "
                     "off. A local mechanism (a slope's sliding block) does not come to "
-                    "rest, so its step runs the whole hold and the collapse shows in "
-                    "the displacement (curve.csv motion_ratio; docs/fe2.md).");
+                    "rest: a hold that has run 5 times Explicit substeps with the free "
+                    "dofs still at the loading's velocity or faster ends, and a "
+                    "load-controlled stage stops there with a collapse at the step "
+                    "before (curve.csv motion_ratio; docs/fe2.md).");
   prm.leave_subsection();
 }
 

@@ -828,6 +828,15 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
     if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300) &&
         (!hold_motion || v_max <= ex.motion_tolerance * v_load))
       break;
+    // a runaway: after a hold of runaway_hold times the loading's time steps
+    // the free dofs still move at least as fast as the loading moved them. A
+    // step at rest has slowed by then (the FE² slope's slowest took 400 hold
+    // steps of 100-step loadings to reach 0.1); a sliding block only speeds
+    // up, and the rest of the hold would only run it further (the stage stops
+    // at this step: motion_ratio >= 1, run_stage's stage_stops)
+    constexpr unsigned int runaway_hold = 5;
+    if (hold_motion && k > n_sub + runaway_hold * n_sub && v_max >= v_load)
+      break;
     if (k > 1)
       for (const auto &cell : tria_.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -1313,6 +1322,7 @@ bool Problem<dim>::stage_stops(const LoadStage &stage,
       motion_tol > 0.0 && stage.limit == LimitMode::non_convergence && motion >= 1.0)
   {
     res.limit_detected = true;
+    res.did_not_rest   = true;
     std::ostringstream os;
     os << "explicit dynamics: no rest at load factor " << lambda << " within " << its
        << " time steps: the largest velocity was " << motion

@@ -100,8 +100,10 @@ struct ExplicitSettings
   /// velocity (the largest displacement component of the load step over its
   /// substeps). The out-of-balance force is a share of the forces of the whole
   /// domain; a slope's mechanism is a local block, which can slide on while
-  /// that share is small. A sliding block does not come to rest, so its step
-  /// runs the whole hold and the collapse shows in the displacement rate.
+  /// that share is small. A sliding block does not come to rest: a hold that
+  /// has run 5 x substeps time steps with the free dofs still at the
+  /// loading's velocity or faster ends (a runaway), and run_stage stops a
+  /// load-controlled stage there (StageResult::did_not_rest).
   double motion_tolerance = 0.0;
 };
 
@@ -263,6 +265,9 @@ struct StageResult
   /// load factor reached when the point failed (< 0: no such step) and the
   /// largest displacement component then [m]. A slope that runs away before
   /// a cell breaks is a collapse (docs/fe2.md, "Failure detection").
+  /// Explicit dynamics with a motion hold: the stage stopped at its last
+  /// step because that step did not come to rest (a sliding mechanism).
+  bool did_not_rest                  = false;
   double failed_attempt_load_factor  = -1.0;
   double failed_attempt_displacement = 0.0;
 };

@@ -787,6 +787,17 @@ void Fe2Run<dim>::run_gravity_increase(macro::LoadStage st)
     res.limit_kind           = "collapse";
     res.limit_gravity_factor = f.value;
   }
+  else if (r.did_not_rest && factors.size() >= 2)
+  {
+    // the motion hold: the last step's mechanism did not come to rest (its
+    // hold stopped once the block kept the loading's velocity, so its
+    // displacement may be too short for the rate rule)
+    res.limit_kind           = "collapse";
+    res.limit_gravity_factor = factors[factors.size() - 2];
+    res.limit_description    = "gravity factor collapse: the step to " +
+                            std::to_string(factors.back()) + " did not come to rest (" +
+                            r.message + ")";
+  }
   else if (r.limit_detected && last.band_to_surface)
   {
     res.limit_kind           = "no equilibrium";

@@ -20,8 +20,9 @@
 #     Newton's as well, without a warning, and stops at the step that did
 #     not come to rest ("no rest at load factor" in the output, and no step
 #     beyond it in curve.csv); every step before it ends with motion_ratio
-#     <= 0.1 (measured Dec 24: 1.65, the step to 1.8 moved 3.6 m in 5,100
-#     time steps and ended at 118 times the loading's velocity);
+#     <= 0.1 (measured Dec 24: 1.65; the step to 1.8 stopped its hold after
+#     500 time steps, 5 x the loading's, still at 15.4 times the loading's
+#     velocity: a runaway, reported as the collapse before it);
 #   - with a loose hold (5e-3) fe2 warns, naming Macro/Explicit tolerance:
 #     the out-of-balance is measured over the whole domain while the
 #     mechanism is local, and the slope creeps on "in equilibrium" past its
