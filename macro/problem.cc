@@ -799,6 +799,14 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
         v = std::max(v, std::abs(static_cast<double>(velocity_(i))));
     return Utilities::MPI::max(v, comm_);
   };
+  // the loading's velocity: the largest displacement component since the
+  // step's start over the loading's time steps
+  auto loading_speed = [&]
+  {
+    LA::MPI::Vector d = owned_solution_;
+    d.add(-1.0, u_start);
+    return d.linfty_norm() / n_sub;
+  };
   // The committed state: its tangent scales the mass, its residual drives the
   // first time step.
   Norms n = assemble_system(true, zero_constraints_, loads_at(stage, lambda_old));
@@ -818,11 +826,7 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   {
     const bool loading = k <= n_sub;
     if (k == n_sub + 1 && hold_motion)
-    {
-      LA::MPI::Vector d = owned_solution_;
-      d.add(-1.0, u_start);
-      v_load = d.linfty_norm() / n_sub;
-    }
+      v_load = loading_speed();
     if (!loading && hold_motion)
       v_max = free_speed();
     if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300) &&
@@ -890,11 +894,7 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   if (hold_motion)
   {
     if (v_load == 0.0) // no hold ran (n_hold = 0): the loading's own velocity
-    {
-      LA::MPI::Vector d = owned_solution_;
-      d.add(-1.0, u_start);
-      v_load = d.linfty_norm() / n_sub;
-    }
+      v_load = loading_speed();
     motion_ratio = free_speed() / std::max(v_load, 1e-300);
   }
   else
