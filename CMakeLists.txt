@@ -39,8 +39,8 @@ include(cmake/UnsatTargets.cmake)
 
 # `--version` of every executable (and unsat_fe2.__version__): the project
 # version and `git describe` of the source tree when CMake configures ("unknown"
-# outside git). The header is rewritten only when the text changes, so only
-# the mains recompile after a new commit and a re-configure.
+# outside git); a new commit re-runs the configure step at the next build. The
+# header is rewritten only when the text changes, so only the mains recompile.
 set(UNSAT_GIT_DESCRIBE "unknown")
 find_package(Git QUIET)
 if(GIT_FOUND)
@@ -52,6 +52,31 @@ if(GIT_FOUND)
     OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   if(_unsat_git_rc EQUAL 0 AND NOT _unsat_git_out STREQUAL "")
     set(UNSAT_GIT_DESCRIBE ${_unsat_git_out})
+    # a new commit (or a checkout) re-runs this configure step at the next
+    # build, so that --version and the provenance of every output name the
+    # commit that was built, not the one of the first configure (edits not
+    # yet committed show as -dirty only after a re-configure)
+    execute_process(
+      COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir --git-common-dir
+              --symbolic-full-name HEAD
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      OUTPUT_VARIABLE _unsat_git_paths
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    string(REPLACE "\n" ";" _unsat_git_paths "${_unsat_git_paths}")
+    list(LENGTH _unsat_git_paths _unsat_n)
+    if(_unsat_n EQUAL 3)
+      list(GET _unsat_git_paths 0 _unsat_git_dir)
+      list(GET _unsat_git_paths 1 _unsat_git_common)
+      list(GET _unsat_git_paths 2 _unsat_git_ref)
+      get_filename_component(_unsat_git_common ${_unsat_git_common} ABSOLUTE
+                             BASE_DIR ${PROJECT_SOURCE_DIR})
+      foreach(_f ${_unsat_git_dir}/HEAD ${_unsat_git_common}/${_unsat_git_ref}
+                 ${_unsat_git_common}/packed-refs)
+        if(EXISTS ${_f})
+          set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
+        endif()
+      endforeach()
+    endif()
   endif()
 endif()
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/unsat_fe2_version.h CONTENT [[
@@ -63,7 +88,7 @@ file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/unsat_fe2_version.h CONTEN
 namespace unsat_fe2
 {
 constexpr const char *version      = "@PROJECT_VERSION@";    ///< project(VERSION)
-constexpr const char *git_describe = "@UNSAT_GIT_DESCRIBE@"; ///< at configure time
+constexpr const char *git_describe = "@UNSAT_GIT_DESCRIBE@"; ///< of the last configure (re-run on each new commit)
 
 /// If argv holds --version: print "NAME VERSION (git DESCRIBE)" on stdout and
 /// return true (the caller exits 0 before any other work).

@@ -78,5 +78,11 @@ class MaterialPoint
     (void)suction;
     return false;
   }
+  /// The point's own degree of saturation S_r [-] in [0, 1] at its current
+  /// suction (the one of the last set_suction, else the committed one), for
+  /// its unit weight (ProblemSettings::body_force_at_saturation): a DEM cell's
+  /// liquid over void volume. Negative (the default): the point has none of
+  /// its own, and the unit weight comes from Material's S_r(s) or S_r.
+  virtual double degree_of_saturation() const { return -1.0; }
 };
 } // namespace macro

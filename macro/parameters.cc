@@ -1,6 +1,7 @@
 #include "macro/parameters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -87,6 +88,14 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
       "for non-associated flow).");
   prm.declare_entry(
       "Linear tolerance", "1e-10", Double(0.0, 1.0), "Relative tolerance of cg / gmres.");
+  prm.declare_entry(
+      "Threads per rank",
+      "1",
+      Integer(1, 256),
+      "Threads of each MPI rank that run its mesh cells' material points in the "
+      "assembly (the DEM cells of a rank's Gauss points run in parallel). Results are "
+      "bit for bit those of 1 thread: the cells' contributions "
+      "are added in the same order. Ranks x threads should not exceed the cores.");
   prm.declare_entry("Newton tolerance",
                     "1e-8",
                     Double(0.0, 1.0),
@@ -225,6 +234,7 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   reduced_integration       = prm.get("Quadrature") == "reduced";
   linear_solver             = prm.get("Linear solver");
   linear_tolerance          = prm.get_double("Linear tolerance");
+  threads_per_rank          = prm.get_integer("Threads per rank");
   newton_tolerance          = prm.get_double("Newton tolerance");
   newton_noise_tolerance    = prm.get_double("Newton noise tolerance");
   newton_stagnation_ratio   = prm.get_double("Newton stagnation ratio");
@@ -316,6 +326,16 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0),
                     "[Pa] Type = suction change, uniform: the suction at the end; "
                     "wetting front: the suction above the front. >= 0.");
+  prm.declare_entry(
+      "Suction path",
+      "linear",
+      Selection("linear|geometric"),
+      "Type = suction change, Suction change = uniform: how the suction goes from "
+      "Suction s0 to Final suction s1 over the stage's load factor lambda: linear, "
+      "s = (1 - lambda) s0 + lambda s1; geometric, s = s0^(1 - lambda) s1^lambda "
+      "(equal load steps are equal ratios of suction: fine steps at low suction, "
+      "where a wetting slope fails; needs Suction distribution = uniform and both "
+      "suctions > 0).");
   prm.declare_entry("Final water table depth",
                     "0",
                     Double(0.0),
@@ -412,6 +432,7 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   suction_cap             = prm.get_double("Suction cap");
   suction_change          = prm.get("Suction change");
   final_suction           = prm.get_double("Final suction");
+  suction_path            = prm.get("Suction path");
   final_water_table_depth = prm.get_double("Final water table depth");
   final_front_depth       = prm.get_double("Final front depth");
   initial_step            = prm.get_double("Initial step");
@@ -442,6 +463,16 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
           "Loading/Suction change = water table needs Loading/Suction distribution = "
           "hydrostatic (allowed with uniform: Suction change = uniform or wetting "
           "front)");
+    if (suction_path == "geometric" &&
+        (suction_change != "uniform" || suction_distribution != "uniform"))
+      throw std::invalid_argument(
+          "Loading/Suction path = geometric needs Loading/Suction change = uniform and "
+          "Loading/Suction distribution = uniform (allowed otherwise: linear)");
+    if (suction_path == "geometric" && !(suction > 0.0 && final_suction > 0.0))
+      throw std::invalid_argument(
+          "Loading/Suction path = geometric needs Loading/Suction and Loading/Final "
+          "suction > 0 Pa (given " +
+          std::to_string(suction) + " and " + std::to_string(final_suction) + " Pa)");
     if (suction_change == "wetting front" && !(final_front_depth > 0.0))
       throw std::invalid_argument(
           "Loading/Final front depth = " + std::to_string(final_front_depth) +
@@ -461,6 +492,10 @@ double LoadingParameters::suction_change_at(const double y,
   }
   if (suction_change == "wetting front")
     return -y < lambda * final_front_depth ? final_suction : suction_at(y, water_density);
+  if (suction_path == "geometric") // uniform field, both > 0 (checked on reading)
+    return lambda >= 1.0
+               ? final_suction
+               : std::pow(suction, 1.0 - lambda) * std::pow(final_suction, lambda);
   return (1.0 - lambda) * suction_at(y, water_density) + lambda * final_suction;
 }
 

@@ -34,6 +34,7 @@ struct MacroParameters
   bool reduced_integration       = false;    ///< Quadrature = reduced (QGauss(k))
   std::string linear_solver      = "direct"; ///< direct | cg | gmres
   double linear_tolerance        = 1e-10;
+  unsigned int threads_per_rank  = 1; ///< threads running the points of a rank
   double newton_tolerance        = 1e-8;
   double newton_noise_tolerance  = 0.0; ///< accept a stagnating |r| below this (0: off)
   double newton_stagnation_ratio = 0.5; ///< stagnating: |r_k| > this |r_{k-1}|
@@ -71,8 +72,10 @@ struct LoadingParameters
   double suction_cap               = 1e5; ///< [Pa] hydrostatic suction is capped here
   /// Type = suction change: what the stage does to the suction field
   /// (uniform | water table | wetting front), see suction_change_at().
-  std::string suction_change     = "uniform";
-  double final_suction           = 0.0; ///< [Pa] uniform: s_1; wetting front: above it
+  std::string suction_change = "uniform";
+  double final_suction       = 0.0; ///< [Pa] uniform: s_1; wetting front: above it
+  /// uniform change: linear, s0 + lambda (s1 - s0), or geometric, s0^(1-lambda) s1^lambda
+  std::string suction_path       = "linear";
   double final_water_table_depth = 0.0; ///< [m] water table: depth at the end
   double final_front_depth       = 1.0; ///< [m] wetting front: depth at the end
   double initial_step = 0.02, min_step = 1e-4, max_step = 0.1, growth = 1.5;
@@ -94,7 +97,8 @@ struct LoadingParameters
   double suction_at(double y, double water_density) const;
   /// Type = suction change: the suction [Pa] at height y [m] at the stage's
   /// load factor lambda in [0, 1] (lambda = 0: suction_at(y)):
-  /// uniform: (1 - lambda) suction_at(y) + lambda Final suction;
+  /// uniform: (1 - lambda) suction_at(y) + lambda Final suction (Suction
+  /// path = geometric: Suction^(1 - lambda) Final suction^lambda);
   /// water table: the hydrostatic field with the table at depth
   /// (1 - lambda) Water table depth + lambda Final water table depth;
   /// wetting front: Final suction above the depth lambda Final front depth

@@ -3,6 +3,7 @@
 #include "macro/atomic_file.h"
 #include "macro/volumetric_projection.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/filtered_iterator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
@@ -24,6 +26,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace macro
 {
@@ -233,8 +236,7 @@ void Problem<dim>::setup_system()
   owned_solution_.reinit(owned_, comm_);
   committed_.reinit(owned_, comm_);
   solution_.reinit(owned_, relevant_, comm_);
-  // explicit dynamics starts from rest after a (re)partition: the velocity of
-  // a quasi-static run is small by construction (kinetic_energy_ratio)
+  // explicit dynamics: repartition() and restarts carry them over
   velocity_.reinit(owned_, comm_);
   mass_.reinit(owned_, comm_);
 
@@ -299,16 +301,17 @@ void Problem<dim>::setup(const MaterialFactory<dim> &factory, const double reduc
            << "), " << Utilities::MPI::n_mpi_processes(comm_) << " rank(s)\n";
   }
   setup_quadrature_point_data(factory, reduction);
-  reduction_          = reduction;
-  balanced_           = false;
-  owned_solution_     = 0.0;
-  committed_          = 0.0;
-  solution_           = owned_solution_;
-  reaction_           = 0.0;
-  committed_reaction_ = 0.0;
-  velocity_           = 0.0;
-  kinetic_energy_     = 0.0;
-  external_work_      = 0.0;
+  reduction_             = reduction;
+  balanced_              = false;
+  owned_solution_        = 0.0;
+  committed_             = 0.0;
+  solution_              = owned_solution_;
+  reaction_              = 0.0;
+  committed_reaction_    = 0.0;
+  velocity_              = 0.0;
+  kinetic_energy_        = 0.0;
+  external_work_         = 0.0;
+  largest_loading_speed_ = 0.0;
 }
 
 template <int dim>
@@ -325,6 +328,112 @@ typename Problem<dim>::Loads Problem<dim>::loads_at(const LoadStage &stage,
   return l;
 }
 
+namespace
+{
+/// Per-thread work space of Problem::assemble_system (run_in_order: a
+/// copy per thread, made by the copy constructor).
+template <int dim>
+struct AssemblyScratch
+{
+  AssemblyScratch(const FiniteElement<dim> &fe,
+                  const Quadrature<dim> &quadrature,
+                  const Quadrature<dim - 1> &face_quadrature,
+                  const unsigned int degree)
+      : fv(fe,
+           quadrature,
+           update_values | update_gradients | update_quadrature_points |
+               update_JxW_values)
+      , ff(fe, face_quadrature, update_values | update_normal_vectors | update_JxW_values)
+      , bbar(degree)
+      , degree(degree)
+      , eps(quadrature.size())
+      , theta(quadrature.size())
+      , theta_bar(quadrature.size())
+      , b_op(fe.n_dofs_per_cell())
+      , c_b(fe.n_dofs_per_cell())
+  {
+  }
+  AssemblyScratch(const AssemblyScratch &o)
+      : AssemblyScratch(
+            o.fv.get_fe(), o.fv.get_quadrature(), o.ff.get_quadrature(), o.degree)
+  {
+  }
+  FEValues<dim> fv;
+  FEFaceValues<dim> ff;
+  VolumetricProjection<dim> bbar;
+  unsigned int degree;
+  std::vector<SymmetricTensor<2, dim>> eps;
+  std::vector<double> theta, theta_bar;
+  // strain operators as 3D tensors (plane strain: zz = 0, or the B-bar term)
+  std::vector<Strain3> b_op, c_b;
+};
+
+/// work(item, scratch, copy) for every item, on `n_threads` threads, and
+/// copy(copy) serially on the calling thread in the items' order, so that
+/// sums come out bit for bit as with one thread. Every item runs with a fresh
+/// copy of `sample_scratch`: FEValues::reinit reuses the mapping data of the
+/// cell before when the cell is a translation of it (deal.II's
+/// CellSimilarity), which changes the round-off, and the cell before would
+/// depend on the threads and on the partition (with blocks of a rank's cells
+/// the explicit footing of mpi/macro_repartition moved by 1.4e-4 after a
+/// repartitioning; with a fresh FEValues per cell by 2e-13). Items are handed
+/// out one by one, so that the threads stay busy when items cost unequally
+/// (DEM cells); the copies of a batch are kept until it is applied.
+template <class Item, class Scratch, class Copy, class Work, class Copier>
+void run_in_order(const std::vector<Item> &items,
+                  const unsigned int n_threads,
+                  const Scratch &sample_scratch,
+                  const Copy &sample_copy,
+                  const Work &work,
+                  const Copier &copy)
+{
+  const std::size_t batch    = 4 * std::size_t(std::max(1u, n_threads));
+  const unsigned int threads = static_cast<unsigned int>(
+      std::min<std::size_t>(std::max(1u, n_threads), items.size()));
+  std::vector<Copy> copies(std::min(batch, items.size()), sample_copy);
+  for (std::size_t first = 0; first < items.size(); first += batch)
+  {
+    const std::size_t end = std::min(items.size(), first + batch);
+    std::atomic<std::size_t> next{first};
+    auto run = [&]
+    {
+      for (std::size_t k = next++; k < end; k = next++)
+      {
+        Scratch scratch(sample_scratch); // fresh for every item (see above)
+        work(items[k], scratch, copies[k - first]);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned int t = 1; t < threads; ++t)
+      pool.emplace_back(run);
+    run();
+    for (auto &t : pool)
+      t.join();
+    for (std::size_t k = first; k < end; ++k)
+      copy(copies[k - first]);
+  }
+}
+
+/// One cell's contribution, added to the global system in the cells' order.
+struct AssemblyCopy
+{
+  explicit AssemblyCopy(const unsigned int n_dofs)
+      : matrix(n_dofs, n_dofs)
+      , rhs(n_dofs)
+      , internal(n_dofs)
+      , external(n_dofs)
+      , dofs(n_dofs)
+  {
+  }
+  FullMatrix<double> matrix;
+  Vector<double> rhs, internal, external; // f_ext - f_int, f_int, f_ext
+  std::vector<types::global_dof_index> dofs;
+  bool ok = true;
+  std::string failure;      ///< the first failed point of the cell (empty: none)
+  std::exception_ptr error; ///< an exception the worker caught
+};
+} // namespace
+
 template <int dim>
 typename Problem<dim>::Norms
 Problem<dim>::assemble_system(const bool with_matrix,
@@ -339,51 +448,44 @@ Problem<dim>::assemble_system(const bool with_matrix,
   f_int_ = 0.0;
   f_ext_ = 0.0;
 
-  FEValues<dim> fv(*fe_,
-                   quadrature_,
-                   update_values | update_gradients | update_quadrature_points |
-                       update_JxW_values);
   const FEValuesExtractors::Vector disp(0);
   const unsigned int n_dofs = fe_->n_dofs_per_cell();
   const unsigned int n_q    = quadrature_.size();
-  FullMatrix<double> cell_matrix(n_dofs, n_dofs);
-  Vector<double> cell_rhs(n_dofs), cell_fint(n_dofs), cell_fext(n_dofs);
-  std::vector<types::global_dof_index> dofs(n_dofs);
-  std::vector<SymmetricTensor<2, dim>> eps(n_q);
-  std::vector<double> theta(n_q), theta_bar(n_q);
-  // Strain operators as 3D tensors (plane strain: zz = 0, or the B-bar term).
-  std::vector<Strain3> b_op(n_dofs), c_b(n_dofs);
-  const double surcharge = settings_.surcharge;
-  const QGauss<dim - 1> face_quadrature(settings_.solver.fe_degree + 1);
-  FEFaceValues<dim> ff(
-      *fe_, face_quadrature, update_values | update_normal_vectors | update_JxW_values);
-  VolumetricProjection<dim> bbar(settings_.solver.fe_degree);
-  const bool use_bbar = settings_.solver.b_bar;
-  const Strain3 I3    = unit_symmetric_tensor<3>();
-  bool ok             = true;
+  const double surcharge    = settings_.surcharge;
+  const bool use_bbar       = settings_.solver.b_bar;
+  const Strain3 I3          = unit_symmetric_tensor<3>();
   point_failure_.clear();
 
-  for (const auto &cell : dof_handler_.active_cell_iterators())
-    if (cell->is_locally_owned())
+  // One cell: its points' trials (the DEM cells run here) and its matrix and
+  // forces. Cells run on SolverSettings::threads threads (fe2: Macro/Threads
+  // per rank); each point belongs to one cell, so no two threads touch it.
+  using Iterator = FilteredIterator<typename DoFHandler<dim>::active_cell_iterator>;
+  auto worker    = [&](const Iterator &cell, AssemblyScratch<dim> &sc, AssemblyCopy &c)
+  {
+    c.ok = true;
+    c.failure.clear();
+    c.error = nullptr;
+    try
     {
+      FEValues<dim> &fv = sc.fv;
       fv.reinit(cell);
-      cell_matrix = 0.0;
-      cell_fint   = 0.0;
-      cell_fext   = 0.0;
-      fv[disp].get_function_symmetric_gradients(solution_, eps);
+      c.matrix   = 0.0;
+      c.internal = 0.0;
+      c.external = 0.0;
+      fv[disp].get_function_symmetric_gradients(solution_, sc.eps);
       if (use_bbar)
       {
-        bbar.reinit(fv);
+        sc.bbar.reinit(fv);
         for (unsigned int q = 0; q < n_q; ++q)
-          theta[q] = trace(eps[q]);
-        bbar.project(theta, theta_bar);
+          sc.theta[q] = trace(sc.eps[q]);
+        sc.bbar.project(sc.theta, sc.theta_bar);
       }
       auto data = qp_data_.get_data(cell);
       for (unsigned int q = 0; q < n_q; ++q)
       {
-        Strain3 e = to_3d<dim>(eps[q]);
+        Strain3 e = to_3d<dim>(sc.eps[q]);
         if (use_bbar)
-          e += (theta_bar[q] - theta[q]) / 3.0 * I3;
+          e += (sc.theta_bar[q] - sc.theta[q]) / 3.0 * I3;
         MaterialResponse r;
         std::string why;
         double suction = 0.0; // of this trial, when the stage changes it
@@ -405,10 +507,10 @@ Problem<dim>::assemble_system(const bool with_matrix,
           r.ok = false; // e.g. no convergence of a local iteration: cut the step
           why  = x.what();
         }
-        ok = ok && r.ok;
+        c.ok = c.ok && r.ok;
         if (!r.ok)
         {
-          if (point_failure_.empty()) // the first of this assembly on this rank
+          if (c.failure.empty()) // the first of this cell
           {
             if (why.empty())
               why = data[q]->point->last_trial_problem();
@@ -418,31 +520,39 @@ Problem<dim>::assemble_system(const bool with_matrix,
             for (unsigned int d = 0; d < dim; ++d)
               os << (d ? ", " : "") << x[d];
             os << ") m" << (why.empty() ? "" : ": " + why);
-            point_failure_ = os.str();
+            c.failure = os.str();
           }
           continue;
         }
         const double jxw = fv.JxW(q);
         Tensor<1, dim> b;
-        if (loads.suction && settings_.body_force_at_suction && gravity != 0.0)
+        // the point's own S_r (a wet DEM cell at its current suction) first,
+        // then Material's S_r(s) at the stage's suction, then the constant
+        const double own_sr = settings_.body_force_at_saturation && gravity != 0.0
+                                  ? data[q]->point->degree_of_saturation()
+                                  : -1.0;
+        if (own_sr >= 0.0)
+          b = gravity *
+              settings_.body_force_at_saturation(fv.quadrature_point(q), own_sr);
+        else if (loads.suction && settings_.body_force_at_suction && gravity != 0.0)
           b = gravity * settings_.body_force_at_suction(fv.quadrature_point(q), suction);
         else if (settings_.body_force && gravity != 0.0)
           b = gravity * settings_.body_force(fv.quadrature_point(q));
         for (unsigned int i = 0; i < n_dofs; ++i)
         {
-          b_op[i] = to_3d<dim>(fv[disp].symmetric_gradient(i, q));
+          sc.b_op[i] = to_3d<dim>(fv[disp].symmetric_gradient(i, q));
           if (use_bbar)
-            b_op[i] += (bbar.div_bar(i, q) - bbar.div(i, q)) / 3.0 * I3;
-          cell_fint(i) += (b_op[i] * r.stress) * jxw;
-          cell_fext(i) += (fv[disp].value(i, q) * b) * jxw;
+            sc.b_op[i] += (sc.bbar.div_bar(i, q) - sc.bbar.div(i, q)) / 3.0 * I3;
+          c.internal(i) += (sc.b_op[i] * r.stress) * jxw;
+          c.external(i) += (fv[disp].value(i, q) * b) * jxw;
         }
         if (with_matrix)
         {
           for (unsigned int i = 0; i < n_dofs; ++i)
-            c_b[i] = r.tangent * b_op[i];
+            sc.c_b[i] = r.tangent * sc.b_op[i];
           for (unsigned int i = 0; i < n_dofs; ++i)
             for (unsigned int j = 0; j < n_dofs; ++j)
-              cell_matrix(i, j) += (b_op[i] * c_b[j]) * jxw;
+              c.matrix(i, j) += (sc.b_op[i] * sc.c_b[j]) * jxw;
         }
       }
       if (surcharge != 0.0 && cell->at_boundary())
@@ -450,25 +560,60 @@ Problem<dim>::assemble_system(const bool with_matrix,
           if (cell->face(f)->at_boundary() &&
               cell->face(f)->boundary_id() == settings_.surcharge_id)
           {
-            ff.reinit(cell, f);
-            for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+            sc.ff.reinit(cell, f);
+            for (unsigned int q = 0; q < sc.ff.n_quadrature_points; ++q)
             {
-              const Tensor<1, dim> t = -surcharge * ff.normal_vector(q);
+              const Tensor<1, dim> t = -surcharge * sc.ff.normal_vector(q);
               for (unsigned int i = 0; i < n_dofs; ++i)
-                cell_fext(i) += (ff[disp].value(i, q) * t) * ff.JxW(q);
+                c.external(i) += (sc.ff[disp].value(i, q) * t) * sc.ff.JxW(q);
             }
           }
-      cell->get_dof_indices(dofs);
+      cell->get_dof_indices(c.dofs);
       for (unsigned int i = 0; i < n_dofs; ++i)
-        cell_rhs(i) = cell_fext(i) - cell_fint(i);
-      if (with_matrix)
-        constraints.distribute_local_to_global(
-            cell_matrix, cell_rhs, dofs, matrix_, rhs_);
-      else
-        constraints.distribute_local_to_global(cell_rhs, dofs, rhs_);
-      f_int_.add(dofs, cell_fint);
-      f_ext_.add(dofs, cell_fext);
+        c.rhs(i) = c.external(i) - c.internal(i);
     }
+    catch (...)
+    {
+      c.error = std::current_exception();
+    }
+  };
+  // Serial and in the cells' order, whatever the threads: the sums (and thus
+  // the results) are bit for bit those of one thread.
+  bool ok = true;
+  std::exception_ptr error;
+  auto copier = [&](const AssemblyCopy &c)
+  {
+    if (c.error)
+    {
+      if (!error)
+        error = c.error;
+      return;
+    }
+    ok = ok && c.ok;
+    if (!c.failure.empty() && point_failure_.empty())
+      point_failure_ = c.failure;
+    if (with_matrix)
+      constraints.distribute_local_to_global(c.matrix, c.rhs, c.dofs, matrix_, rhs_);
+    else
+      constraints.distribute_local_to_global(c.rhs, c.dofs, rhs_);
+    f_int_.add(c.dofs, c.internal);
+    f_ext_.add(c.dofs, c.external);
+  };
+  const QGauss<dim - 1> face_quadrature(settings_.solver.fe_degree + 1);
+  const AssemblyScratch<dim> sample(
+      *fe_, quadrature_, face_quadrature, settings_.solver.fe_degree);
+  std::vector<Iterator> cells;
+  for (auto it =
+           Iterator(IteratorFilters::LocallyOwnedCell(), dof_handler_.begin_active());
+       it != Iterator(IteratorFilters::LocallyOwnedCell(), dof_handler_.end());
+       ++it)
+    cells.push_back(it);
+  run_in_order(
+      cells, settings_.solver.threads, sample, AssemblyCopy(n_dofs), worker, copier);
+  // an exception of a cell's work (a stage its points cannot follow), raised
+  // on the assembling thread
+  if (error)
+    std::rethrow_exception(error);
   if (with_matrix)
     matrix_.compress(VectorOperation::add);
   rhs_.compress(VectorOperation::add);
@@ -822,15 +967,22 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
                    lambda_old + (lambda_new - lambda_old) / n_sub);
   // k <= n_sub: loading time steps; then the hold with the boundary fixed
   // until the out-of-balance force is inside the tolerance
+  // the velocity the rest and runaway checks compare with: the loading's,
+  // at least the stage's reference (LoadStage::motion_reference)
+  double v_ref = 0.0;
   for (unsigned int k = 1; k <= n_sub + n_hold; ++k)
   {
     const bool loading = k <= n_sub;
     if (k == n_sub + 1 && hold_motion)
-      v_load = loading_speed();
+    {
+      v_load                 = loading_speed();
+      largest_loading_speed_ = std::max(largest_loading_speed_, v_load);
+      v_ref                  = std::max(v_load, stage.motion_reference);
+    }
     if (!loading && hold_motion)
       v_max = free_speed();
     if (!loading && n.residual <= ex.tolerance * std::max(n.scale, 1e-300) &&
-        (!hold_motion || v_max <= ex.motion_tolerance * v_load))
+        (!hold_motion || v_max <= ex.motion_tolerance * v_ref))
       break;
     // a runaway: after a hold of runaway_hold times the loading's time steps
     // the free dofs still move at least as fast as the loading moved them. A
@@ -839,7 +991,7 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
     // up, and the rest of the hold would only run it further (the stage stops
     // at this step: motion_ratio >= 1, run_stage's stage_stops)
     constexpr unsigned int runaway_hold = 5;
-    if (hold_motion && k > n_sub + runaway_hold * n_sub && v_max >= v_load)
+    if (hold_motion && k > n_sub + runaway_hold * n_sub && v_max >= v_ref)
       break;
     if (k > 1)
       for (const auto &cell : tria_.active_cell_iterators())
@@ -894,8 +1046,12 @@ bool Problem<dim>::explicit_step(const LoadStage &stage,
   if (hold_motion)
   {
     if (v_load == 0.0) // no hold ran (n_hold = 0): the loading's own velocity
-      v_load = loading_speed();
-    motion_ratio = free_speed() / std::max(v_load, 1e-300);
+    {
+      v_load                 = loading_speed();
+      largest_loading_speed_ = std::max(largest_loading_speed_, v_load);
+      v_ref                  = std::max(v_load, stage.motion_reference);
+    }
+    motion_ratio = free_speed() / std::max(v_ref, 1e-300);
   }
   else
     motion_ratio = 0.0;
@@ -1068,6 +1224,35 @@ void Problem<dim>::restore(const LA::MPI::Vector &displacement,
   committed_reaction_ = reaction;
 }
 
+template <int dim>
+typename Problem<dim>::DynamicsState Problem<dim>::dynamics_state() const
+{
+  DynamicsState d;
+  d.velocity.reinit(owned_, relevant_, comm_);
+  d.mass.reinit(owned_, relevant_, comm_);
+  d.velocity              = velocity_;
+  d.mass                  = mass_;
+  d.kinetic_energy        = kinetic_energy_;
+  d.external_work         = external_work_;
+  d.largest_loading_speed = largest_loading_speed_;
+  return d;
+}
+
+template <int dim>
+void Problem<dim>::restore_dynamics(const LA::MPI::Vector &velocity,
+                                    const LA::MPI::Vector &mass,
+                                    const double kinetic_energy,
+                                    const double external_work,
+                                    const double largest_loading_speed)
+{
+  largest_loading_speed_ = largest_loading_speed;
+  velocity_              = velocity;
+  mass_                  = mass;
+  kinetic_energy_        = kinetic_energy;
+  external_work_         = external_work;
+  restored_mass_         = true;
+}
+
 namespace
 {
 // Plain doubles in a byte buffer (the cell data of repartition()).
@@ -1094,12 +1279,14 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
     throw std::logic_error("macro::Problem::repartition before setup()");
   const unsigned int n_dofs_cell = fe_->n_dofs_per_cell();
   const unsigned int n_q         = quadrature_.size();
-  // Per-cell data: displacement and balance force at the cell's dofs, then
-  // per point was_failed, the length of its saved state and the state.
+  // Per-cell data: displacement, balance force, explicit velocity and lumped
+  // mass at the cell's dofs, then per point was_failed, the length of its
+  // saved state and the state.
   LA::MPI::Vector u(owned_, relevant_, comm_), b(owned_, relevant_, comm_);
   u = committed_;
   if (balanced_)
     b = balance_;
+  const DynamicsState dyn = dynamics_state();
   std::map<CellId, std::vector<char>> packed;
   std::map<CellId, std::vector<std::shared_ptr<QuadraturePointData>>> kept;
   Vector<double> values(n_dofs_cell);
@@ -1112,6 +1299,11 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
       put(buf, values.data(), n_dofs_cell);
       cell->get_dof_values(b, values);
       put(buf, values.data(), n_dofs_cell);
+      for (const LA::MPI::Vector *v : {&dyn.velocity, &dyn.mass})
+      {
+        cell->get_dof_values(*v, values);
+        put(buf, values.data(), n_dofs_cell);
+      }
       const auto data = qp_data_.get_data(cell);
       for (unsigned int q = 0; q < n_q; ++q)
       {
@@ -1147,7 +1339,7 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
   setup_system(); // dofs, constraints, matrix, vectors of the new partition
   FEValues<dim> fv(*fe_, quadrature_, update_quadrature_points);
   std::vector<types::global_dof_index> idx(n_dofs_cell);
-  std::vector<double> du(n_dofs_cell), db(n_dofs_cell);
+  std::vector<double> du(n_dofs_cell), db(n_dofs_cell), dv(n_dofs_cell), dm(n_dofs_cell);
   LA::MPI::Vector new_balance(owned_, comm_);
   unsigned int arrived = 0;
   std::string error;
@@ -1163,12 +1355,16 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
       const char *p = it->second.data(), *end = p + it->second.size();
       get(p, end, du.data(), n_dofs_cell);
       get(p, end, db.data(), n_dofs_cell);
+      get(p, end, dv.data(), n_dofs_cell);
+      get(p, end, dm.data(), n_dofs_cell);
       cell->get_dof_indices(idx);
       for (unsigned int i = 0; i < n_dofs_cell; ++i)
         if (owned_.is_element(idx[i]))
         {
           committed_[idx[i]]  = du[i];
           new_balance[idx[i]] = db[i];
+          velocity_[idx[i]]   = dv[i];
+          mass_[idx[i]]       = dm[i];
         }
       qp_data_.initialize(cell, n_q);
       const auto data = qp_data_.get_data(cell);
@@ -1202,6 +1398,8 @@ unsigned int Problem<dim>::repartition(const CellWeight &weight,
       throw std::runtime_error(e);
   committed_.compress(VectorOperation::insert);
   new_balance.compress(VectorOperation::insert);
+  velocity_.compress(VectorOperation::insert);
+  mass_.compress(VectorOperation::insert);
   if (balanced_)
   {
     balance_.reinit(owned_, comm_);
@@ -1399,7 +1597,11 @@ StageResult Problem<dim>::run_stage(const LoadStage &stage,
   }
   if (ss.finished)
     return ss.result;
-  mass_             = 0.0; // explicit dynamics: the stage's lumped mass only grows
+  // explicit dynamics: the stage's lumped mass only grows; a stage resumed
+  // from a checkpoint continues with the mass it had
+  if (!(resume && restored_mass_))
+    mass_ = 0.0;
+  restored_mass_    = false;
   StageResult &res  = ss.result;
   double &lambda    = ss.lambda;
   double &dl        = ss.step;

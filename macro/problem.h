@@ -110,6 +110,11 @@ struct ExplicitSettings
 /// Linear solver and Newton settings.
 struct SolverSettings
 {
+  /// Threads of this rank that run the cells' material points in the
+  /// assembly (run_in_order in problem.cc); the contributions are added in
+  /// the cells' order, so results are bit for bit those of one thread.
+  /// Points must not share mutable state (a DEM point owns its cell).
+  unsigned int threads      = 1;
   SolutionStrategy strategy = SolutionStrategy::newton;
   /// IMPL-EX: a step whose out-of-balance force after the points ran exceeds
   /// this share of |f_int| + |f_ext| is cut (0: never cut).
@@ -208,7 +213,14 @@ struct LoadStage
   /// and its body force is ProblemSettings::body_force_at_suction when set.
   /// Empty: the points keep their suction.
   std::function<double(double y, double lambda)> suction;
-  LimitMode limit = LimitMode::none;
+  /// Explicit dynamics with a motion hold: the smallest loading velocity [m
+  /// per time step] the rest and runaway checks compare with (0: the step's
+  /// own, its largest displacement component over its Explicit substeps). A
+  /// stage that prescribes no motion (a suction change) moves the skeleton
+  /// only by the creep of a small p_s change, below the DEM cells' noise: it
+  /// takes the earlier stages' loading velocity (largest_loading_speed()).
+  double motion_reference = 0.0;
+  LimitMode limit         = LimitMode::none;
   StepControl control;
 };
 
@@ -302,6 +314,13 @@ struct ProblemSettings
   /// empty: body_force.
   std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &, double)>
       body_force_at_suction;
+  /// Body force at gravity multiplier 1 [N/m^3] of a point at x whose own
+  /// degree of saturation is S_r [-] (MaterialPoint::degree_of_saturation()
+  /// >= 0: a wet DEM cell), in every stage; it takes precedence over
+  /// body_force_at_suction and body_force, which stay the fallback of points
+  /// without their own S_r (continuum points). Empty: not used.
+  std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &, double)>
+      body_force_at_saturation;
   /// Surcharge: a uniform pressure [Pa] on the faces with boundary id
   /// `surcharge_id` (the free ground surface beside a footing: 3), normal to
   /// the face and pointing into the body; a dead load, always fully applied
@@ -376,6 +395,9 @@ class Problem
                         const StageState *resume     = nullptr);
   /// Loop state after the last converged step (valid in the callback).
   const StageState &stage_state() const { return stage_state_; }
+  /// The largest loading velocity of the explicit load steps so far [m per
+  /// time step] (LoadStage::motion_reference; 0 before any).
+  double largest_loading_speed() const { return largest_loading_speed_; }
 
   /// Restart: the committed displacement (owned entries), the converged steps
   /// so far and the committed footing reaction (material points are restored
@@ -383,6 +405,28 @@ class Problem
   void
   restore(const LA::MPI::Vector &displacement, unsigned int global_step, double reaction);
   unsigned int global_step() const { return global_step_; }
+
+  /// The state of explicit dynamics that a restart needs to continue bit for
+  /// bit (zero in Newton and implicit-explicit runs): the nodal velocity and
+  /// the stage's lumped mass (both with ghost entries, as solution()), and the
+  /// kinetic energy and external work so far.
+  struct DynamicsState
+  {
+    LA::MPI::Vector velocity, mass;
+    double kinetic_energy = 0.0, external_work = 0.0;
+    /// the largest loading speed of the explicit load steps so far (the
+    /// motion reference of a later suction stage)
+    double largest_loading_speed = 0.0;
+  };
+  DynamicsState dynamics_state() const;
+  /// Restart of explicit dynamics (after restore()): the owned entries of the
+  /// velocity and mass, and the energies. The next run_stage() that resumes
+  /// a stage keeps this mass instead of starting the stage's mass afresh.
+  void restore_dynamics(const LA::MPI::Vector &velocity,
+                        const LA::MPI::Vector &mass,
+                        double kinetic_energy,
+                        double external_work,
+                        double largest_loading_speed);
 
   /// The first point (lowest rank) of the last assembly whose trial was not
   /// ok: its cell, position and, when known, why ("no equilibrium: ...", an
@@ -582,6 +626,9 @@ class Problem
   // (which point, where, why; empty: none)
   std::string point_failure_;
   double kinetic_energy_ = 0.0, external_work_ = 0.0;
+  // restore_dynamics() set mass_: a resumed stage keeps it (else it starts at 0)
+  bool restored_mass_           = false;
+  double largest_loading_speed_ = 0.0; // of the explicit load steps [m per time step]
 
   dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
                           QuadraturePointData>

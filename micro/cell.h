@@ -313,6 +313,14 @@ class Cell
   void replicate(int k);
 
  private:
+  // import_state's steps: the checks of the state (nothing changes), then
+  // the loads into the copy that replaces the cell.
+  static void check_state_spheres(const CellState &state);
+  static void check_state_pairs(const CellState &state);
+  void check_state_cell(const CellState &state) const;
+  void load_state_geometry(const CellState &state);
+  void load_state_clock(const CellState &state);
+  void load_state_pairs(const CellState &state);
   /// Throws when the cell's smallest width is at most 2 x (cutoff_max_ -
   /// `slack`): 0 where a neighbour list is built; skin_ for a state between
   /// builds (import_state), whose widths shrink by up to the skin before the

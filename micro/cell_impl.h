@@ -1098,6 +1098,22 @@ inline void check_finite(const Mat3 &m, const char *name)
 template <typename S>
 void Cell<S>::import_state(const CellState &st)
 {
+  check_state_spheres(st);
+  check_state_pairs(st);
+  check_state_cell(st);
+  // Everything is built on a copy: the cell is unchanged on any error.
+  Cell c(*this);
+  c.load_state_geometry(st);
+  c.load_state_clock(st);
+  c.load_state_pairs(st);
+  *this = std::move(c);
+}
+
+/// import_state's checks of the spheres: sizes, finite values, ids a
+/// permutation, radii > 0.
+template <typename S>
+void Cell<S>::check_state_spheres(const CellState &st)
+{
   using detail::bad_state;
   const std::size_t n = st.id.size();
   if (n == 0)
@@ -1122,6 +1138,15 @@ void Cell<S>::import_state(const CellState &st)
         bad_state("radius of sphere " + std::to_string(st.id[k]) + " is not > 0");
     }
   }
+}
+
+/// import_state's checks of the pairs: sizes, finite states of this scene's
+/// size, indices, images, order by id and no pair twice.
+template <typename S>
+void Cell<S>::check_state_pairs(const CellState &st)
+{
+  using detail::bad_state;
+  const std::size_t n  = st.id.size();
   const std::size_t np = st.pair_i.size();
   if (st.pair_j.size() != np || st.pair_image.size() != np)
     bad_state("pair arrays have different sizes (i " + std::to_string(np) + ", j " +
@@ -1157,6 +1182,14 @@ void Cell<S>::import_state(const CellState &st)
       bad_state("pair of spheres " + std::to_string(*dup >> 32) + " and " +
                 std::to_string(*dup & 0xffffffffu) + " is listed twice");
   }
+}
+
+/// import_state's checks of the cell: matrices, time and density, effect
+/// stresses, accumulators, the measure and the control.
+template <typename S>
+void Cell<S>::check_state_cell(const CellState &st) const
+{
+  using detail::bad_state;
   detail::check_finite(st.h, "cell matrix h");
   detail::check_finite(st.deformation_gradient, "deformation gradient");
   detail::check_finite(st.build_h_inv, "build h^-1");
@@ -1201,24 +1234,30 @@ void Cell<S>::import_state(const CellState &st)
   {
     bad_state(e.what());
   }
+}
 
-  // Everything is built on a copy: the cell is unchanged on any error.
-  Cell c(*this);
+/// import_state on the copy: the periodic cell, the spheres, the quantities
+/// derived from the radii (the time step must be the state's).
+template <typename S>
+void Cell<S>::load_state_geometry(const CellState &st)
+{
+  using detail::bad_state;
+  const std::size_t n = st.id.size();
   try
   {
-    c.cell_ = PeriodicCell(st.h);
-    c.cell_.set_deformation_gradient(st.deformation_gradient);
+    cell_ = PeriodicCell(st.h);
+    cell_.set_deformation_gradient(st.deformation_gradient);
   }
   catch (const std::invalid_argument &e)
   {
     bad_state(e.what());
   }
-  c.spheres_.resize(n);
-  c.wrench_.assign(n, Wrench{Vec3::Zero(), Vec3::Zero()});
-  c.id_ = st.id;
+  spheres_.resize(n);
+  wrench_.assign(n, Wrench{Vec3::Zero(), Vec3::Zero()});
+  id_ = st.id;
   for (std::size_t k = 0; k < n; ++k)
   {
-    Sphere &s = c.spheres_[k];
+    Sphere &s = spheres_[k];
     s.x       = st.position[k];
     s.radius  = st.radius[k];
     s.v       = st.velocity[k];
@@ -1226,51 +1265,67 @@ void Cell<S>::import_state(const CellState &st)
   }
   try
   {
-    c.derive_from_radii();
+    derive_from_radii();
     // a state between neighbour builds (a checkpoint): the running cell
     // checks the full range at its next build, as the uninterrupted run
-    c.validate_geometry_limits(c.skin_);
+    validate_geometry_limits(skin_);
   }
   catch (const std::invalid_argument &e)
   {
     bad_state(e.what());
   }
-  if (c.dt_ != st.time_step)
+  if (dt_ != st.time_step)
   {
     std::ostringstream m;
     m.precision(17);
-    m << "time step " << st.time_step << " s differs from this cell's " << c.dt_
+    m << "time step " << st.time_step << " s differs from this cell's " << dt_
       << " s (other cell parameters or radii)";
     bad_state(m.str());
   }
-  c.x_build_      = st.build_position;
-  c.h_build_inv_  = st.build_h_inv;
-  c.L_            = st.velocity_gradient;
-  c.strain_       = st.strain;
-  c.K_            = st.servo_stiffness;
-  c.control_      = st.control;
-  c.time_         = st.time;
-  c.step_         = st.step;
-  c.rebuilds_     = st.rebuilds;
-  c.remaps_       = st.remaps;
-  c.replications_ = st.replications;
-  c.need_rebuild_ = st.need_rebuild;
-  c.measure_      = st.measure;
-  std::copy(st.effect_stress.begin(), st.effect_stress.end(), c.effect_stress_.begin());
-  c.acc_ = typename Pair::Accumulators{};
-  c.pairs_.resize(np);
+}
+
+/// import_state on the copy: Verlet references, the deformation, the
+/// control, the clock and counters, the measure and the effects' stresses.
+template <typename S>
+void Cell<S>::load_state_clock(const CellState &st)
+{
+  x_build_      = st.build_position;
+  h_build_inv_  = st.build_h_inv;
+  L_            = st.velocity_gradient;
+  strain_       = st.strain;
+  K_            = st.servo_stiffness;
+  control_      = st.control;
+  time_         = st.time;
+  step_         = st.step;
+  rebuilds_     = st.rebuilds;
+  remaps_       = st.remaps;
+  replications_ = st.replications;
+  need_rebuild_ = st.need_rebuild;
+  measure_      = st.measure;
+  std::copy(st.effect_stress.begin(), st.effect_stress.end(), effect_stress_.begin());
+  acc_ = typename Pair::Accumulators{};
+}
+
+/// import_state on the copy: the accumulators and the pairs with their
+/// effects' states.
+template <typename S>
+void Cell<S>::load_state_pairs(const CellState &st)
+{
+  using detail::bad_state;
+  const std::size_t np = st.pair_i.size();
+  pairs_.resize(np);
   try
   {
-    Pair::load_accumulators(st.accumulators.data(), c.acc_);
+    Pair::load_accumulators(st.accumulators.data(), acc_);
     for (std::size_t q = 0; q < np; ++q)
     {
-      PairEntry &e = c.pairs_[q];
+      PairEntry &e = pairs_[q];
       e.i          = st.pair_i[q];
       e.j          = st.pair_j[q];
       e.image      = st.pair_image[q];
       e.state      = PairState{};
-      Pair::load_state(c.pair_params_,
-                       c.geometry(e),
+      Pair::load_state(pair_params_,
+                       geometry(e),
                        st.pair_state.data() + q * Pair::state_size,
                        e.state);
     }
@@ -1283,7 +1338,6 @@ void Cell<S>::import_state(const CellState &st)
   {
     bad_state(e.what());
   }
-  *this = std::move(c);
 }
 
 template <typename S>

@@ -400,6 +400,387 @@ struct BlockGeometry
   }
 };
 
+namespace detail
+{
+#define MICRO_SIMD_INLINE __attribute__((target("avx2"), always_inline)) inline
+
+/// The broadcasts pair_forces' blocks use (set up once per call).
+struct PairConstants
+{
+  __m256d zero, half, dt, hdt, range, kn_c, E2, alpha, mu, m1, sign;
+  bool const_kn; ///< a constant normal stiffness (else Hertz-like 2 E r1 r2 / (r1 + r2))
+  __m256d Lm[9]; ///< the velocity gradient, row-major
+};
+
+MICRO_SIMD_INLINE PairConstants pair_constants(const PairInput &in)
+{
+  const auto &P = in.params;
+  PairConstants c;
+  c.zero     = _mm256_setzero_pd();
+  c.half     = _mm256_set1_pd(0.5);
+  c.dt       = _mm256_set1_pd(in.dt);
+  c.hdt      = _mm256_set1_pd(0.5 * in.dt);
+  c.range    = _mm256_set1_pd(in.range);
+  c.const_kn = P.normal_stiffness > 0.0;
+  c.kn_c     = _mm256_set1_pd(P.normal_stiffness);
+  c.E2       = _mm256_set1_pd(2.0 * P.youngs_modulus);
+  c.alpha    = _mm256_set1_pd(P.stiffness_ratio);
+  c.mu       = _mm256_set1_pd(P.friction);
+  c.m1       = _mm256_set1_pd(-1.0);
+  c.sign     = _mm256_set1_pd(-0.0);
+  for (int k = 0; k < 9; ++k)
+    c.Lm[k] = _mm256_set1_pd(in.L[k]);
+  return c;
+}
+
+/// One block of 4 pairs in registers (lane q: pair q of the block), filled
+/// step by step: load_block, block_geometry, contact_velocity, linear_contact,
+/// contact_force.
+struct PairBlock
+{
+  // load_block
+  __m256d rl[4]; ///< branch rows (lx, ly, lz, r2 - r1) of the lanes
+  __m256d lx, ly, lz, dvx, dvy, dvz, w1x, w1y, w1z, w2x, w2y, w2z, ux, uy, uz, r1, r2;
+  // block_geometry
+  __m256d d, nx, ny, nz, gap, a1, a2;
+  __m256d on;       ///< all ones on lanes in range and touching
+  __m256d in_range; ///< all ones on lanes within the search range
+  // contact_velocity: the relative velocity at the contact point
+  __m256d vx, vy, vz;
+  // linear_contact: the normal stiffness, the normal force's magnitude and the
+  // tangential force (the springs ux, uy, uz updated)
+  __m256d kn, fn, fx, fy, fz;
+  // contact_force: the contact's force on b, zero where not touching
+  __m256d Fx, Fy, Fz;
+};
+
+/// The measured sums of pair_forces<true> over its blocks: rows of f_c (x) l,
+/// f_X (x) l and K.
+struct BlockSums
+{
+  __m256d Sc[3], Sx[3], Sk[3];
+  std::size_t contacts = 0, loaded = 0;
+  double force_sum = 0.0;
+};
+
+/// The block's spheres, image shifts and springs: branch rows l = (x_b -
+/// x_a) + shift, dv = v_b - v_a, the spins, the springs, the radii.
+template <typename Entry>
+MICRO_SIMD_INLINE void load_block(const Entry *e, const PairInput &in, PairBlock &b)
+{
+  const Sphere *const sp = in.spheres;
+  const Sphere *A[4], *B[4];
+  for (int q = 0; q < 4; ++q)
+  {
+    A[q] = sp + e[q].i;
+    B[q] = sp + e[q].j;
+  }
+  __m256d xa[4], xb[4], rv[4], rwa[4], rwb[4], ru[4];
+  for (int q = 0; q < 4; ++q)
+  {
+    xa[q]   = _mm256_loadu_pd(A[q]->x.data());
+    xb[q]   = _mm256_loadu_pd(B[q]->x.data());
+    b.rl[q] = add(sub(xb[q], xa[q]), _mm256_loadu_pd(in.shift[e[q].image]));
+    rv[q]   = sub(_mm256_loadu_pd(B[q]->v.data()), _mm256_loadu_pd(A[q]->v.data()));
+    rwa[q]  = _mm256_loadu_pd(A[q]->w.data());
+    rwb[q]  = _mm256_loadu_pd(B[q]->w.data());
+    ru[q]   = _mm256_loadu_pd(std::get<0>(e[q].state).spring.data());
+  }
+  transpose3(b.rl[0], b.rl[1], b.rl[2], b.rl[3], b.lx, b.ly, b.lz);
+  transpose3(rv[0], rv[1], rv[2], rv[3], b.dvx, b.dvy, b.dvz);
+  transpose3(rwa[0], rwa[1], rwa[2], rwa[3], b.w1x, b.w1y, b.w1z);
+  transpose3(rwb[0], rwb[1], rwb[2], rwb[3], b.w2x, b.w2y, b.w2z);
+  transpose3(ru[0], ru[1], ru[2], ru[3], b.ux, b.uy, b.uz);
+  b.r1 = column3(xa[0], xa[1], xa[2], xa[3]);
+  b.r2 = column3(xb[0], xb[1], xb[2], xb[3]);
+}
+
+/// The pair geometry (as Cell::pair_forces): distance, normal, gap, the
+/// lever arms, and the lanes in range and touching.
+MICRO_SIMD_INLINE void block_geometry(const PairConstants &c, PairBlock &b)
+{
+  const __m256d d2    = add(add(mul(b.lx, b.lx), mul(b.ly, b.ly)), mul(b.lz, b.lz));
+  const __m256d reach = add(add(b.r1, b.r2), c.range);
+  b.d                 = _mm256_sqrt_pd(d2);
+  const __m256d inv   = _mm256_div_pd(_mm256_set1_pd(1.0), b.d);
+  b.nx                = mul(b.lx, inv);
+  b.ny                = mul(b.ly, inv);
+  b.nz                = mul(b.lz, inv);
+  b.gap               = sub(sub(b.d, b.r1), b.r2);
+  b.a1                = add(b.r1, mul(c.half, b.gap));
+  b.a2                = add(b.r2, mul(c.half, b.gap));
+  // in range and touching: !(d2 >= reach^2) && !(gap >= 0)
+  b.on       = _mm256_and_pd(_mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ),
+                       _mm256_cmp_pd(b.gap, c.zero, _CMP_NGE_UQ));
+  b.in_range = _mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ);
+}
+
+/// A block none of whose lanes the scalar loop would evaluate: the springs
+/// (and the extra effect's state) reset.
+template <bool Active, typename Entry>
+MICRO_SIMD_INLINE void reset_block(Entry *e)
+{
+  for (int q = 0; q < 4; ++q)
+  {
+    std::get<0>(e[q].state).spring.setZero();
+    if constexpr (Active)
+      std::get<1>(e[q].state) = std::tuple_element_t<1, decltype(Entry::state)>{};
+  }
+}
+
+/// The relative velocity at the contact point: dv - a2 (w2 x n) - a1 (w1 x n)
+/// + L l.
+MICRO_SIMD_INLINE void contact_velocity(const PairConstants &c, PairBlock &b)
+{
+  const __m256d wbx = sub(mul(b.w2y, b.nz), mul(b.w2z, b.ny));
+  const __m256d wby = sub(mul(b.w2z, b.nx), mul(b.w2x, b.nz));
+  const __m256d wbz = sub(mul(b.w2x, b.ny), mul(b.w2y, b.nx));
+  const __m256d wax = sub(mul(b.w1y, b.nz), mul(b.w1z, b.ny));
+  const __m256d way = sub(mul(b.w1z, b.nx), mul(b.w1x, b.nz));
+  const __m256d waz = sub(mul(b.w1x, b.ny), mul(b.w1y, b.nx));
+  b.vx = add(add(add(sub(sub(b.dvx, mul(b.a2, wbx)), mul(b.a1, wax)), mul(c.Lm[0], b.lx)),
+                 mul(c.Lm[1], b.ly)),
+             mul(c.Lm[2], b.lz));
+  b.vy = add(add(add(sub(sub(b.dvy, mul(b.a2, wby)), mul(b.a1, way)), mul(c.Lm[3], b.lx)),
+                 mul(c.Lm[4], b.ly)),
+             mul(c.Lm[5], b.lz));
+  b.vz = add(add(add(sub(sub(b.dvz, mul(b.a2, wbz)), mul(b.a1, waz)), mul(c.Lm[6], b.lx)),
+                 mul(c.Lm[7], b.ly)),
+             mul(c.Lm[8], b.lz));
+}
+
+/// LinearContact::apply: the spring carried into the new tangent plane,
+/// incremented, the tangential force and the Coulomb slip.
+MICRO_SIMD_INLINE void linear_contact(const PairConstants &c, PairBlock &b)
+{
+  const __m256d zero = c.zero;
+  const __m256d nx = b.nx, ny = b.ny, nz = b.nz;
+  __m256d ux = b.ux, uy = b.uy, uz = b.uz;
+  const __m256d kn =
+      c.const_kn ? c.kn_c : _mm256_div_pd(mul(mul(c.E2, b.r1), b.r2), add(b.r1, b.r2));
+  const __m256d fn = mul(_mm256_xor_pd(kn, c.sign), b.gap);
+  const __m256d u2 = add(add(mul(ux, ux), mul(uy, uy)), mul(uz, uz));
+  {
+    const __m256d un = add(add(mul(nx, ux), mul(ny, uy)), mul(nz, uz));
+    __m256d px = sub(ux, mul(nx, un)), py = sub(uy, mul(ny, un)),
+            pz = sub(uz, mul(nz, un));
+    const __m256d tw =
+        mul(c.hdt,
+            add(add(mul(nx, add(b.w1x, b.w2x)), mul(ny, add(b.w1y, b.w2y))),
+                mul(nz, add(b.w1z, b.w2z))));
+    const __m256d cx      = sub(mul(ny, pz), mul(nz, py));
+    const __m256d cy      = sub(mul(nz, px), mul(nx, pz));
+    const __m256d cz      = sub(mul(nx, py), mul(ny, px));
+    px                    = add(px, mul(tw, cx));
+    py                    = add(py, mul(tw, cy));
+    pz                    = add(pz, mul(tw, cz));
+    const __m256d v2      = add(add(mul(px, px), mul(py, py)), mul(pz, pz));
+    const __m256d sc      = _mm256_sqrt_pd(_mm256_div_pd(u2, v2));
+    const __m256d rescale = _mm256_cmp_pd(v2, zero, _CMP_GT_OQ);
+    px                    = select(rescale, mul(px, sc), px);
+    py                    = select(rescale, mul(py, sc), py);
+    pz                    = select(rescale, mul(pz, sc), pz);
+    const __m256d carry   = _mm256_cmp_pd(u2, zero, _CMP_GT_OQ);
+    ux                    = select(carry, px, ux);
+    uy                    = select(carry, py, uy);
+    uz                    = select(carry, pz, uz);
+  }
+  const __m256d vn  = add(add(mul(nx, b.vx), mul(ny, b.vy)), mul(nz, b.vz));
+  ux                = add(ux, mul(sub(b.vx, mul(nx, vn)), c.dt));
+  uy                = add(uy, mul(sub(b.vy, mul(ny, vn)), c.dt));
+  uz                = add(uz, mul(sub(b.vz, mul(nz, vn)), c.dt));
+  const __m256d ks  = mul(c.alpha, kn);
+  const __m256d mks = _mm256_xor_pd(ks, c.sign);
+  __m256d fx = mul(mks, ux), fy = mul(mks, uy), fz = mul(mks, uz);
+  const __m256d ft_max = mul(c.mu, fn);
+  const __m256d ft2    = add(add(mul(fx, fx), mul(fy, fy)), mul(fz, fz));
+  const __m256d slide  = _mm256_cmp_pd(ft2, mul(ft_max, ft_max), _CMP_GT_OQ);
+  if (_mm256_movemask_pd(_mm256_and_pd(slide, b.on)) != 0)
+  {
+    const __m256d sc = _mm256_div_pd(ft_max, _mm256_sqrt_pd(ft2));
+    const __m256d sx = mul(fx, sc), sy = mul(fy, sc), sz = mul(fz, sc);
+    const __m256d back =
+        _mm256_and_pd(_mm256_cmp_pd(ks, zero, _CMP_GT_OQ), _mm256_div_pd(c.m1, ks));
+    fx = select(slide, sx, fx);
+    fy = select(slide, sy, fy);
+    fz = select(slide, sz, fz);
+    ux = select(slide, mul(sx, back), ux);
+    uy = select(slide, mul(sy, back), uy);
+    uz = select(slide, mul(sz, back), uz);
+  }
+  b.ux = ux;
+  b.uy = uy;
+  b.uz = uz;
+  b.kn = kn;
+  b.fn = fn;
+  b.fx = fx;
+  b.fy = fy;
+  b.fz = fz;
+}
+
+/// The springs written back, zero where not touching.
+template <typename Entry>
+MICRO_SIMD_INLINE void store_springs(Entry *e, const PairConstants &c, const PairBlock &b)
+{
+  __m256d rows[4];
+  transpose4(_mm256_and_pd(b.on, b.ux),
+             _mm256_and_pd(b.on, b.uy),
+             _mm256_and_pd(b.on, b.uz),
+             c.zero,
+             rows);
+  for (int q = 0; q < 4; ++q)
+  {
+    double *s = std::get<0>(e[q].state).spring.data();
+    _mm_storeu_pd(s, _mm256_castpd256_pd128(rows[q]));
+    _mm_store_sd(s + 2, _mm256_extractf128_pd(rows[q], 1));
+  }
+}
+
+/// The contact's force on b, zero where not touching.
+MICRO_SIMD_INLINE void contact_force(PairBlock &b)
+{
+  b.Fx = _mm256_and_pd(b.on, add(mul(b.fn, b.nx), b.fx));
+  b.Fy = _mm256_and_pd(b.on, add(mul(b.fn, b.ny), b.fy));
+  b.Fz = _mm256_and_pd(b.on, add(mul(b.fn, b.nz), b.fz));
+}
+
+/// The extra effect's forces (in fe if Measure) added to the force on b.
+template <bool Measure, typename Entry, typename Extra>
+MICRO_SIMD_INLINE void
+add_extra_force(const Extra &extra, Entry *e, PairBlock &b, double (*fe)[4])
+{
+  // the pair geometry lane by lane, as Cell::pair_forces builds it
+  const BlockGeometry bg{{b.lx, b.ly, b.lz},
+                         b.d,
+                         {b.nx, b.ny, b.nz},
+                         b.r1,
+                         b.r2,
+                         b.gap,
+                         b.a1,
+                         b.a2,
+                         {b.w1x, b.w1y, b.w1z},
+                         {b.w2x, b.w2y, b.w2z},
+                         {b.vx, b.vy, b.vz},
+                         b.in_range,
+                         _mm256_movemask_pd(b.in_range)};
+  __m256d X[3];
+  if constexpr (Extra::in_registers)
+  {
+    extra.block_registers(e, bg, X);
+    if constexpr (Measure)
+      for (int c = 0; c < 3; ++c)
+        _mm256_store_pd(fe[c], X[c]);
+  }
+  else
+  {
+    alignas(32) double G[g_columns][4];
+    bg.store(G);
+    extra.block(e, bg.in_range_bits, G, fe);
+    for (int c = 0; c < 3; ++c)
+      X[c] = _mm256_load_pd(fe[c]);
+  }
+  b.Fx = add(b.Fx, X[0]);
+  b.Fy = add(b.Fy, X[1]);
+  b.Fz = add(b.Fz, X[2]);
+}
+
+/// The block's terms of the measured sums, lane by lane in list order: f_c
+/// (x) l (fc, the contact's forces), f_X (x) l (fe) and the K terms of the
+/// contacts (k = kn: the extra effect has no stiffness), zero elsewhere:
+/// coefficient A_i = k n_i^2 (K_ii), B_i = k (n_i^2 + (1 - n_i^2)/2) (K_ij,
+/// j != i); the contacts, the loaded pairs and the sum of |f|.
+template <bool Active>
+MICRO_SIMD_INLINE void measure_block(const PairConstants &c,
+                                     const PairBlock &b,
+                                     const double (*fc)[4],
+                                     const double (*fe)[4],
+                                     BlockSums &s)
+{
+  const __m256d kc  = _mm256_and_pd(b.on, b.kn);
+  const __m256d one = _mm256_set1_pd(1.0);
+  alignas(32) double cA[3][4], cB[3][4], fm[4];
+  const __m256d nn[3] = {b.nx, b.ny, b.nz};
+  for (int i = 0; i < 3; ++i)
+  {
+    const __m256d n2 = mul(nn[i], nn[i]);
+    _mm256_store_pd(cA[i], mul(kc, n2));
+    _mm256_store_pd(cB[i], mul(kc, add(n2, mul(c.half, sub(one, n2)))));
+  }
+  _mm256_store_pd(
+      fm, _mm256_sqrt_pd(add(add(mul(b.Fx, b.Fx), mul(b.Fy, b.Fy)), mul(b.Fz, b.Fz))));
+  s.contacts += static_cast<std::size_t>(__builtin_popcount(_mm256_movemask_pd(b.on)));
+  for (int q = 0; q < 4; ++q)
+  {
+    const __m256d l = b.rl[q]; // (lx, ly, lz, r2 - r1): 4th lane unused
+    for (int i = 0; i < 3; ++i)
+    {
+      s.Sc[i] = add(s.Sc[i], mul(_mm256_broadcast_sd(&fc[i][q]), l));
+      if constexpr (Active)
+        s.Sx[i] = add(s.Sx[i], mul(_mm256_broadcast_sd(&fe[i][q]), l));
+    }
+    s.Sk[0] = add(s.Sk[0], stiffness_row<0>(cA, cB, q, l));
+    s.Sk[1] = add(s.Sk[1], stiffness_row<1>(cA, cB, q, l));
+    s.Sk[2] = add(s.Sk[2], stiffness_row<2>(cA, cB, q, l));
+    if (fm[q] > 0.0)
+    {
+      ++s.loaded;
+      s.force_sum += fm[q];
+    }
+  }
+}
+
+/// The forces and torques added to the spheres' wrenches, lane by lane in
+/// list order. a: f -= F, t -= a1 t; b: f += F, t -= a2 t (written as +=
+/// -(a2 t)), t = n x F.
+template <bool Active, typename Entry>
+MICRO_SIMD_INLINE void
+add_wrenches(const Entry *e, Wrench *wr, const PairConstants &c, const PairBlock &b)
+{
+  const __m256d tx = sub(mul(b.ny, b.Fz), mul(b.nz, b.Fy));
+  const __m256d ty = sub(mul(b.nz, b.Fx), mul(b.nx, b.Fz));
+  const __m256d tz = sub(mul(b.nx, b.Fy), mul(b.ny, b.Fx));
+  __m256d ra[4], rb[4];
+  __m128d ra2[4], rb2[4];
+  // torques of the pairs the scalar loop evaluates: in range with an extra
+  // effect (the round-off torque n x f of a central bridge force at a
+  // distance is not zero), else touching
+  const __m256d tm = Active ? b.in_range : b.on;
+  transpose4(b.Fx, b.Fy, b.Fz, _mm256_and_pd(tm, mul(b.a1, tx)), ra);
+  pairs2(_mm256_and_pd(tm, mul(b.a1, ty)), _mm256_and_pd(tm, mul(b.a1, tz)), ra2);
+  transpose4(
+      b.Fx, b.Fy, b.Fz, _mm256_xor_pd(_mm256_and_pd(tm, mul(b.a2, tx)), c.sign), rb);
+  pairs2(_mm256_xor_pd(_mm256_and_pd(tm, mul(b.a2, ty)), c.sign),
+         _mm256_xor_pd(_mm256_and_pd(tm, mul(b.a2, tz)), c.sign),
+         rb2);
+  for (int q = 0; q < 4; ++q)
+  {
+    double *fa = wr[e[q].i].f.data();
+    double *ta = wr[e[q].i].t.data() + 1;
+    _mm256_storeu_pd(fa, sub(_mm256_loadu_pd(fa), ra[q]));
+    _mm_storeu_pd(ta, _mm_sub_pd(_mm_loadu_pd(ta), ra2[q]));
+    double *fb = wr[e[q].j].f.data();
+    double *tb = wr[e[q].j].t.data() + 1;
+    _mm256_storeu_pd(fb, add(_mm256_loadu_pd(fb), rb[q]));
+    _mm_storeu_pd(tb, _mm_add_pd(_mm_loadu_pd(tb), rb2[q]));
+  }
+}
+
+/// The measured sums written to *sums.
+MICRO_SIMD_INLINE void store_sums(const BlockSums &s, PairSums *sums)
+{
+  for (int i = 0; i < 3; ++i)
+  {
+    _mm256_store_pd(sums->stress[0][i], s.Sc[i]);
+    _mm256_store_pd(sums->stress[1][i], s.Sx[i]);
+    _mm256_store_pd(sums->stiffness[i], s.Sk[i]);
+  }
+  sums->contacts  = s.contacts;
+  sums->loaded    = s.loaded;
+  sums->force_sum = s.force_sum;
+}
+#undef MICRO_SIMD_INLINE
+} // namespace detail
+
 /// Evaluate LinearContact on pairs [0, m) of `pairs` with m the largest
 /// multiple of 4 below `n` (at least one pair is left to the scalar loop, so
 /// the 4-double read of a pair's spring never leaves the array). Updates the
@@ -444,294 +825,42 @@ pair_forces(Entry *pairs,
                                LinearContact::State> &&
                     std::tuple_size_v<decltype(Entry::state)> == (Extra::active ? 2 : 1),
                 "the kernel evaluates LinearContact alone, or with one extra effect");
-  const Sphere *const sp = in.spheres;
-  Wrench *const wr       = in.wrench;
-  const auto &P          = in.params;
-
-  const __m256d zero  = _mm256_setzero_pd();
-  const __m256d half  = _mm256_set1_pd(0.5);
-  const __m256d dt    = _mm256_set1_pd(in.dt);
-  const __m256d hdt   = _mm256_set1_pd(0.5 * in.dt);
-  const __m256d range = _mm256_set1_pd(in.range);
-  const bool const_kn = P.normal_stiffness > 0.0;
-  const __m256d kn_c  = _mm256_set1_pd(P.normal_stiffness);
-  const __m256d E2    = _mm256_set1_pd(2.0 * P.youngs_modulus);
-  const __m256d alpha = _mm256_set1_pd(P.stiffness_ratio);
-  const __m256d mu    = _mm256_set1_pd(P.friction);
-  const __m256d m1    = _mm256_set1_pd(-1.0);
-  const __m256d sign  = _mm256_set1_pd(-0.0);
-  __m256d Lm[9];
-  for (int k = 0; k < 9; ++k)
-    Lm[k] = _mm256_set1_pd(in.L[k]);
-
-  // measured sums: rows of f_c (x) l, f_X (x) l and K
-  __m256d Sc[3] = {zero, zero, zero}, Sx[3] = {zero, zero, zero},
-          Sk[3]        = {zero, zero, zero};
-  std::size_t contacts = 0, loaded = 0;
-  double force_sum = 0.0;
+  const PairConstants c = pair_constants(in);
+  BlockSums s;
+  for (int i = 0; i < 3; ++i)
+    s.Sc[i] = s.Sx[i] = s.Sk[i] = c.zero;
 
   const std::size_t m = n == 0 ? 0 : ((n - 1) / 4) * 4;
   for (std::size_t k = 0; k < m; k += 4)
   {
     Entry *const e = pairs + k;
-    const Sphere *A[4], *B[4];
-    for (int q = 0; q < 4; ++q)
+    PairBlock b;
+    load_block(e, in, b);
+    block_geometry(c, b);
+    if (_mm256_movemask_pd(Extra::active ? b.in_range : b.on) == 0)
     {
-      A[q] = sp + e[q].i;
-      B[q] = sp + e[q].j;
-    }
-    // branch rows l = (x_b - x_a) + shift; dv = v_b - v_a
-    __m256d xa[4], xb[4], rl[4], rv[4], rwa[4], rwb[4], ru[4];
-    for (int q = 0; q < 4; ++q)
-    {
-      xa[q]  = _mm256_loadu_pd(A[q]->x.data());
-      xb[q]  = _mm256_loadu_pd(B[q]->x.data());
-      rl[q]  = add(sub(xb[q], xa[q]), _mm256_loadu_pd(in.shift[e[q].image]));
-      rv[q]  = sub(_mm256_loadu_pd(B[q]->v.data()), _mm256_loadu_pd(A[q]->v.data()));
-      rwa[q] = _mm256_loadu_pd(A[q]->w.data());
-      rwb[q] = _mm256_loadu_pd(B[q]->w.data());
-      ru[q]  = _mm256_loadu_pd(std::get<0>(e[q].state).spring.data());
-    }
-    __m256d lx, ly, lz, dvx, dvy, dvz, w1x, w1y, w1z, w2x, w2y, w2z, ux, uy, uz;
-    transpose3(rl[0], rl[1], rl[2], rl[3], lx, ly, lz);
-    transpose3(rv[0], rv[1], rv[2], rv[3], dvx, dvy, dvz);
-    transpose3(rwa[0], rwa[1], rwa[2], rwa[3], w1x, w1y, w1z);
-    transpose3(rwb[0], rwb[1], rwb[2], rwb[3], w2x, w2y, w2z);
-    transpose3(ru[0], ru[1], ru[2], ru[3], ux, uy, uz);
-    const __m256d r1 = column3(xa[0], xa[1], xa[2], xa[3]);
-    const __m256d r2 = column3(xb[0], xb[1], xb[2], xb[3]);
-
-    // geometry (as Cell::pair_forces)
-    const __m256d d2    = add(add(mul(lx, lx), mul(ly, ly)), mul(lz, lz));
-    const __m256d reach = add(add(r1, r2), range);
-    const __m256d d     = _mm256_sqrt_pd(d2);
-    const __m256d inv   = _mm256_div_pd(_mm256_set1_pd(1.0), d);
-    const __m256d nx = mul(lx, inv), ny = mul(ly, inv), nz = mul(lz, inv);
-    const __m256d gap = sub(sub(d, r1), r2);
-    const __m256d a1 = add(r1, mul(half, gap)), a2 = add(r2, mul(half, gap));
-    // in range and touching: !(d2 >= reach^2) && !(gap >= 0)
-    const __m256d on = _mm256_and_pd(_mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ),
-                                     _mm256_cmp_pd(gap, zero, _CMP_NGE_UQ));
-    const __m256d in_range = _mm256_cmp_pd(d2, mul(reach, reach), _CMP_NGE_UQ);
-    if (_mm256_movemask_pd(Extra::active ? in_range : on) == 0)
-    {
-      for (int q = 0; q < 4; ++q)
-      {
-        std::get<0>(e[q].state).spring.setZero();
-        if constexpr (Extra::active)
-          std::get<1>(e[q].state) = std::tuple_element_t<1, decltype(Entry::state)>{};
-      }
+      reset_block<Extra::active>(e);
       continue;
     }
-    const __m256d wbx = sub(mul(w2y, nz), mul(w2z, ny));
-    const __m256d wby = sub(mul(w2z, nx), mul(w2x, nz));
-    const __m256d wbz = sub(mul(w2x, ny), mul(w2y, nx));
-    const __m256d wax = sub(mul(w1y, nz), mul(w1z, ny));
-    const __m256d way = sub(mul(w1z, nx), mul(w1x, nz));
-    const __m256d waz = sub(mul(w1x, ny), mul(w1y, nx));
-    const __m256d vx =
-        add(add(add(sub(sub(dvx, mul(a2, wbx)), mul(a1, wax)), mul(Lm[0], lx)),
-                mul(Lm[1], ly)),
-            mul(Lm[2], lz));
-    const __m256d vy =
-        add(add(add(sub(sub(dvy, mul(a2, wby)), mul(a1, way)), mul(Lm[3], lx)),
-                mul(Lm[4], ly)),
-            mul(Lm[5], lz));
-    const __m256d vz =
-        add(add(add(sub(sub(dvz, mul(a2, wbz)), mul(a1, waz)), mul(Lm[6], lx)),
-                mul(Lm[7], ly)),
-            mul(Lm[8], lz));
-
-    // LinearContact::apply
-    const __m256d kn = const_kn ? kn_c : _mm256_div_pd(mul(mul(E2, r1), r2), add(r1, r2));
-    const __m256d fn = mul(_mm256_xor_pd(kn, sign), gap);
-    const __m256d u2 = add(add(mul(ux, ux), mul(uy, uy)), mul(uz, uz));
-    {
-      const __m256d un = add(add(mul(nx, ux), mul(ny, uy)), mul(nz, uz));
-      __m256d px = sub(ux, mul(nx, un)), py = sub(uy, mul(ny, un)),
-              pz            = sub(uz, mul(nz, un));
-      const __m256d tw      = mul(hdt,
-                             add(add(mul(nx, add(w1x, w2x)), mul(ny, add(w1y, w2y))),
-                                 mul(nz, add(w1z, w2z))));
-      const __m256d cx      = sub(mul(ny, pz), mul(nz, py));
-      const __m256d cy      = sub(mul(nz, px), mul(nx, pz));
-      const __m256d cz      = sub(mul(nx, py), mul(ny, px));
-      px                    = add(px, mul(tw, cx));
-      py                    = add(py, mul(tw, cy));
-      pz                    = add(pz, mul(tw, cz));
-      const __m256d v2      = add(add(mul(px, px), mul(py, py)), mul(pz, pz));
-      const __m256d sc      = _mm256_sqrt_pd(_mm256_div_pd(u2, v2));
-      const __m256d rescale = _mm256_cmp_pd(v2, zero, _CMP_GT_OQ);
-      px                    = select(rescale, mul(px, sc), px);
-      py                    = select(rescale, mul(py, sc), py);
-      pz                    = select(rescale, mul(pz, sc), pz);
-      const __m256d carry   = _mm256_cmp_pd(u2, zero, _CMP_GT_OQ);
-      ux                    = select(carry, px, ux);
-      uy                    = select(carry, py, uy);
-      uz                    = select(carry, pz, uz);
-    }
-    const __m256d vn  = add(add(mul(nx, vx), mul(ny, vy)), mul(nz, vz));
-    ux                = add(ux, mul(sub(vx, mul(nx, vn)), dt));
-    uy                = add(uy, mul(sub(vy, mul(ny, vn)), dt));
-    uz                = add(uz, mul(sub(vz, mul(nz, vn)), dt));
-    const __m256d ks  = mul(alpha, kn);
-    const __m256d mks = _mm256_xor_pd(ks, sign);
-    __m256d fx = mul(mks, ux), fy = mul(mks, uy), fz = mul(mks, uz);
-    const __m256d ft_max = mul(mu, fn);
-    const __m256d ft2    = add(add(mul(fx, fx), mul(fy, fy)), mul(fz, fz));
-    const __m256d slide  = _mm256_cmp_pd(ft2, mul(ft_max, ft_max), _CMP_GT_OQ);
-    if (_mm256_movemask_pd(_mm256_and_pd(slide, on)) != 0)
-    {
-      const __m256d sc = _mm256_div_pd(ft_max, _mm256_sqrt_pd(ft2));
-      const __m256d sx = mul(fx, sc), sy = mul(fy, sc), sz = mul(fz, sc);
-      const __m256d back =
-          _mm256_and_pd(_mm256_cmp_pd(ks, zero, _CMP_GT_OQ), _mm256_div_pd(m1, ks));
-      fx = select(slide, sx, fx);
-      fy = select(slide, sy, fy);
-      fz = select(slide, sz, fz);
-      ux = select(slide, mul(sx, back), ux);
-      uy = select(slide, mul(sy, back), uy);
-      uz = select(slide, mul(sz, back), uz);
-    }
-    // springs: zero where not touching
-    {
-      __m256d rows[4];
-      transpose4(_mm256_and_pd(on, ux),
-                 _mm256_and_pd(on, uy),
-                 _mm256_and_pd(on, uz),
-                 zero,
-                 rows);
-      for (int q = 0; q < 4; ++q)
-      {
-        double *s = std::get<0>(e[q].state).spring.data();
-        _mm_storeu_pd(s, _mm256_castpd256_pd128(rows[q]));
-        _mm_store_sd(s + 2, _mm256_extractf128_pd(rows[q], 1));
-      }
-    }
-    // force on b, zero where not touching, and the torques
-    __m256d Fx = _mm256_and_pd(on, add(mul(fn, nx), fx));
-    __m256d Fy = _mm256_and_pd(on, add(mul(fn, ny), fy));
-    __m256d Fz = _mm256_and_pd(on, add(mul(fn, nz), fz));
+    contact_velocity(c, b);
+    linear_contact(c, b);
+    store_springs(e, c, b);
+    contact_force(b);
     alignas(32) double fc[3][4], fe[3][4] = {};
     if constexpr (Measure)
     {
-      _mm256_store_pd(fc[0], Fx);
-      _mm256_store_pd(fc[1], Fy);
-      _mm256_store_pd(fc[2], Fz);
+      _mm256_store_pd(fc[0], b.Fx);
+      _mm256_store_pd(fc[1], b.Fy);
+      _mm256_store_pd(fc[2], b.Fz);
     }
     if constexpr (Extra::active)
-    {
-      // the pair geometry lane by lane, as Cell::pair_forces builds it
-      const BlockGeometry bg{{lx, ly, lz},
-                             d,
-                             {nx, ny, nz},
-                             r1,
-                             r2,
-                             gap,
-                             a1,
-                             a2,
-                             {w1x, w1y, w1z},
-                             {w2x, w2y, w2z},
-                             {vx, vy, vz},
-                             in_range,
-                             _mm256_movemask_pd(in_range)};
-      __m256d X[3];
-      if constexpr (Extra::in_registers)
-      {
-        extra.block_registers(e, bg, X);
-        if constexpr (Measure)
-          for (int c = 0; c < 3; ++c)
-            _mm256_store_pd(fe[c], X[c]);
-      }
-      else
-      {
-        alignas(32) double G[g_columns][4];
-        bg.store(G);
-        extra.block(e, bg.in_range_bits, G, fe);
-        for (int c = 0; c < 3; ++c)
-          X[c] = _mm256_load_pd(fe[c]);
-      }
-      Fx = add(Fx, X[0]);
-      Fy = add(Fy, X[1]);
-      Fz = add(Fz, X[2]);
-    }
+      add_extra_force<Measure>(extra, e, b, fe);
     if constexpr (Measure)
-    {
-      // K terms of the contacts (k = kn: the extra effect has no stiffness),
-      // zero elsewhere: coefficient A_i = k n_i^2 (K_ii), B_i = k (n_i^2 +
-      // (1 - n_i^2)/2) (K_ij, j != i)
-      const __m256d kc  = _mm256_and_pd(on, kn);
-      const __m256d one = _mm256_set1_pd(1.0);
-      alignas(32) double cA[3][4], cB[3][4], fm[4];
-      const __m256d nn[3] = {nx, ny, nz};
-      for (int i = 0; i < 3; ++i)
-      {
-        const __m256d n2 = mul(nn[i], nn[i]);
-        _mm256_store_pd(cA[i], mul(kc, n2));
-        _mm256_store_pd(cB[i], mul(kc, add(n2, mul(half, sub(one, n2)))));
-      }
-      _mm256_store_pd(fm,
-                      _mm256_sqrt_pd(add(add(mul(Fx, Fx), mul(Fy, Fy)), mul(Fz, Fz))));
-      contacts += static_cast<std::size_t>(__builtin_popcount(_mm256_movemask_pd(on)));
-      for (int q = 0; q < 4; ++q)
-      {
-        const __m256d l = rl[q]; // (lx, ly, lz, r2 - r1): 4th lane unused
-        for (int i = 0; i < 3; ++i)
-        {
-          Sc[i] = add(Sc[i], mul(_mm256_broadcast_sd(&fc[i][q]), l));
-          if constexpr (Extra::active)
-            Sx[i] = add(Sx[i], mul(_mm256_broadcast_sd(&fe[i][q]), l));
-        }
-        Sk[0] = add(Sk[0], stiffness_row<0>(cA, cB, q, l));
-        Sk[1] = add(Sk[1], stiffness_row<1>(cA, cB, q, l));
-        Sk[2] = add(Sk[2], stiffness_row<2>(cA, cB, q, l));
-        if (fm[q] > 0.0)
-        {
-          ++loaded;
-          force_sum += fm[q];
-        }
-      }
-    }
-    const __m256d tx = sub(mul(ny, Fz), mul(nz, Fy));
-    const __m256d ty = sub(mul(nz, Fx), mul(nx, Fz));
-    const __m256d tz = sub(mul(nx, Fy), mul(ny, Fx));
-    // a: f -= F, t -= a1 t; b: f += F, t -= a2 t (written as += -(a2 t))
-    __m256d ra[4], rb[4];
-    __m128d ra2[4], rb2[4];
-    // torques of the pairs the scalar loop evaluates: in range with an extra
-    // effect (the round-off torque n x f of a central bridge force at a
-    // distance is not zero), else touching
-    const __m256d tm = Extra::active ? in_range : on;
-    transpose4(Fx, Fy, Fz, _mm256_and_pd(tm, mul(a1, tx)), ra);
-    pairs2(_mm256_and_pd(tm, mul(a1, ty)), _mm256_and_pd(tm, mul(a1, tz)), ra2);
-    transpose4(Fx, Fy, Fz, _mm256_xor_pd(_mm256_and_pd(tm, mul(a2, tx)), sign), rb);
-    pairs2(_mm256_xor_pd(_mm256_and_pd(tm, mul(a2, ty)), sign),
-           _mm256_xor_pd(_mm256_and_pd(tm, mul(a2, tz)), sign),
-           rb2);
-    for (int q = 0; q < 4; ++q)
-    {
-      double *fa = wr[e[q].i].f.data();
-      double *ta = wr[e[q].i].t.data() + 1;
-      _mm256_storeu_pd(fa, sub(_mm256_loadu_pd(fa), ra[q]));
-      _mm_storeu_pd(ta, _mm_sub_pd(_mm_loadu_pd(ta), ra2[q]));
-      double *fb = wr[e[q].j].f.data();
-      double *tb = wr[e[q].j].t.data() + 1;
-      _mm256_storeu_pd(fb, add(_mm256_loadu_pd(fb), rb[q]));
-      _mm_storeu_pd(tb, _mm_add_pd(_mm_loadu_pd(tb), rb2[q]));
-    }
+      measure_block<Extra::active>(c, b, fc, fe, s);
+    add_wrenches<Extra::active>(e, in.wrench, c, b);
   }
   if constexpr (Measure)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      _mm256_store_pd(sums->stress[0][i], Sc[i]);
-      _mm256_store_pd(sums->stress[1][i], Sx[i]);
-      _mm256_store_pd(sums->stiffness[i], Sk[i]);
-    }
-    sums->contacts  = contacts;
-    sums->loaded    = loaded;
-    sums->force_sum = force_sum;
-  }
+    store_sums(s, sums);
   (void)sums;
   return m;
 }

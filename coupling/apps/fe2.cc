@@ -29,6 +29,112 @@ const char *usage =
     "  --version  print the version (and git describe of the build) and exit\n"
     "  --restart  continue the run from DIR/checkpoint.h5 (same parameters\n"
     "             except subsection Output), writing into DIR (or --output)\n";
+
+/// fe2 --restart of a run whose checkpoint is of its end: says so (root) and
+/// returns true (nothing to do); throws InputError on a checkpoint that does
+/// not fit the parameters.
+bool restart_already_finished(const coupling::Fe2Parameters &params,
+                              const std::string &used,
+                              const MPI_Comm comm,
+                              const bool root)
+{
+  if (params.restart_dir.empty())
+    return false;
+  const std::string file = params.restart_dir + "/checkpoint.h5";
+  coupling::CheckpointInfo info;
+  try
+  {
+    info = coupling::inspect_checkpoint(file, coupling::restart_fingerprint(used), comm);
+  }
+  catch (const std::runtime_error &e)
+  {
+    throw coupling::InputError("fe2 --restart: " + std::string(e.what()));
+  }
+  if (info.finished)
+  {
+    if (root)
+      std::cout << "fe2: the run of " << file << " already finished (its checkpoint "
+                << "is of the end, after " << info.global_step
+                << " steps); nothing to do, nothing written: its results are in "
+                << params.restart_dir << "\n";
+    return true;
+  }
+  return false;
+}
+
+/// The output directory made ready by root before any work (a failed run
+/// leaves neither an empty directory nor a lone used.prm) into `directory`,
+/// and the log opened in it; an error on root is thrown as InputError on
+/// every rank.
+void open_output_directory(const coupling::Fe2Parameters &params,
+                           const MPI_Comm comm,
+                           const bool root,
+                           std::unique_ptr<coupling::OutputDirectory> &directory)
+{
+  std::string error;
+  if (root)
+    try
+    {
+      directory = std::make_unique<coupling::OutputDirectory>(
+          params.output.directory,
+          "fe2",
+          std::vector<std::string>{"used.prm", "log.txt", ".log.txt.tmp"});
+      coupling::run_log::open(params.output.directory, !params.restart_dir.empty());
+      coupling::remove_stale_temporaries(
+          params.output.directory,
+          {"curve.csv", "summary.json", "used.prm", "checkpoint.h5"});
+    }
+    catch (const coupling::InputError &e)
+    {
+      error = e.what();
+    }
+  error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+  if (!error.empty())
+    throw coupling::InputError(error);
+}
+
+/// The result lines on stdout: what was found, compared with the analytic
+/// value where there is one.
+template <typename Result>
+void print_result(const Result &r, const coupling::Fe2Parameters &params)
+{
+  if (r.stopped)
+    std::cout << "fe2: " << r.message << "\n";
+  else
+  {
+    std::cout << "fe2: " << r.type << ": " << r.message << "\n";
+    // the headline says what was found, and compares only a found limit
+    std::cout << "fe2: " << r.limit_description << "\n";
+    if (!r.limit_detected)
+      std::cout << "fe2: no limit reached"
+                << (r.type == "suction change"
+                        ? " (the last suction that stood at y = 0: " +
+                              std::to_string(r.failure_suction) + " Pa)"
+                        : std::string());
+    else if (r.type == "settlement")
+      std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure << " Pa";
+    else if (r.type == "suction change")
+      std::cout << "fe2: failure suction (" << r.limit_kind << ") " << r.failure_suction
+                << " Pa at y = 0 (suction stage load factor " << r.limit_load_factor
+                << ")";
+    else if (r.type == "gravity increase")
+      std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
+                << r.limit_gravity_factor;
+    else
+      std::cout << "fe2: factor of safety " << r.factor_of_safety;
+    if (r.analytic > 0.0)
+    {
+      std::cout << (r.limit_detected ? " (analytic " : " (for comparison, analytic ")
+                << r.analytic;
+      if (r.analytic_residual > 0.0)
+        std::cout << ", at the residual angle " << r.analytic_residual;
+      std::cout << ": " << r.analytic_name << ")";
+    }
+    std::cout << "; " << r.steps << " steps, " << r.newton_iterations
+              << " Newton iterations, " << r.wall_time << " s; results in "
+              << params.output.directory << "\n";
+  }
+}
 } // namespace
 
 int main(int argc, char **argv)
@@ -91,49 +197,9 @@ int main(int argc, char **argv)
         std::cout << "fe2: parameters of " << cl.positional[0] << " are valid\n" << used;
       return 0;
     }
-    if (!params.restart_dir.empty())
-    {
-      const std::string file = params.restart_dir + "/checkpoint.h5";
-      coupling::CheckpointInfo info;
-      try
-      {
-        info =
-            coupling::inspect_checkpoint(file, coupling::restart_fingerprint(used), comm);
-      }
-      catch (const std::runtime_error &e)
-      {
-        throw coupling::InputError("fe2 --restart: " + std::string(e.what()));
-      }
-      if (info.finished)
-      {
-        if (root)
-          std::cout << "fe2: the run of " << file << " already finished (its checkpoint "
-                    << "is of the end, after " << info.global_step
-                    << " steps); nothing to do, nothing written: its results are in "
-                    << params.restart_dir << "\n";
-        return 0;
-      }
-    }
-    std::string error;
-    if (root)
-      try
-      {
-        directory = std::make_unique<coupling::OutputDirectory>(
-            params.output.directory,
-            "fe2",
-            std::vector<std::string>{"used.prm", "log.txt", ".log.txt.tmp"});
-        coupling::run_log::open(params.output.directory, !params.restart_dir.empty());
-        coupling::remove_stale_temporaries(
-            params.output.directory,
-            {"curve.csv", "summary.json", "used.prm", "checkpoint.h5"});
-      }
-      catch (const coupling::InputError &e)
-      {
-        error = e.what();
-      }
-    error = dealii::Utilities::MPI::broadcast(comm, error, 0);
-    if (!error.empty())
-      throw coupling::InputError(error);
+    if (restart_already_finished(params, used, comm, root))
+      return 0;
+    open_output_directory(params, comm, root, directory);
   }
   catch (const coupling::InputError &e)
   {
@@ -146,43 +212,8 @@ int main(int argc, char **argv)
     const auto r = coupling::run_fe2(params, comm, used);
     if (directory)
       directory->keep();
-    if (root && r.stopped)
-      std::cout << "fe2: " << r.message << "\n";
-    else if (root)
-    {
-      std::cout << "fe2: " << r.type << ": " << r.message << "\n";
-      // the headline says what was found, and compares only a found limit
-      std::cout << "fe2: " << r.limit_description << "\n";
-      if (!r.limit_detected)
-        std::cout << "fe2: no limit reached"
-                  << (r.type == "suction change"
-                          ? " (the last suction that stood at y = 0: " +
-                                std::to_string(r.failure_suction) + " Pa)"
-                          : std::string());
-      else if (r.type == "settlement")
-        std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure
-                  << " Pa";
-      else if (r.type == "suction change")
-        std::cout << "fe2: failure suction (" << r.limit_kind << ") " << r.failure_suction
-                  << " Pa at y = 0 (suction stage load factor " << r.limit_load_factor
-                  << ")";
-      else if (r.type == "gravity increase")
-        std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
-                  << r.limit_gravity_factor;
-      else
-        std::cout << "fe2: factor of safety " << r.factor_of_safety;
-      if (r.analytic > 0.0)
-      {
-        std::cout << (r.limit_detected ? " (analytic " : " (for comparison, analytic ")
-                  << r.analytic;
-        if (r.analytic_residual > 0.0)
-          std::cout << ", at the residual angle " << r.analytic_residual;
-        std::cout << ": " << r.analytic_name << ")";
-      }
-      std::cout << "; " << r.steps << " steps, " << r.newton_iterations
-                << " Newton iterations, " << r.wall_time << " s; results in "
-                << params.output.directory << "\n";
-    }
+    if (root)
+      print_result(r, params);
   }
   catch (const coupling::InputError &e)
   {

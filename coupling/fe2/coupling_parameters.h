@@ -19,18 +19,33 @@ enum class Fidelity
   full       ///< DEM at every point in every Newton iteration
 };
 
+/// Coupling/Initial state: the initial total stress of the cells.
+enum class InitialState
+{
+  geostatic, ///< sigma_v under self weight, K0 sigma_v horizontally
+  uniform    ///< isotropic Uniform initial pressure
+};
+
+/// Coupling/Calibration test of the continuum fidelity.
+enum class CalibrationTestChoice
+{
+  automatic,   ///< "auto": plane strain in 2D, triaxial in 3D
+  triaxial,    ///< "triaxial"
+  plane_strain ///< "plane strain"
+};
+
 struct Fe2DemOptions
 {
   Fidelity fidelity           = Fidelity::material;
   double adaptive_utilisation = 0.8;  ///< DEM when the committed utilisation > this [-]
   double adaptive_strain      = 1e-3; ///< or |eps - eps_DEM| > this [-]
-  std::string initial_state   = "geostatic"; ///< geostatic | uniform
-  double uniform_pressure     = 50e3;        ///< uniform: isotropic total stress [Pa]
-  double k0              = 0.0; ///< geostatic K0; 0: 1 - sin(Coupling/Friction angle)
-  double minimum_stress  = 2e3; ///< floor of each initial normal stress [Pa]
-  double stress_bin      = 2e3; ///< initial stresses rounded to this [Pa]
-  double suction_bin     = 1e3; ///< suctions rounded to this [Pa]
-  double minimum_suction = 1e2; ///< below: a dry cell [Pa]
+  InitialState initial_state  = InitialState::geostatic;
+  double uniform_pressure     = 50e3; ///< uniform: isotropic total stress [Pa]
+  double k0 = 0.0; ///< geostatic K0; 0: 1 - sin(Coupling/Envelope friction angle)
+  double minimum_stress          = 2e3;   ///< floor of each initial normal stress [Pa]
+  double stress_bin              = 2e3;   ///< initial stresses rounded to this [Pa]
+  double suction_bin             = 1e3;   ///< suctions rounded to this [Pa]
+  double minimum_suction         = 1e2;   ///< below: a dry cell [Pa]
   unsigned int repartition_every = 0;     ///< steps between cost repartitions; 0: never
   bool repartition_by_steps      = false; ///< weights: DEM steps (true) or DEM time
   double repartition_threshold =
@@ -40,7 +55,7 @@ struct Fe2DemOptions
   double calibration_strain                 = 0.1;  ///< triaxial target strain [-]
   double calibration_inertial               = 5e-4; ///< inertial number [-]
   /// auto | triaxial | plane strain (auto: plane strain in 2D, triaxial in 3D)
-  std::string calibration_test = "auto";
+  CalibrationTestChoice calibration_test = CalibrationTestChoice::automatic;
   /// continuum: kappa_r of the softening from the peak to the residual
   /// envelope (Material/Softening plastic strain); 0: peak envelope only
   double calibration_softening = 0.0;
@@ -51,7 +66,8 @@ struct Fe2DemOptions
   /// and the adaptive switch, and the friction angle of the analytic
   /// reference. true (Coupling/Envelope = calibrated): the cells' own peak and
   /// residual envelopes from the Calibration tests (residual once a point has
-  /// reached its peak); false (hand-set): Coupling/Friction angle, Cohesion.
+  /// reached its peak); false (hand-set): Coupling/Envelope friction angle, Envelope
+  /// cohesion.
   bool calibrated_envelope = true;
 
   /// Declare the entries (in subsection `Coupling`).

@@ -75,7 +75,8 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0, 10.0),
                     "adaptive: a point runs its cell when the effective-stress "
                     "Mohr-Coulomb utilisation of its committed state (envelope: "
-                    "Coupling/Friction angle, Cohesion) exceeds this [-]; 0: always.");
+                    "Coupling/Envelope friction angle, Envelope cohesion) exceeds this "
+                    "[-]; 0: always.");
   prm.declare_entry("Adaptive strain bound",
                     "1e-3",
                     Double(0.0),
@@ -94,11 +95,11 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0.0),
                     "Initial state = uniform: isotropic total stress [Pa], compression "
                     "positive.");
-  prm.declare_entry(
-      "K0",
-      "0",
-      Double(0.0, 3.0),
-      "Geostatic earth pressure ratio [-]; 0: 1 - sin(Coupling/Friction angle).");
+  prm.declare_entry("K0",
+                    "0",
+                    Double(0.0, 3.0),
+                    "Geostatic earth pressure ratio [-]; 0: 1 - sin(Coupling/Envelope "
+                    "friction angle).");
   prm.declare_entry("Minimum initial stress",
                     "2e3",
                     Double(0.0),
@@ -187,7 +188,8 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
       "failed share that cuts steps, the adaptive switch and the analytic reference. "
       "calibrated: the cells' own peak envelope from the Calibration tests (a few "
       "seconds at start-up), and their residual envelope for a point that has "
-      "reached its peak; hand-set: Coupling/Friction angle and Cohesion.");
+      "reached its peak; hand-set: Coupling/Envelope friction angle and Envelope "
+      "cohesion.");
   prm.leave_subsection();
 }
 
@@ -197,7 +199,8 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   fidelity              = coupling::fidelity(prm.get("Fidelity"));
   adaptive_utilisation  = prm.get_double("Adaptive utilisation");
   adaptive_strain       = prm.get_double("Adaptive strain bound");
-  initial_state         = prm.get("Initial state");
+  initial_state         = prm.get("Initial state") == "uniform" ? InitialState::uniform
+                                                                : InitialState::geostatic;
   uniform_pressure      = prm.get_double("Uniform initial pressure");
   k0                    = prm.get_double("K0");
   minimum_stress        = prm.get_double("Minimum initial stress");
@@ -212,9 +215,14 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   for (const auto &v :
        dealii::Utilities::split_string_list(prm.get("Calibration pressures")))
     calibration_pressures.push_back(dealii::Utilities::string_to_double(v));
-  calibration_strain    = prm.get_double("Calibration target strain");
-  calibration_inertial  = prm.get_double("Calibration inertial number");
-  calibration_test      = prm.get("Calibration test");
+  calibration_strain   = prm.get_double("Calibration target strain");
+  calibration_inertial = prm.get_double("Calibration inertial number");
+  {
+    const std::string t = prm.get("Calibration test");
+    calibration_test    = t == "triaxial"       ? CalibrationTestChoice::triaxial
+                          : t == "plane strain" ? CalibrationTestChoice::plane_strain
+                                                : CalibrationTestChoice::automatic;
+  }
   calibration_softening = prm.get_double("Calibration softening plastic strain");
   calibration_stiffness = prm.get_bool("Calibration stiffness");
   calibrated_envelope   = prm.get("Envelope") == "calibrated";
@@ -225,10 +233,10 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
         "Coupling/Repartition every = " + std::to_string(repartition_every) +
         ": repartitioning by DEM cost needs Coupling/Fidelity = full or adaptive (0 "
         "otherwise)");
-  if (initial_state == "uniform" && !(uniform_pressure > 0.0))
+  if (initial_state == InitialState::uniform && !(uniform_pressure > 0.0))
     throw std::invalid_argument(
         "Coupling/Uniform initial pressure must be > 0 [Pa] for Initial state = uniform");
-  if (initial_state == "geostatic" && !(minimum_stress > 0.0))
+  if (initial_state == InitialState::geostatic && !(minimum_stress > 0.0))
     throw std::invalid_argument(
         "Coupling/Minimum initial stress must be > 0 [Pa] for Initial state = geostatic "
         "(a cell at zero stress has no contacts)");
@@ -890,7 +898,7 @@ class DemDriver : public Fe2Driver<dim>
   {
     const auto &o = p_.dem;
     Mat3 t        = Mat3::Zero();
-    if (o.initial_state == "uniform")
+    if (o.initial_state == InitialState::uniform)
       t = isotropic_stress(o.uniform_pressure);
     else
     {
@@ -1101,10 +1109,12 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
     suctions = calibration_suctions(ld);
   std::vector<double> ps(suctions.size(), 0.0);
   const CalibrationTest test =
-      p.dem.calibration_test == "auto"
+      p.dem.calibration_test == CalibrationTestChoice::automatic
           ? (p.macro.dimension == 2 ? CalibrationTest::plane_strain
                                     : CalibrationTest::triaxial)
-          : calibration_test(p.dem.calibration_test);
+      : p.dem.calibration_test == CalibrationTestChoice::plane_strain
+          ? CalibrationTest::plane_strain
+          : CalibrationTest::triaxial;
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
   {
     with_contact_scene(

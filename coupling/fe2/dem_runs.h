@@ -44,6 +44,8 @@ class AdaptivePoint : public DemPoint
   void record(PointRecord &r) const override { dem_.record(r); }
   const PointCost &dem_cost() const override { return dem_.dem_cost(); }
   bool wet() const override { return dem_.wet(); }
+  /// The cell's S_r at its last DEM update (its unit weight follows it).
+  double degree_of_saturation() const override { return dem_.degree_of_saturation(); }
   macro::MaterialState cell_state() const override { return dem_.state(); }
   /// The cell at its last DEM update.
   ParticleSnapshot particles() const override { return dem_.particles(); }

@@ -147,6 +147,7 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
   s.solver.reduced_integration     = m.reduced_integration;
   s.solver.linear_solver           = m.linear_solver;
   s.solver.linear_tolerance        = m.linear_tolerance;
+  s.solver.threads                 = m.threads_per_rank;
   s.solver.newton_tolerance        = m.newton_tolerance;
   s.solver.newton_noise_tolerance  = m.newton_noise_tolerance;
   s.solver.newton_stagnation_ratio = m.newton_stagnation_ratio;
@@ -200,6 +201,15 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
     {
       Tensor<1, dim> b;
       b[1] = -mat.unit_weight_at(suction, g);
+      return b;
+    };
+    // a wet DEM point's own S_r (its cell's liquid over void volume) first:
+    // gamma = g [(1 - n) rho_s + n S_r,cell rho_w]; continuum points keep
+    // Material's S_r(s) above
+    s.body_force_at_saturation = [mat, g](const Point<dim> &, const double sr)
+    {
+      Tensor<1, dim> b;
+      b[1] = -mat.unit_weight_at_saturation(sr, g);
       return b;
     };
   }
@@ -299,6 +309,7 @@ class Fe2Run
   void run_load_control();
   void run_suction_change();
   void suction_reference();
+  void suction_reference_cells();
   // analytic references and the summary
   std::pair<double, bool> analytic_cohesion(double phi) const;
   void footing_reference();
@@ -357,6 +368,13 @@ class Fe2Run
   std::vector<double> stage_start;
   double stage_start_suction = 0.0; ///< mean p_s of the points then [Pa]
   double mean_point_suction_stress() const;
+  /// Mean S_r [-] and unit weight gamma [N/m^3] of the points (a wet DEM
+  /// point's own S_r, else Material's S_r(s) at its suction; collective).
+  std::pair<double, double> mean_point_saturation_and_weight() const;
+  /// at the suction stage's start: mean S_r and gamma of the points
+  double stage_start_saturation = 0.0, stage_start_weight = 0.0;
+  /// the points' mean S_r at the failure suction (curve row of the limit)
+  double saturation_at_failure = -1.0;
 };
 
 template <int dim>
@@ -505,9 +523,10 @@ void Fe2Run<dim>::open_outputs()
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio,"
              "motion_ratio"
-          << (ld.type == "suction change"
-                  ? ",suction_Pa,stage_displacement_m,mean_suction_stress_Pa"
-                  : "")
+          << (ld.type == "suction change" ? ",suction_Pa,stage_displacement_m,mean_"
+                                            "suction_stress_Pa,mean_degree_of_"
+                                            "saturation,mean_unit_weight_N_m3"
+                                          : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -594,8 +613,9 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         du = std::max(du, std::abs(problem->solution()(j) - stage_start[k++]));
       du = Utilities::MPI::max(du, comm);
     }
+    const auto [sr, gw] = mean_point_saturation_and_weight();
     curve << ',' << ld.suction_change_at(0.0, lambda, mat.water_density) << ',' << du
-          << ',' << mean_point_suction_stress();
+          << ',' << mean_point_suction_stress() << ',' << sr << ',' << gw;
   }
   std::string extra;
   if (driver)
@@ -898,7 +918,9 @@ void Fe2Run<dim>::run_suction_change()
   auto r                                      = run_stage(0, g);
   res.steps                                   = r.steps;
   res.newton_iterations                       = r.newton_iterations;
-  if (!r.reached_end)
+  // a last gravity step that did not come to rest (explicit dynamics with a
+  // motion hold) reaches the stage's end but does not stand either
+  if (!r.reached_end || r.did_not_rest)
     throw std::runtime_error(
         "fe2: Loading/Type = suction change: the slope does not stand under its own "
         "weight at the initial suction (" +
@@ -906,7 +928,9 @@ void Fe2Run<dim>::run_suction_change()
   for (const auto j : problem->dof_handler().locally_owned_dofs())
     stage_start.push_back(problem->solution()(j));
   stage_start_suction = mean_point_suction_stress();
-  suction_stage       = true;
+  std::tie(stage_start_saturation, stage_start_weight) =
+      mean_point_saturation_and_weight();
+  suction_stage = true;
 
   macro::LoadStage st;
   st.name                                = "suction";
@@ -917,7 +941,13 @@ void Fe2Run<dim>::run_suction_change()
   { return loading.suction_change_at(y, lambda, rho_w); };
   st.limit   = macro::LimitMode::non_convergence;
   st.control = ctl;
-  r          = run_stage(1, st);
+  // explicit dynamics with a motion hold: rest and runaway are judged against
+  // the gravity stage's loading velocity (a suction step's own, the creep of
+  // a small change of p_s, lies below the DEM cells' noise: the FE² cut's
+  // first step from 100 kPa "ran away" at 1.5 times it, 0.76 mm in 600 time
+  // steps)
+  st.motion_reference = problem->largest_loading_speed();
+  r                   = run_stage(1, st);
   res.steps += r.steps;
   res.newton_iterations += r.newton_iterations;
   res.message         = r.message;
@@ -948,7 +978,19 @@ void Fe2Run<dim>::run_suction_change()
   }
   const std::size_t k = last_rate_jump(change, moved, criteria.collapse_ratio);
   std::ostringstream os;
-  if (k > 0 && !r.reached_end)
+  if (r.did_not_rest && !lambdas.empty())
+  {
+    // explicit dynamics with a motion hold: the last step's mechanism did not
+    // come to rest (it ran away); the failure is the last suction at rest, the
+    // step before it (the suction stage's start when it was the first step).
+    // The runaway itself marks the collapse, whatever the rate rule reads
+    // from a flat p_s(s).
+    res.limit_kind        = "collapse";
+    res.limit_load_factor = lambdas.size() >= 2 ? lambdas[lambdas.size() - 2] : 0.0;
+    os << "suction stage collapse: the step to load factor " << lambdas.back()
+       << " did not come to rest (" << r.message << ")";
+  }
+  else if (k > 0 && !r.reached_end)
   {
     res.limit_kind        = "collapse";
     res.limit_load_factor = at[k - 1];
@@ -984,9 +1026,103 @@ void Fe2Run<dim>::run_suction_change()
   }
   res.limit_detected  = res.limit_kind != "none";
   res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
-  if (p.dem.fidelity != Fidelity::full && m.slope_angle >= 90.0 &&
-      ld.suction_distribution == "uniform" && ld.suction_change == "uniform")
-    suction_reference();
+  {
+    // the points' mean S_r and gamma at the failure suction (its curve row;
+    // the stage's start when it failed in its first step)
+    const std::vector<double> srs =
+        curve_values(curve.str(), "suction", "mean_degree_of_saturation");
+    const std::vector<double> gws =
+        curve_values(curve.str(), "suction", "mean_unit_weight_N_m3");
+    saturation_at_failure      = stage_start_saturation;
+    res.unit_weight_at_failure = stage_start_weight;
+    for (std::size_t j = 0; j < lambdas.size(); ++j)
+      if (std::abs(lambdas[j] - res.limit_load_factor) < 1e-12)
+      {
+        saturation_at_failure      = srs[j];
+        res.unit_weight_at_failure = gws[j];
+      }
+  }
+  if (m.slope_angle >= 90.0 && ld.suction_distribution == "uniform" &&
+      ld.suction_change == "uniform")
+  {
+    if (p.dem.fidelity == Fidelity::full)
+      suction_reference_cells();
+    else
+      suction_reference();
+  }
+}
+
+/// The mean S_r and unit weight of the Gauss points (collective).
+template <int dim>
+std::pair<double, double> Fe2Run<dim>::mean_point_saturation_and_weight() const
+{
+  double sr = 0.0, gw = 0.0, n = 0.0;
+  for (const auto &cell : problem->triangulation().active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const auto &d : problem->point_data(cell))
+      {
+        const double own = d->point->degree_of_saturation();
+        const double s =
+            own >= 0.0 ? own : mat.degree_of_saturation_at(d->point->state().suction);
+        sr += s;
+        gw += mat.unit_weight_at_saturation(s, ld.gravity);
+        n += 1.0;
+      }
+  n = Utilities::MPI::sum(n, comm);
+  if (!(n > 0.0))
+    return {0.0, 0.0};
+  return {Utilities::MPI::sum(sr, comm) / n, Utilities::MPI::sum(gw, comm) / n};
+}
+
+/// The vertical cut's log-spiral bound along the FE² suction stage, from the
+/// cells themselves: at every suction of the curve, H_c(s) = N_s c(s) /
+/// gamma(s) with c = c' + p_s(s) tan(phi), p_s(s) the points' mean suction
+/// stress and gamma(s) their mean unit weight (their cells' S_r) in that row,
+/// phi the reference angle (the cells' calibrated angle with Coupling/Envelope
+/// = calibrated). The bound at the failure suction, and s_c where H_c(s)
+/// crosses the cut's height (linear between the rows; 0 when it does not
+/// within the stage).
+template <int dim>
+void Fe2Run<dim>::suction_reference_cells()
+{
+  const double phi = phi_ref * M_PI / 180.0;
+  const double ns  = macro::vertical_cut_stability_number(phi);
+  std::vector<double> s{ld.suction}, ps{stage_start_suction}, gw{stage_start_weight};
+  for (const auto &[v, column] : {std::pair{&s, "suction_Pa"},
+                                  std::pair{&ps, "mean_suction_stress_Pa"},
+                                  std::pair{&gw, "mean_unit_weight_N_m3"}})
+  {
+    const std::vector<double> c = curve_values(curve.str(), "suction", column);
+    v->insert(v->end(), c.begin(), c.end());
+  }
+  auto height = [&](const std::size_t j)
+  { return ns * (c_prime + ps[j] * std::tan(phi)) / gw[j]; };
+  const double H                  = m.slope_height;
+  res.analytic_friction_angle_deg = phi_ref;
+  for (std::size_t j = 0; j < s.size(); ++j)
+    if (std::abs(s[j] - res.failure_suction) <= 1e-6 * std::max(1.0, s[j]))
+    {
+      res.critical_height_at_failure = height(j);
+      res.suction_stress_at_failure  = ps[j];
+    }
+  for (std::size_t j = 1; j < s.size(); ++j)
+  {
+    const double a = height(j - 1) - H, b = height(j) - H;
+    if (a > 0.0 && b <= 0.0)
+    {
+      const double t = a / (a - b);
+      res.analytic   = s[j - 1] + t * (s[j] - s[j - 1]);
+      res.analytic_cohesion =
+          c_prime + (ps[j - 1] + t * (ps[j] - ps[j - 1])) * std::tan(phi);
+      break;
+    }
+  }
+  res.analytic_name =
+      "suction s_c [Pa] at which the vertical cut's critical height N_s c(s) / gamma(s) "
+      "equals Macro/Slope height along the suction stage, N_s the log-spiral upper bound "
+      "(Chen 1975), c = c' + p_s(s) tan(phi) with p_s(s) the points' mean suction stress "
+      "and gamma(s) their mean unit weight from their cells' S_r (curve.csv), " +
+      phi_name;
 }
 
 /// The mean committed suction stress p_s of the Gauss points [Pa] (collective).
@@ -1207,12 +1343,22 @@ void Fe2Run<dim>::write_summary()
     if (ld.suction_change == "wetting front")
       sc["failure_front_depth_m"] = num(res.limit_load_factor * ld.final_front_depth);
     sc["unit_weight_initial_N_m3"] = num(gamma);
+    // the points' mean S_r and gamma (a wet DEM cell's own S_r, else
+    // Material's S_r(s)) at the stage's start and at the failure suction
+    sc["mean_degree_of_saturation_initial"]    = num(stage_start_saturation);
+    sc["mean_unit_weight_initial_N_m3"]        = num(stage_start_weight);
+    sc["mean_degree_of_saturation_at_failure"] = num(saturation_at_failure);
     if (res.unit_weight_at_failure > 0.0)
+      sc["unit_weight_at_failure_N_m3"] = num(res.unit_weight_at_failure);
+    if (res.critical_height_at_failure > 0.0)
     {
-      sc["unit_weight_at_failure_N_m3"]  = num(res.unit_weight_at_failure);
       sc["critical_height_at_failure_m"] = num(res.critical_height_at_failure);
-      sc["suction_stress_at_failure_Pa"] = num(mat.suction_stress(res.failure_suction));
+      sc["suction_stress_at_failure_Pa"] =
+          num(p.dem.fidelity == Fidelity::full ? res.suction_stress_at_failure
+                                               : mat.suction_stress(res.failure_suction));
     }
+    if (p.dem.fidelity == Fidelity::full && res.analytic > 0.0)
+      sc["bound_suction_Pa"] = num(res.analytic);
   }
   js["steps"]             = res.steps;
   js["newton_iterations"] = res.newton_iterations;

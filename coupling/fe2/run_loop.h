@@ -90,8 +90,10 @@ struct Fe2Result
   /// Type = suction change of a vertical cut: the unit weight gamma(s) at the
   /// failure suction [N/m^3] and the log-spiral critical height there [m]
   double unit_weight_at_failure = 0.0, critical_height_at_failure = 0.0;
-  bool band_to_surface = false;
-  double analytic      = 0.0; ///< analytic reference (see analytic_name), 0: none
+  /// FE²: the points' mean suction stress at the failure suction [Pa]
+  double suction_stress_at_failure = 0.0;
+  bool band_to_surface             = false;
+  double analytic = 0.0; ///< analytic reference (see analytic_name), 0: none
   /// the friction angle of the analytic reference [deg]: the cells' calibrated
   /// peak angle in a DEM run with Coupling/Envelope = calibrated, else
   /// Material/Friction angle

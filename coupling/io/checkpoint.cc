@@ -131,18 +131,25 @@ void write_checkpoint(const std::string &file,
   const unsigned int n_dofs_cell = dh.get_fe().n_dofs_per_cell();
   const unsigned int n_q         = problem.quadrature().size();
   std::vector<unsigned int> ids;
-  std::vector<double> dofs, points;
+  std::vector<double> dofs, velocity, mass, points;
   std::vector<unsigned long long> lengths;
   std::vector<unsigned char> failed;
   Vector<double> values(n_dofs_cell);
   std::vector<double> saved;
+  const auto dynamics = problem.dynamics_state();
+  auto append         = [&](const macro::LA::MPI::Vector &v, const auto &cell, auto &to)
+  {
+    cell->get_dof_values(v, values);
+    to.insert(to.end(), values.begin(), values.end());
+  };
   for (const auto &cell : dh.active_cell_iterators())
     if (cell->is_locally_owned())
     {
       const Binary b = cell->id().template to_binary<dim>();
       ids.insert(ids.end(), b.begin(), b.end());
-      cell->get_dof_values(problem.solution(), values);
-      dofs.insert(dofs.end(), values.begin(), values.end());
+      append(problem.solution(), cell, dofs);
+      append(dynamics.velocity, cell, velocity);
+      append(dynamics.mass, cell, mass);
       for (const auto &d : problem.point_data(cell))
       {
         d->point->save(saved);
@@ -172,6 +179,18 @@ void write_checkpoint(const std::string &file,
     pts.write_distributed("state", points);
     mesh.set_units("cell_id", "- (deal.II CellId binary)");
     sol.set_units("cell_dofs", "m (displacement degrees of freedom of each cell)");
+    // explicit dynamics (zero otherwise), so that a restart continues bit for bit
+    const auto dyn = f.create_group("dynamics");
+    dyn.write_distributed("cell_velocity", velocity, {n_dofs_cell});
+    dyn.write_distributed("cell_mass", mass, {n_dofs_cell});
+    dyn.set_attribute("kinetic_energy", dynamics.kinetic_energy);
+    dyn.set_attribute("external_work", dynamics.external_work);
+    dyn.set_attribute("largest_loading_speed", dynamics.largest_loading_speed);
+    dyn.set_units(
+        "cell_velocity",
+        "m per pseudo-time step (nodal velocity of explicit dynamics, per cell)");
+    dyn.set_units("cell_mass",
+                  "N per m per pseudo-time step^2 (the stage's lumped mass, per cell)");
     pts.set_units("length", "- (numbers of each point's state record)");
     pts.set_units("was_failed", "- (0 or 1)");
     pts.set_units("state", "mixed: each point's save() record (SI; docs/fe2.md)");
@@ -280,6 +299,25 @@ RunState read_checkpoint(const std::string &file,
     f.fail("dataset /solution/cell_dofs is not cells x dofs per cell");
   const auto dofs =
       sol.template read_block<double>("cell_dofs", {lo, 0}, {n_rows, n_dofs_cell});
+  // explicit dynamics: absent in checkpoints written before Dec 25, 2026,
+  // whose explicit stages continue from rest
+  const bool has_dynamics = f.exists("dynamics");
+  std::vector<double> velocity, mass;
+  if (has_dynamics)
+  {
+    const auto dyn = f.group("dynamics");
+    for (const char *name : {"cell_velocity", "cell_mass"})
+      if (dyn.dims(name) != std::vector<hsize_t>{n_c, n_dofs_cell})
+        f.fail(std::string("dataset /dynamics/") + name +
+               " is not cells x dofs per cell");
+    velocity =
+        dyn.template read_block<double>("cell_velocity", {lo, 0}, {n_rows, n_dofs_cell});
+    mass = dyn.template read_block<double>("cell_mass", {lo, 0}, {n_rows, n_dofs_cell});
+  }
+  else if (Utilities::MPI::this_mpi_process(comm) == 0)
+    std::cerr << "fe2: warning: checkpoint " << file
+              << " holds no explicit velocities (written before Dec 25, 2026): an "
+                 "explicit stage continues from rest\n";
   const auto pts = f.group("points");
   std::vector<hsize_t> ld;
   const auto lengths = pts.template read<unsigned long long>("length", &ld);
@@ -295,7 +333,7 @@ RunState read_checkpoint(const std::string &file,
   const auto failed =
       pts.template read_block<unsigned char>("was_failed", {lo, 0}, {n_rows, n_q});
 
-  macro::LA::MPI::Vector u(dh.locally_owned_dofs(), comm);
+  macro::LA::MPI::Vector u(dh.locally_owned_dofs(), comm), v(u), m(u);
   std::vector<types::global_dof_index> idx(n_dofs_cell);
   std::vector<double> saved;
   for (const auto &[cell, row] : mine)
@@ -303,7 +341,15 @@ RunState read_checkpoint(const std::string &file,
     cell->get_dof_indices(idx);
     for (unsigned int i = 0; i < n_dofs_cell; ++i)
       if (u.in_local_range(idx[i]))
-        u[idx[i]] = dofs[(row - lo) * n_dofs_cell + i];
+      {
+        const std::size_t at = (row - lo) * n_dofs_cell + i;
+        u[idx[i]]            = dofs[at];
+        if (has_dynamics)
+        {
+          v[idx[i]] = velocity[at];
+          m[idx[i]] = mass[at];
+        }
+      }
     const auto data = problem.point_data(cell);
     for (unsigned int q = 0; q < n_q; ++q)
     {
@@ -325,6 +371,8 @@ RunState read_checkpoint(const std::string &file,
     }
   }
   u.compress(VectorOperation::insert);
+  v.compress(VectorOperation::insert);
+  m.compress(VectorOperation::insert);
   collective_fail(f, error, comm);
 
   RunState s;
@@ -340,6 +388,17 @@ RunState read_checkpoint(const std::string &file,
   problem.restore(u,
                   static_cast<unsigned int>(load.number_attribute("global_step")),
                   load.number_attribute("reaction"));
+  if (has_dynamics)
+  {
+    const auto dyn = f.group("dynamics");
+    problem.restore_dynamics(v,
+                             m,
+                             dyn.number_attribute("kinetic_energy"),
+                             dyn.number_attribute("external_work"),
+                             dyn.has_attribute("largest_loading_speed")
+                                 ? dyn.number_attribute("largest_loading_speed")
+                                 : 0.0);
+  }
   const auto out   = f.group("output");
   const auto times = out.template read<double>("pvd_time");
   std::istringstream names(out.read_string("pvd_file"));

@@ -59,6 +59,8 @@ const std::map<std::string, std::string> &named_units()
       {"band_to_surface", "-"},
       {"kinetic_energy_ratio", "-"},
       {"motion_ratio", "-"},
+      {"mean_degree_of_saturation", "-"},
+      {"mean_unit_weight_N_m3", "N/m^3"},
       {"trial", "-"},
       {"strength_reduction_factor", "-"},
       {"stable", "-"},

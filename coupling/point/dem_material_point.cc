@@ -722,6 +722,23 @@ bool DemMaterialPoint<S>::set_suction(const double suction)
 }
 
 template <typename S>
+double DemMaterialPoint<S>::degree_of_saturation() const
+{
+  if constexpr (!std::is_same_v<S, micro::WetScene>)
+    return -1.0;
+  else
+  {
+    const Cell &c  = suction_pending_ ? *suction_start_ : committed_;
+    const double V = c.cell().volume();
+    return micro::capillary::capillary_stress(
+               c.template accumulator<micro::capillary::PendularBridge>(),
+               V,
+               V - c.solid_volume())
+        .saturation;
+  }
+}
+
+template <typename S>
 void DemMaterialPoint<S>::commit()
 {
   if (suction_pending_)

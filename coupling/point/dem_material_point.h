@@ -213,6 +213,12 @@ class DemMaterialPoint : public DemPoint
   /// committed cell and suction. Dry scenes: false. Throws std::out_of_range
   /// when the bridge table does not cover the suction.
   bool set_suction(double suction) override;
+  /// S_r = V_l / V_voids [-] of the cell at the point's current suction (the
+  /// committed cell, or the one re-formed by the last set_suction) from its
+  /// bridges' liquid volume of the last measured step: the point's unit
+  /// weight follows it (macro::ProblemSettings::body_force_at_saturation).
+  /// Dry scenes: -1 (Material's S_r applies).
+  double degree_of_saturation() const override;
   macro::MaterialState state() const override;
   /// Exact restart (docs/coupling.md §save): tag, version, committed strain
   /// (6), committed stress (6), secant ratio, suction, past-peak flag (0/1),

@@ -68,11 +68,11 @@ void DemControl::validate() const
         "(0, 10]",
         tangent_scale);
   check(friction_angle > 0.0 && friction_angle < M_PI / 2.0,
-        "Coupling/Friction angle",
+        "Coupling/Envelope friction angle",
         "(0, 90) degrees (value shown in radians)",
         friction_angle);
   check(cohesion >= 0.0 && std::isfinite(cohesion),
-        "Coupling/Cohesion",
+        "Coupling/Envelope cohesion",
         ">= 0 [Pa]",
         cohesion);
   check(tangent_floor >= 0.0 && tangent_floor < 1.0,
@@ -187,6 +187,18 @@ RotationMode rotation_mode(const std::string &n)
   throw std::invalid_argument("rotation '" + n + "' unknown: none|random|vertical");
 }
 
+void declare_contact_entries(dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.declare_entry("Young modulus",
+                    "1e8",
+                    Double(0.0),
+                    "Contact modulus E, kn = 2 E R1 R2 / (R1 + R2) [Pa].");
+  prm.declare_entry("Stiffness ratio", "0.5", Double(0.0, 10.0), "ks / kn [-].");
+  prm.declare_entry(
+      "Damping", "0.2", Double(0.0, 0.999), "Local non-viscous damping coefficient [-].");
+}
+
 void declare_coupling_parameters(dealii::ParameterHandler &prm)
 {
   using namespace dealii::Patterns;
@@ -296,12 +308,16 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
       "Factor on the micromechanical (affine) tangent and the secant "
       "tangent [-] (1: the affine upper bound as derived; e.g. 0.5: a fixed "
       "softening towards the relaxed response). Not applied to numerical.");
-  prm.declare_entry("Friction angle",
+  prm.declare_entry("Envelope friction angle",
                     "30",
                     Double(0.0, 90.0),
-                    "Dry Mohr-Coulomb envelope of the utilisation output [deg] (from a "
-                    "calibration run).");
-  prm.declare_entry("Cohesion", "0", Double(0.0), "Dry envelope cohesion [Pa].");
+                    "Friction angle of the cells' dry Mohr-Coulomb envelope of the "
+                    "utilisation output [deg] (from a calibration run; not the "
+                    "inter-particle angle of Micro).");
+  prm.declare_alias("Envelope friction angle", "Friction angle", true);
+  prm.declare_entry(
+      "Envelope cohesion", "0", Double(0.0), "Cohesion of the dry envelope [Pa].");
+  prm.declare_alias("Envelope cohesion", "Cohesion", true);
   prm.declare_entry("Tangent floor",
                     "1e-3",
                     Double(0.0, 1.0),
@@ -349,8 +365,8 @@ DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
   c.tangent_update            = tangent_update(prm.get("Tangent update"));
   c.tangent_tolerance         = prm.get_double("Tangent tolerance");
   c.tangent_scale             = prm.get_double("Tangent scale");
-  c.friction_angle            = prm.get_double("Friction angle") * deg;
-  c.cohesion                  = prm.get_double("Cohesion");
+  c.friction_angle            = prm.get_double("Envelope friction angle") * deg;
+  c.cohesion                  = prm.get_double("Envelope cohesion");
   c.tangent_floor             = prm.get_double("Tangent floor");
   c.contactless_last_tangent  = prm.get("Tangent without contacts") == "last";
   c.stress_tolerance          = prm.get_double("Initial stress tolerance");
@@ -385,17 +401,12 @@ void declare_micro_parameters(dealii::ParameterHandler &prm)
       "0",
       Double(0.0, 0.9),
       "Porosity reached by lowering friction during generation; 0: none [-].");
-  prm.declare_entry("Young modulus",
-                    "1e8",
-                    Double(0.0),
-                    "Contact modulus E, kn = 2 E R1 R2 / (R1 + R2) [Pa].");
-  prm.declare_entry("Stiffness ratio", "0.5", Double(0.0, 10.0), "ks / kn [-].");
-  prm.declare_entry("Friction coefficient",
+  declare_contact_entries(prm);
+  prm.declare_entry("Inter-particle friction coefficient",
                     "0.5",
                     Double(0.0),
-                    "Inter-particle Coulomb coefficient tan(phi_mu) [-].");
-  prm.declare_entry(
-      "Damping", "0.2", Double(0.0, 0.999), "Local damping coefficient [-].");
+                    "Inter-particle Coulomb coefficient mu = tan(phi_mu) [-].");
+  prm.declare_alias("Inter-particle friction coefficient", "Friction coefficient", true);
   prm.declare_entry("Density",
                     "2650",
                     Double(0.0),
@@ -441,7 +452,7 @@ MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm)
   m.packing.target_porosity = prm.get_double("Target porosity");
   m.contact.youngs_modulus  = prm.get_double("Young modulus");
   m.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
-  m.contact.friction        = prm.get_double("Friction coefficient");
+  m.contact.friction        = prm.get_double("Inter-particle friction coefficient");
   m.damping.coefficient     = prm.get_double("Damping");
   m.cell.density            = prm.get_double("Density");
   m.cell.safety             = prm.get_double("Time step safety");

@@ -136,6 +136,15 @@ struct MicroParameters
   void validate() const;
 };
 
+/// Declare, in the current subsection, the entries of the DEM cell's contact
+/// and damping laws that rve (subsection `Material`) and fe2 (subsection
+/// `Micro`) share: `Young modulus` [Pa], `Stiffness ratio` [-], `Damping`
+/// [-], with one default, range and documentation (the cell's vocabulary:
+/// docs/architecture.md). The friction entry says what it is in each:
+/// `Inter-particle friction angle` [deg] in rve, `Inter-particle friction
+/// coefficient` [-] in fe2 (old names: deprecated aliases).
+void declare_contact_entries(dealii::ParameterHandler &prm);
+
 /// Declare subsection `Coupling` (entries, defaults, Patterns, documentation).
 void declare_coupling_parameters(dealii::ParameterHandler &prm);
 /// Read subsection `Coupling`; throws std::invalid_argument on values the

@@ -9,6 +9,7 @@
 #include "coupling/io/hdf5_file.h"
 #include "coupling/io/packing_io.h"
 #include "coupling/io/particle_output.h"
+#include "coupling/point/dem_parameters.h"
 #include "coupling/point/scenes.h"
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
@@ -36,13 +37,14 @@ namespace coupling
 namespace fs = std::filesystem;
 using micro::Mat3;
 
-void declare_rve_parameters(dealii::ParameterHandler &prm)
+namespace
 {
-  using dealii::Patterns::Bool;
+/// rve's subsection `Packing`.
+void declare_rve_packing_entries(dealii::ParameterHandler &prm)
+{
   using dealii::Patterns::Double;
   using dealii::Patterns::FileName;
   using dealii::Patterns::Integer;
-  using dealii::Patterns::List;
   using dealii::Patterns::Selection;
   prm.enter_subsection("Packing");
   prm.declare_entry("Source",
@@ -84,7 +86,12 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     Double(0.001, 0.3),
                     "Solid fraction of the random cloud before compression [-].");
   prm.leave_subsection();
+}
 
+/// rve's subsection `Material`.
+void declare_rve_material_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Double;
   prm.enter_subsection("Material");
   prm.declare_entry("Density", "2650", Double(1), "Solid density [kg/m^3].");
   prm.declare_entry("Density scaling",
@@ -92,19 +99,22 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     Double(1),
                     "Factor on all masses (quasi-static speed-up; the inertial number "
                     "is reported with the scaled density) [-].");
-  prm.declare_entry("Young modulus",
-                    "1e8",
-                    Double(1),
-                    "Contact modulus E, kn = 2 E R1 R2/(R1 + R2) [Pa].");
-  prm.declare_entry("Stiffness ratio", "0.5", Double(0, 10), "ks / kn [-].");
-  prm.declare_entry("Friction angle",
+  declare_contact_entries(prm);
+  prm.declare_entry("Inter-particle friction angle",
                     "26.565",
                     Double(0, 89),
-                    "Inter-particle friction angle phi_mu [deg] (26.565 = tan^-1 0.5).");
-  prm.declare_entry("Damping", "0.2", Double(0, 0.99), "Local non-viscous damping [-].");
+                    "Inter-particle friction angle phi_mu [deg], mu = tan(phi_mu) "
+                    "(26.565 = tan^-1 0.5).");
+  prm.declare_alias("Inter-particle friction angle", "Friction angle", true);
   declare_effect_entries(prm);
   prm.leave_subsection();
+}
 
+/// rve's subsection `Cell`.
+void declare_rve_cell_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Selection;
   prm.enter_subsection("Cell");
   prm.declare_entry(
       "Boundary",
@@ -132,7 +142,15 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "reach Packing/Target porosity (a loaded packing: the material "
                     "friction, i.e. no low-friction stage) [-].");
   prm.leave_subsection();
+}
 
+/// rve's subsection `Loading`.
+void declare_rve_loading_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::List;
+  using dealii::Patterns::Selection;
   prm.enter_subsection("Loading");
   prm.declare_entry(
       "Path",
@@ -195,7 +213,14 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "calibration: triaxial compression (fit of the peaks (p, q)) or "
                     "plane strain (fit of the in-plane peaks (s, t)).");
   prm.leave_subsection();
+}
 
+/// rve's subsection `Control`.
+void declare_rve_control_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
   prm.enter_subsection("Control");
   prm.declare_entry("Servo gain",
                     "0.05",
@@ -242,8 +267,14 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "10 kPa of total lateral stress), contact = sigma_c, the stress of "
                     "the contact forces alone (the same in a dry scene).");
   prm.leave_subsection();
-  declare_bridge_parameters(prm);
+}
 
+/// rve's subsection `Output`.
+void declare_rve_output_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::FileName;
+  using dealii::Patterns::Integer;
   prm.enter_subsection("Output");
   prm.declare_entry("Directory",
                     "out/rve",
@@ -277,6 +308,19 @@ void declare_rve_parameters(dealii::ParameterHandler &prm)
                     "into Output/Directory/particles (calibration: particles_K, one "
                     "per test). Files and arrays: docs/rve.md, Particle output.");
   prm.leave_subsection();
+}
+
+} // namespace
+
+void declare_rve_parameters(dealii::ParameterHandler &prm)
+{
+  declare_rve_packing_entries(prm);
+  declare_rve_material_entries(prm);
+  declare_rve_cell_entries(prm);
+  declare_rve_loading_entries(prm);
+  declare_rve_control_entries(prm);
+  declare_bridge_parameters(prm);
+  declare_rve_output_entries(prm);
 }
 
 double mobilised_friction_angle(const Mat3 &sigma)
@@ -378,6 +422,47 @@ std::string calibration_test_name(const CalibrationTest t)
   return t == CalibrationTest::triaxial ? "triaxial" : "plane strain";
 }
 
+LoadingPath calibration_path(const CalibrationTest t)
+{
+  return t == CalibrationTest::triaxial ? LoadingPath::triaxial
+                                        : LoadingPath::plane_strain;
+}
+
+LoadingPath loading_path(const std::string &name)
+{
+  for (const LoadingPath p : {LoadingPath::isotropic,
+                              LoadingPath::triaxial,
+                              LoadingPath::plane_strain,
+                              LoadingPath::simple_shear,
+                              LoadingPath::calibration,
+                              LoadingPath::suction})
+    if (name == loading_path_name(p))
+      return p;
+  throw std::invalid_argument("loading path '" + name +
+                              "': allowed are isotropic, triaxial, plane strain, simple "
+                              "shear, calibration, suction");
+}
+
+std::string loading_path_name(const LoadingPath p)
+{
+  switch (p)
+  {
+    case LoadingPath::isotropic:
+      return "isotropic";
+    case LoadingPath::triaxial:
+      return "triaxial";
+    case LoadingPath::plane_strain:
+      return "plane strain";
+    case LoadingPath::simple_shear:
+      return "simple shear";
+    case LoadingPath::calibration:
+      return "calibration";
+    case LoadingPath::suction:
+      return "suction";
+  }
+  return "?";
+}
+
 namespace
 {
 /// Output files of a run, kept in memory until commit() writes each under a
@@ -441,7 +526,7 @@ struct Settings
   micro::LinearContact::Params contact;
   micro::LocalDamping::Params damping;
   micro::CellParameters cell;
-  std::string path;
+  LoadingPath path = LoadingPath::triaxial;
   double confining = 0, rate = 0, inertial = 0, target = 0;
   std::vector<double> calibration;
   std::vector<double> suction_path;      ///< Path = suction: the suctions reached [Pa]
@@ -469,7 +554,7 @@ struct Settings
 /// an InputError names the entry, the suction and both ranges.
 void check_suction_path(const Settings &s, double r_min, double r_max)
 {
-  if (s.path != "suction" || !s.bridges.enabled)
+  if (s.path != LoadingPath::suction || !s.bridges.enabled)
     return;
   for (const double v : s.suction_path)
   {
@@ -510,9 +595,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.cell.density            = s.density_nominal * prm.get_double("Density scaling");
   s.contact.youngs_modulus  = prm.get_double("Young modulus");
   s.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
-  s.contact.friction        = std::tan(prm.get_double("Friction angle") * M_PI / 180.0);
-  s.damping.coefficient     = prm.get_double("Damping");
-  s.effects                 = parse_effect_entries(prm, "Material");
+  s.contact.friction =
+      std::tan(prm.get_double("Inter-particle friction angle") * M_PI / 180.0);
+  s.damping.coefficient = prm.get_double("Damping");
+  s.effects             = parse_effect_entries(prm, "Material");
   prm.leave_subsection();
   prm.enter_subsection("Cell");
   s.walls         = prm.get("Boundary") == "walls";
@@ -520,7 +606,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.wall_friction = prm.get_double("Wall compaction friction");
   prm.leave_subsection();
   prm.enter_subsection("Loading");
-  s.path      = prm.get("Path");
+  s.path      = loading_path(prm.get("Path"));
   s.confining = prm.get_double("Confining pressure");
   s.rate      = prm.get_double("Strain rate");
   s.inertial  = prm.get_double("Inertial number");
@@ -559,10 +645,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
     require_no_extra_effects(s.effects, "capillary bridges");
   if (s.walls)
     require_no_extra_effects(s.effects, "Cell/Boundary = walls");
-  if (s.walls && s.path == "simple shear")
+  if (s.walls && s.path == LoadingPath::simple_shear)
     throw InputError("rve: Loading/Path = simple shear needs Cell/Boundary = periodic "
                      "(the wall box has no shear walls)");
-  if (s.path == "suction")
+  if (s.path == LoadingPath::suction)
   {
     if (!s.bridges.enabled)
       throw InputError("rve: Loading/Path = suction needs Capillary bridges/Enabled = "
@@ -1155,26 +1241,23 @@ struct PathResult
   double rate         = 0;
 };
 
-/// One strain-controlled path to the target strain from the current state.
+/// The boundary control of a strain-controlled path at strain rate `rate`;
+/// a wall box gets its walls' settings instead (the returned control is the
+/// default) and `ref` its lengths at the start.
 template <typename CellT>
-PathResult run_path(CellT &cell,
-                    const std::string &path,
-                    double confining,
-                    const Settings &s,
-                    Progress *pr,
-                    PathCheckpointing *ckp    = nullptr,
-                    ParticleSeries *particles = nullptr)
+micro::BoundaryControl path_control(CellT &cell,
+                                    const LoadingPath path,
+                                    double confining,
+                                    const Settings &s,
+                                    double rate,
+                                    micro::Vec3 &ref)
 {
-  PathResult r;
-  const double rho = cell.parameters().density;
-  r.rate           = s.rate > 0 ? s.rate
-                                : s.inertial * std::sqrt(confining / rho) / cell.mean_diameter();
   micro::BoundaryControl c;
   c.gain            = s.gain;
   c.servo_interval  = s.servo_interval;
   c.servo_stress    = s.servo_stress;
-  c.max_strain_rate = s.max_rate > 0 ? s.max_rate : 10.0 * r.rate;
-  micro::Vec3 ref   = micro::Vec3::Ones();
+  c.max_strain_rate = s.max_rate > 0 ? s.max_rate : 10.0 * rate;
+  ref               = micro::Vec3::Ones();
   if constexpr (has_walls<CellT>)
   {
     micro::Walls::Params &w = walls_of(cell);
@@ -1182,13 +1265,13 @@ PathResult run_path(CellT &cell,
     w.strain_rate.setZero();
     w.max_strain_rate = c.max_strain_rate;
     w.gain            = s.gain;
-    if (path == "isotropic")
-      w.strain_rate = micro::Vec3::Constant(r.rate);
+    if (path == LoadingPath::isotropic)
+      w.strain_rate = micro::Vec3::Constant(rate);
     else // triaxial or plane strain (simple shear is rejected with walls)
     {
-      w.strain_rate[1] = r.rate;
+      w.strain_rate[1] = rate;
       for (int k : {0, 2})
-        if (k == 0 || path == "triaxial")
+        if (k == 0 || path == LoadingPath::triaxial)
         {
           w.stress_controlled[k] = true;
           w.target_stress[k]     = confining;
@@ -1197,14 +1280,14 @@ PathResult run_path(CellT &cell,
     ref = w.lengths();
     c   = micro::BoundaryControl{};
   }
-  else if (path == "isotropic")
-    c.velocity_gradient = -r.rate * Mat3::Identity();
-  else if (path == "triaxial" || path == "plane strain")
+  else if (path == LoadingPath::isotropic)
+    c.velocity_gradient = -rate * Mat3::Identity();
+  else if (path == LoadingPath::triaxial || path == LoadingPath::plane_strain)
   {
     // plane strain: zz is neither stress controlled nor strained (eps_zz = 0)
-    c.velocity_gradient(1, 1) = -r.rate;
+    c.velocity_gradient(1, 1) = -rate;
     for (int k : {0, 2})
-      if (k == 0 || path == "triaxial")
+      if (k == 0 || path == LoadingPath::triaxial)
       {
         c.stress_controlled[k][k] = true;
         c.target_stress(k, k)     = confining;
@@ -1212,137 +1295,236 @@ PathResult run_path(CellT &cell,
   }
   else // simple shear
   {
-    c.velocity_gradient(0, 1) = r.rate;
+    c.velocity_gradient(0, 1) = rate;
     for (int k : {1, 2})
     {
       c.stress_controlled[k][k] = true;
       c.target_stress(k, k)     = confining;
     }
   }
-  const PathCheckpoint *resume = ckp ? ckp->resume : nullptr;
-  if (resume)
-    cell.import_state(read_cell_state_record(resume->cell)); // its control too
-  else
-    cell.set_control(c);
-  const double strain_per_step = r.rate * cell.time_step();
-  const double total_steps =
-      s.target / (path == "isotropic" ? 3.0 * strain_per_step : strain_per_step);
-  const std::uint64_t every =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(total_steps / s.rows));
-  Mat3 L_last = cell.velocity_gradient(); // of the next step
-  // particle output: the snapshot is taken just before the measured step of
-  // each row, so that its contacts, bridges and forces are that row's
-  std::optional<ParticleSnapshot> pending;
-  if (particles && !resume)
-    pending = snapshot_of(cell);
-  if (!resume)
-    cell.measure_step();
-  const Mat3 e0                 = resume             ? resume->e0
-                                  : has_walls<CellT> ? Mat3::Zero()
-                                                     : cell.measure().strain;
-  const double t0               = resume ? resume->t0 : cell.time();
-  const std::uint64_t n0        = resume ? resume->n0 : cell.steps();
-  std::uint64_t last_checkpoint = cell.steps();
-  bool resuming                 = resume != nullptr;
-  if (resume)
+  return c;
+}
+
+/// One strain-controlled path to the target strain from the current state,
+/// by its steps: the constructor (rate, control, row interval), start (or
+/// resume from a checkpoint), then per row record_row, check_steps,
+/// checkpoint and advance_row.
+template <typename CellT>
+class PathRun
+{
+ public:
+  PathRun(CellT &cell,
+          const LoadingPath path,
+          double confining,
+          const Settings &s,
+          Progress *pr,
+          PathCheckpointing *ckp,
+          ParticleSeries *particles)
+      : cell_(cell)
+      , path_(path)
+      , s_(s)
+      , pr_(pr)
+      , ckp_(ckp)
+      , particles_(particles)
+      , resume_(ckp ? ckp->resume : nullptr)
   {
-    r.rows = resume->rows;
-    L_last = resume->L_last;
-    if (particles) // the outputs of the earlier invocations
-      for (std::size_t k = 0; k < r.rows.size(); k += s.particle_interval)
-        particles->adopt(k, r.rows[k].time);
+    const double rho = cell.parameters().density;
+    r_.rate          = s.rate > 0 ? s.rate
+                                  : s.inertial * std::sqrt(confining / rho) / cell.mean_diameter();
+    const micro::BoundaryControl c =
+        path_control(cell, path, confining, s, r_.rate, ref_);
+    if (resume_)
+      cell.import_state(read_cell_state_record(resume_->cell)); // its control too
+    else
+      cell.set_control(c);
+    const double strain_per_step = r_.rate * cell.time_step();
+    total_steps_ = s.target / (path == LoadingPath::isotropic ? 3.0 * strain_per_step
+                                                              : strain_per_step);
+    every_ =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(total_steps_ / s.rows));
+    L_last_ = cell.velocity_gradient(); // of the next step
   }
-  // n steps to the next row (the last one measured)
-  auto advance_row = [&](const std::uint64_t n)
+
+  PathResult run()
   {
-    if (!particles)
+    start();
+    bool resuming = resume_ != nullptr;
+    while (true)
     {
-      advance(cell, n, L_last);
+      if (resuming)
+      {
+        // the checkpoint was written after this row and its checks
+        resuming = false;
+        advance_row(steps_to_row(progress_of(r_.rows.back().strain)));
+        continue;
+      }
+      const double f = record_row();
+      if (f >= 1.0)
+        break;
+      check_steps();
+      checkpoint();
+      advance_row(steps_to_row(f));
+    }
+    r_.steps = cell_.steps() - n0_;
+    return std::move(r_);
+  }
+
+ private:
+  /// The first measure and the origin of the rows' strain, time and steps
+  /// (or those of the checkpoint, with its rows and particle outputs).
+  void start()
+  {
+    // particle output: the snapshot is taken just before the measured step of
+    // each row, so that its contacts, bridges and forces are that row's
+    if (particles_ && !resume_)
+      pending_ = snapshot_of(cell_);
+    if (!resume_)
+      cell_.measure_step();
+    e0_              = resume_            ? resume_->e0
+                       : has_walls<CellT> ? Mat3::Zero()
+                                          : cell_.measure().strain;
+    t0_              = resume_ ? resume_->t0 : cell_.time();
+    n0_              = resume_ ? resume_->n0 : cell_.steps();
+    last_checkpoint_ = cell_.steps();
+    if (resume_)
+    {
+      r_.rows = resume_->rows;
+      L_last_ = resume_->L_last;
+      if (particles_) // the outputs of the earlier invocations
+        for (std::size_t k = 0; k < r_.rows.size(); k += s_.particle_interval)
+          particles_->adopt(k, r_.rows[k].time);
+    }
+  }
+
+  /// The fraction of the path done at strain e (1: the target).
+  double progress_of(const Mat3 &e) const
+  {
+    if (path_ == LoadingPath::isotropic)
+      return e.trace() / s_.target;
+    if (path_ == LoadingPath::triaxial || path_ == LoadingPath::plane_strain)
+      return e(1, 1) / s_.target;
+    return -2.0 * e(0, 1) / s_.target;
+  }
+
+  /// Steps to the next row at progress f: the row interval, or fewer so as
+  /// not to overshoot the target by more than one step.
+  std::uint64_t steps_to_row(const double f) const
+  {
+    std::uint64_t n        = every_;
+    const double remaining = (1.0 - f) * total_steps_;
+    if (remaining < every_)
+      n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
+    return n;
+  }
+
+  /// n steps to the next row (the last one measured).
+  void advance_row(const std::uint64_t n)
+  {
+    if (!particles_)
+    {
+      advance(cell_, n, L_last_);
       return;
     }
     if (n > 1)
-      advance(cell, n - 1, L_last);
-    pending = snapshot_of(cell);
-    advance(cell, 1, L_last);
-  };
-  auto progress_of = [&](const Mat3 &e)
+      advance(cell_, n - 1, L_last_);
+    pending_ = snapshot_of(cell_);
+    advance(cell_, 1, L_last_);
+  }
+
+  /// The row of the last measure, its particle output and the progress
+  /// report; returns the progress.
+  double record_row()
   {
-    if (path == "isotropic")
-      return e.trace() / s.target;
-    if (path == "triaxial" || path == "plane strain")
-      return e(1, 1) / s.target;
-    return -2.0 * e(0, 1) / s.target;
-  };
-  while (true)
-  {
-    if (resuming)
-    {
-      // the checkpoint was written after this row and its checks
-      resuming               = false;
-      const double f         = progress_of(r.rows.back().strain);
-      const double remaining = (1.0 - f) * total_steps;
-      std::uint64_t n        = every;
-      if (remaining < every)
-        n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
-      advance_row(n);
-      continue;
-    }
-    const micro::CellMeasure &m = cell.measure();
-    Row row                     = measured_row(m, n0, t0, e0);
+    const micro::CellMeasure &m = cell_.measure();
+    Row row                     = measured_row(m, n0_, t0_, e0_);
     if constexpr (has_walls<CellT>)
-      fill_wall_row(cell, ref, e0, row);
+      fill_wall_row(cell_, ref_, e0_, row);
     else
-      fill_wet(cell, L_last, row);
-    r.rows.push_back(row);
+      fill_wet(cell_, L_last_, row);
+    r_.rows.push_back(row);
     const double f          = progress_of(row.strain);
-    const std::size_t index = r.rows.size() - 1;
-    if (particles && pending && (index % s.particle_interval == 0 || f >= 1.0))
+    const std::size_t index = r_.rows.size() - 1;
+    if (particles_ && pending_ && (index % s_.particle_interval == 0 || f >= 1.0))
     {
       // the row's label: its measure is that of the forces at the start of its
       // last step, the state the snapshot shows
-      pending->step = row.step;
-      pending->time = row.time;
-      particles->write(*pending, index, row.time);
+      pending_->step = row.step;
+      pending_->time = row.time;
+      particles_->write(*pending_, index, row.time);
     }
-    if (pr)
+    if (pr_)
     {
       std::ostringstream i;
-      i << path << " step " << row.step << " q/p " << std::setprecision(3)
-        << (row.p > 0 ? row.q / row.p : 0.0) << " I " << row.inertial;
-      pr->update(f, i.str());
+      i << loading_path_name(path_) << " step " << row.step << " q/p "
+        << std::setprecision(3) << (row.p > 0 ? row.q / row.p : 0.0) << " I "
+        << row.inertial;
+      pr_->update(f, i.str());
     }
-    if (f >= 1.0)
-      break;
-    if (cell.steps() - n0 > s.max_steps)
+    return f;
+  }
+
+  /// Throws when the path has run Control/Max steps.
+  void check_steps() const
+  {
+    if (cell_.steps() - n0_ > s_.max_steps)
     {
       std::ostringstream e;
-      e << "rve: " << path << " path did not reach Loading/Target strain = " << s.target
-        << " within Control/Max steps = " << s.max_steps << " steps";
+      e << "rve: " << loading_path_name(path_)
+        << " path did not reach Loading/Target strain = " << s_.target
+        << " within Control/Max steps = " << s_.max_steps << " steps";
       throw std::runtime_error(e.str());
     }
-    if (ckp && ckp->interval > 0 && cell.steps() - last_checkpoint >= ckp->interval)
-    {
-      last_checkpoint   = cell.steps();
-      PathCheckpoint ck = ckp->fixed;
-      append_cell_state(cell.export_state(), ck.cell);
-      ck.rows           = r.rows;
-      ck.e0             = e0;
-      ck.L_last         = L_last;
-      ck.t0             = t0;
-      ck.n0             = n0;
-      ck.particle_steps = ckp->particle_steps_before_path;
-      ck.wall_before    = ckp->fixed.wall_before + ckp->wall_seconds();
-      write_path_checkpoint(ckp->file, ckp->temp, ckp->fingerprint, ck);
-    }
-    std::uint64_t n = every;
-    // do not overshoot the target by more than one step
-    const double remaining = (1.0 - f) * total_steps;
-    if (remaining < every)
-      n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(remaining)));
-    advance_row(n);
   }
-  r.steps = cell.steps() - n0;
-  return r;
+
+  /// The path checkpoint, when its interval has passed.
+  void checkpoint()
+  {
+    if (ckp_ && ckp_->interval > 0 && cell_.steps() - last_checkpoint_ >= ckp_->interval)
+    {
+      last_checkpoint_  = cell_.steps();
+      PathCheckpoint ck = ckp_->fixed;
+      append_cell_state(cell_.export_state(), ck.cell);
+      ck.rows           = r_.rows;
+      ck.e0             = e0_;
+      ck.L_last         = L_last_;
+      ck.t0             = t0_;
+      ck.n0             = n0_;
+      ck.particle_steps = ckp_->particle_steps_before_path;
+      ck.wall_before    = ckp_->fixed.wall_before + ckp_->wall_seconds();
+      write_path_checkpoint(ckp_->file, ckp_->temp, ckp_->fingerprint, ck);
+    }
+  }
+
+  CellT &cell_;
+  const LoadingPath path_;
+  const Settings &s_;
+  Progress *const pr_;
+  PathCheckpointing *const ckp_;
+  ParticleSeries *const particles_;
+  const PathCheckpoint *const resume_; ///< continue this one (or null)
+  PathResult r_;
+  micro::Vec3 ref_; ///< wall lengths at the start (a wall box)
+  double total_steps_  = 0;
+  std::uint64_t every_ = 1; ///< DEM steps per row
+  Mat3 L_last_;             ///< velocity gradient of the next step
+  std::optional<ParticleSnapshot> pending_;
+  Mat3 e0_;
+  double t0_                     = 0;
+  std::uint64_t n0_              = 0;
+  std::uint64_t last_checkpoint_ = 0;
+};
+
+/// One strain-controlled path to the target strain from the current state.
+template <typename CellT>
+PathResult run_path(CellT &cell,
+                    const LoadingPath path,
+                    double confining,
+                    const Settings &s,
+                    Progress *pr,
+                    PathCheckpointing *ckp    = nullptr,
+                    ParticleSeries *particles = nullptr)
+{
+  return PathRun<CellT>(cell, path, confining, s, pr, ckp, particles).run();
 }
 
 /// The suctions of Loading/Path = suction, in order: each leg from the
@@ -1667,7 +1849,7 @@ DryCalibration calibrate_dry(const micro::Cell<S> &base,
     micro::Cell<S> cell = base;
     consolidate(cell, pc, s, nullptr);
     const std::vector<Row> rows =
-        run_path(cell, calibration_test_name(test), pc, s, nullptr).rows;
+        run_path(cell, calibration_path(test), pc, s, nullptr).rows;
     peaks.push_back(summarise(rows));
     stiffness.push_back(secant_of(rows, test));
   }
@@ -1815,7 +1997,7 @@ bool RveRun::read_restart(const std::string &dir)
 {
   if (dir.empty())
     return true;
-  if (s.path == "calibration" || s.path == "suction" || s.walls)
+  if (s.path == LoadingPath::calibration || s.path == LoadingPath::suction || s.walls)
     throw InputError("rve --restart: Loading/Path = calibration or suction and "
                      "Cell/Boundary = walls write no checkpoints");
   const fs::path file = fs::path(dir) / "checkpoint.h5";
@@ -1895,7 +2077,7 @@ template <class C>
 Json RveRun::head_summary(const C &base) const
 {
   Json hj;
-  hj["path"]             = s.path;
+  hj["path"]             = loading_path_name(s.path);
   hj["spheres"]          = base.size();
   hj["time_step"]        = json_number(base.time_step());
   hj["density_scaled"]   = json_number(s.cell.density);
@@ -1942,7 +2124,7 @@ void RveRun::run_cell(C &base)
   const Json hj          = head_summary(base);
   summary                = resume ? parse_summary_head(resume->head) : hj;
   const std::string head = summary.dump(); // what a checkpoint holds
-  if (s.path != "calibration")
+  if (s.path != LoadingPath::calibration)
     run_loading_path(base, head);
   else
     run_calibration(base);
@@ -1989,10 +2171,10 @@ void RveRun::run_loading_path(const C &base, const std::string &head)
   std::vector<std::uint64_t> level_steps;
   if constexpr (std::is_same_v<C, micro::WetCell>)
   {
-    if (s.path == "suction")
+    if (s.path == LoadingPath::suction)
       r = run_suction_path(cell, s, s.confining, &pl, &level_steps);
   }
-  if (s.path != "suction")
+  if (s.path != LoadingPath::suction)
     r = run_path(cell, s.path, s.confining, s, &pl, &ckp, new_series("particles"));
   pl.done();
   particle_steps += r.steps * cell.size();
@@ -2003,9 +2185,9 @@ void RveRun::run_loading_path(const C &base, const std::string &head)
   summary["porosity_after_consolidation"] = json_number(porosity0);
   summary["steps"]                        = r.steps;
   summary["remaps"]                       = cell.remaps();
-  add_path(summary, ps, s.path == "plane strain");
+  add_path(summary, ps, s.path == LoadingPath::plane_strain);
   add_wet(summary, r.rows, s.bridges);
-  if (s.path == "suction")
+  if (s.path == LoadingPath::suction)
     add_suction_path(summary, r.rows, s, level_steps);
   add_lode_limit_states(summary, lode_series(r.rows));
   if (!s.save_as.empty())
@@ -2031,7 +2213,7 @@ void RveRun::run_calibration(const C &base)
                     std::to_string(s.calibration.size()));
     particle_steps += consolidate(cell, pc, s, &pr) * cell.size();
     PathResult r = run_path(cell,
-                            calibration_test_name(s.calibration_test),
+                            calibration_path(s.calibration_test),
                             pc,
                             s,
                             &pr,

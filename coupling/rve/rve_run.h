@@ -45,6 +45,23 @@ struct MohrCoulombFit
   double rms_residual   = 0; ///< root mean square of q - fit or t - fit [Pa]
 };
 
+/// Loading/Path of rve: parsed once from its selection.
+enum class LoadingPath
+{
+  isotropic,    ///< eps_xx = eps_yy = eps_zz rate imposed
+  triaxial,     ///< sigma_xx = sigma_zz held, eps_yy rate imposed
+  plane_strain, ///< sigma_xx held, eps_zz = 0, eps_yy rate imposed
+  simple_shear, ///< dv_x/dy imposed, sigma_yy = sigma_zz held
+  calibration,  ///< the Calibration test at each Calibration pressure
+  suction       ///< the Suction path at the held isotropic stress
+};
+
+/// "isotropic" | "triaxial" | "plane strain" | "simple shear" |
+/// "calibration" | "suction" to the enum; throws std::invalid_argument.
+LoadingPath loading_path(const std::string &name);
+/// The enum's name as in the parameter files.
+std::string loading_path_name(LoadingPath p);
+
 /// The test whose peaks a calibration fits.
 enum class CalibrationTest
 {
@@ -56,6 +73,8 @@ enum class CalibrationTest
 CalibrationTest calibration_test(const std::string &name);
 /// The enum's name as in the parameter files.
 std::string calibration_test_name(CalibrationTest t);
+/// The loading path of a calibration test.
+LoadingPath calibration_path(CalibrationTest t);
 
 /// Least-squares line through (p, q) mapped to phi and c (docs/physics.md §1).
 /// Throws std::invalid_argument for fewer than 2 points or equal pressures.

@@ -447,9 +447,9 @@ def main():
     box_d_study = box_d * (STUDY["spheres"] / nsph) ** (1 / 3) if box_d else None
     res = {
         "spheres": nsph, "seeds": seeds, "mode": a.mode, "processor": info0.get("cpu"),
-        "parameters": {k: prm.get(k) for k in (
+        "parameters": {k: prm.get(k, prm.get(k.replace("Inter-particle friction angle", "Friction angle"))) for k in (
             "Packing/D50", "Packing/Size ratio", "Packing/Pressure", "Packing/Target porosity", "Material/Density",
-            "Material/Young modulus", "Material/Stiffness ratio", "Material/Friction angle", "Material/Damping",
+            "Material/Young modulus", "Material/Stiffness ratio", "Material/Inter-particle friction angle", "Material/Damping",
             "Loading/Inertial number", "Capillary bridges/Surface tension", "Capillary bridges/Contact angle",
             "Capillary bridges/Model", "Cell/Wall compaction friction")},
         "study": STUDY, "tolerances": TOL,
@@ -728,7 +728,7 @@ def write_report(a, R, cases0, cmp_res):
           f"{g(R['wall_box_width_diameters_study'], 3)} D50 wide, so its wall layer weighs "
           f"{g(R['wall_layer_weight_ratio_to_study'], 2)}× less (the layer's share falls as 1/width).")
     w(f"- Contacts: linear, kn = 2 E R1R2/(R1+R2) with E = {float(P['Material/Young modulus']) / 1e6:g} MPa, ks/kn = "
-      f"{P['Material/Stiffness ratio']}, inter-particle friction angle {P['Material/Friction angle']}°, local damping "
+      f"{P['Material/Stiffness ratio']}, inter-particle friction angle {P.get('Material/Inter-particle friction angle', P.get('Material/Friction angle'))}°, local damping "
       f"{P['Material/Damping']}; walls frictionless, dry (no bridges with walls).")
     w(f"- Loading at inertial number {P['Loading/Inertial number']}: triaxial with σ_xx = σ_zz held; simple shear "
       "∂v_x/∂y imposed, σ_yy = σ_zz held, ε_xx = 0 (strains: run.sh).")

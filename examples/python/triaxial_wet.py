@@ -52,7 +52,7 @@ SETTINGS = {
     "Material/Density": "2650",
     "Material/Young modulus": "1e8",
     "Material/Stiffness ratio": "0.5",
-    "Material/Friction angle": "26.565",
+    "Material/Inter-particle friction angle": "26.565",
     "Material/Damping": "0.2",
     "Loading/Path": "triaxial",
     "Loading/Confining pressure": "10e3",
@@ -146,7 +146,7 @@ def main():
     # 1. the packing, generated dry as rve's Packing/Source = generate
     contact = uf.Contact(youngs_modulus=value("Material/Young modulus"),
                          stiffness_ratio=value("Material/Stiffness ratio"),
-                         friction=math.tan(value("Material/Friction angle") * math.pi / 180))
+                         friction=math.tan(value("Material/Inter-particle friction angle") * math.pi / 180))
     packing, report = uf.generate_packing(
         n_spheres=int(SETTINGS["Packing/Number of spheres"]), d50=value("Packing/D50"),
         size_ratio=value("Packing/Size ratio"), seed=int(SETTINGS["Packing/Seed"]),

@@ -244,6 +244,13 @@ double MaterialParameters::unit_weight_at(const double suction,
                     porosity * degree_of_saturation_at(suction) * water_density);
 }
 
+double MaterialParameters::unit_weight_at_saturation(const double saturation,
+                                                     const double gravity) const
+{
+  return gravity *
+         ((1.0 - porosity) * solid_density + porosity * saturation * water_density);
+}
+
 double MaterialParameters::apparent_cohesion(const double suction) const
 {
   return suction_stress(suction) * std::tan(friction_angle * pi / 180.0);

@@ -65,6 +65,9 @@ struct MaterialParameters
   /// Unit weight at suction s, gamma(s) = g [(1 - n) rho_s + n S_r(s) rho_w]
   /// [N/m^3].
   double unit_weight_at(double suction, double gravity = 9.81) const;
+  /// Unit weight at degree of saturation S_r [-] in [0, 1], g [(1 - n) rho_s +
+  /// n S_r rho_w] [N/m^3] (a DEM cell's own S_r).
+  double unit_weight_at_saturation(double saturation, double gravity = 9.81) const;
   /// Apparent cohesion of the suction stress at suction s, p_s(s) tan(phi)
   /// [Pa] (docs/physics.md §4).
   double apparent_cohesion(double suction) const;

@@ -19,6 +19,7 @@
 //      different partition changes the order of MUMPS's and the assembly's
 //      floating-point sums, nothing else), and the same number of Newton
 //      iterations. Run at 1 and 2 ranks by ctest.
+//  (c) The same with explicit dynamics (below).
 #include "macro/materials/mohr_coulomb.h"
 #include "macro/mesh.h"
 #include "macro/problem.h"
@@ -125,36 +126,85 @@ TEST(MacroRepartition, WeightsBalancedToOneCell)
     EXPECT_EQ(moved, 0u);
 }
 
+namespace
+{
+/// The footing reactions of three settlement steps, with or without a
+/// repartitioning after each (weights alternating, so that cells move every
+/// time); `s` picks the solution strategy.
+std::vector<double> three_steps(const macro::ProblemSettings<2> &s,
+                                const bool repartition,
+                                std::vector<unsigned int> &its,
+                                unsigned int &moved)
+{
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  macro::Problem<2> problem(comm, s);
+  build(problem);
+  macro::LoadStage stage;
+  stage.settlement           = [](double l) { return 0.015 * l; };
+  stage.control.initial_step = stage.control.max_step = 1.0 / 3.0;
+  stage.control.growth                                = 1.0;
+  stage.control.max_new_failure_share                 = 1.0;
+  std::vector<double> r;
+  moved = 0;
+  problem.run_stage(stage,
+                    [&](const macro::StepInfo &i)
+                    {
+                      r.push_back(i.reaction);
+                      its.push_back(i.newton_iterations);
+                      if (repartition)
+                      {
+                        const bool heavy = i.step % 2 == 1;
+                        moved += problem.repartition([heavy](const Cell &c)
+                                                     { return weight(c, heavy); },
+                                                     factory());
+                      }
+                    });
+  return r;
+}
+} // namespace
+
+// (c) Explicit dynamics through a repartitioning: the nodal velocity and the
+// stage's lumped mass move with the cells. Three load steps of 40 time steps
+// with no hold (the nodes still move at each step's end, so a velocity reset
+// to rest, as before Dec 25, 2026, moves the next reaction by percents) give
+// the reactions of the run without repartitioning to 1e-8 relative (round-off
+// of the other partition's sums only).
+TEST(MacroRepartition, ExplicitSameResultAsWithout)
+{
+  auto s                                   = settings();
+  s.solver.strategy                        = macro::SolutionStrategy::explicit_dynamics;
+  s.solver.explicit_dynamics.substeps      = 40;
+  s.solver.explicit_dynamics.tolerance     = 0.0;
+  s.solver.explicit_dynamics.hold_substeps = 0;
+  std::vector<unsigned int> its_a, its_b;
+  unsigned int moved_a = 0, moved_b = 0;
+  const auto a = three_steps(s, false, its_a, moved_a);
+  const auto b = three_steps(s, true, its_b, moved_b);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), a.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+  {
+    EXPECT_NEAR(b[k], a[k], 1e-8 * std::abs(a[k])) << "step " << k + 1;
+    worst = std::max(worst, std::abs(b[k] - a[k]) / std::abs(a[k]));
+  }
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::printf("explicit: reactions with/without repartitioning: max rel. difference "
+                "%.3g, %u cells moved\n",
+                worst,
+                moved_b);
+  if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 2)
+  {
+    EXPECT_GT(moved_b, 0u) << "the test must move cells";
+  }
+}
+
 TEST(MacroRepartition, SameResultAsWithout)
 {
   const MPI_Comm comm = MPI_COMM_WORLD;
   const auto run =
       [&](const bool repartition, std::vector<unsigned int> &its, unsigned int &moved)
-  {
-    macro::Problem<2> problem(comm, settings());
-    build(problem);
-    macro::LoadStage stage;
-    stage.settlement           = [](double l) { return 0.015 * l; };
-    stage.control.initial_step = stage.control.max_step = 1.0 / 3.0;
-    stage.control.growth                                = 1.0;
-    stage.control.max_new_failure_share                 = 1.0;
-    std::vector<double> r;
-    moved = 0;
-    problem.run_stage(stage,
-                      [&](const macro::StepInfo &i)
-                      {
-                        r.push_back(i.reaction);
-                        its.push_back(i.newton_iterations);
-                        if (repartition)
-                        {
-                          const bool heavy = i.step % 2 == 1;
-                          moved += problem.repartition([heavy](const Cell &c)
-                                                       { return weight(c, heavy); },
-                                                       factory());
-                        }
-                      });
-    return r;
-  };
+  { return three_steps(settings(), repartition, its, moved); };
   std::vector<unsigned int> its_a, its_b;
   unsigned int moved_a = 0, moved_b = 0;
   const auto a = run(false, its_a, moved_a);

@@ -95,6 +95,35 @@ for d in ["s1", "s3", "r1b"]:
             assert np.array_equal(a, b), (d, k)
 print("ok   histories.h5: %d steps x %d points, layout, total = effective - p_s I, restarts equal" % (S, P))
 PY
+# Explicit dynamics restarts bit for bit: the checkpoint holds the nodal
+# velocities, the stage's lumped masses and the energies (/dynamics). The
+# continuum footing with Macro/Solution strategy = explicit, 2.5 mm load steps
+# of 50 time steps and a 0.5 % hold (the steps end while the nodes still move,
+# so a restart from rest would differ), split after 2 of its 4 steps.
+# Reference: the same run uninterrupted. Tolerance: identical curve.csv outside
+# wall time. Before the fix the restarted step 3 differed in the 4th digit.
+ex=(--set "Loading/Self weight=false" --set "Macro/Solution strategy=explicit"
+    --set "Macro/Explicit substeps=50" --set "Macro/Explicit tolerance=0.005"
+    --set "Macro/Explicit hold substeps=400" --set "Loading/Maximum settlement=0.01"
+    --set "Loading/Stop at peak=false" --set "Loading/Initial step=0.25"
+    --set "Loading/Maximum step=0.25" --set "Loading/Minimum step=0.25")
+run 2 ex_full "${ex[@]}" > ex_full.log 2>&1 || { echo "FAIL explicit run exit $?"; tail -5 ex_full.log; fail=1; }
+run 2 ex_split "${ex[@]}" --set "Output/Stop after steps=2" > ex_a.log 2>&1 \
+  || { echo "FAIL explicit run stopped after 2 steps"; tail -5 ex_a.log; fail=1; }
+run 2 ex_split "${ex[@]}" --restart ex_split > ex_b.log 2>&1 \
+  || { echo "FAIL explicit restart exit $?"; tail -5 ex_b.log; fail=1; }
+python3 - <<'PY' || fail=1
+import csv
+def curve(d):
+    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(l for l in open(d + "/curve.csv") if l[:1] != "#")]
+a, b = curve("ex_full"), curve("ex_split")
+assert len(a) == 4, len(a)
+moving = [float(r["kinetic_energy_ratio"]) for r in a]
+assert moving[1] > 0, "the checkpointed step ended at rest: the test could not fail"
+for i, (x, y) in enumerate(zip(a, b)):
+    assert x == y, ("row", i, {k: (x[k], y[k]) for k in x if x[k] != y[k]})
+print("ok   explicit restart after 2 of 4 steps, 2 ranks: curve.csv identical (kinetic/work at the split %.2g)" % moving[1])
+PY
 # Bad checkpoints: clear errors naming the file, exit status non-zero.
 mkdir -p trunc junk other
 head -c 20000 s3/checkpoint.h5 > trunc/checkpoint.h5

@@ -217,3 +217,44 @@ TEST(DemParameters, TemplateCellFollowsTheMicroEntries)
   EXPECT_DOUBLE_EQ(std::get<0>(cell.pair_params()).friction, 0.3);
   EXPECT_NEAR(report.pressure, 50e3, 0.01 * 50e3);
 }
+
+TEST(DemParameters, NewNamesAndDeprecatedAliasesAreOneEntry)
+{
+  // The cell's vocabulary (docs/architecture.md): the envelope's friction angle
+  // and cohesion of Coupling and the grains' friction coefficient of Micro,
+  // under their names and under the old ones (deprecated aliases, also for set()).
+  auto read = [](const std::string &input)
+  {
+    dealii::ParameterHandler prm;
+    declare(prm);
+    prm.parse_input_from_string(input);
+    return std::make_pair(parse_coupling_parameters(prm), parse_micro_parameters(prm));
+  };
+  const auto [c_new, m_new] = read("subsection Coupling\n"
+                                   "  set Envelope friction angle = 35\n"
+                                   "  set Envelope cohesion = 2e3\n"
+                                   "end\n"
+                                   "subsection Micro\n"
+                                   "  set Inter-particle friction coefficient = 0.3\n"
+                                   "end\n");
+  const auto [c_old, m_old] = read("subsection Coupling\n"
+                                   "  set Friction angle = 35\n"
+                                   "  set Cohesion = 2e3\n"
+                                   "end\n"
+                                   "subsection Micro\n"
+                                   "  set Friction coefficient = 0.3\n"
+                                   "end\n");
+  EXPECT_EQ(c_new.friction_angle, 35.0 * M_PI / 180.0);
+  EXPECT_EQ(c_new.friction_angle, c_old.friction_angle);
+  EXPECT_EQ(c_new.cohesion, 2e3);
+  EXPECT_EQ(c_new.cohesion, c_old.cohesion);
+  EXPECT_EQ(m_new.contact.friction, 0.3);
+  EXPECT_EQ(m_new.contact.friction, m_old.contact.friction);
+
+  dealii::ParameterHandler prm;
+  declare(prm);
+  prm.enter_subsection("Coupling");
+  prm.set("Friction angle", "40");
+  EXPECT_EQ(prm.get("Envelope friction angle"), "40");
+  prm.leave_subsection();
+}

@@ -19,6 +19,13 @@
 //     loads into a point made from the 2 kPa cell with the same next trial
 //     (bit for bit).
 //  4. A dry point cannot follow (set_suction returns false).
+//  5. The point's own degree of saturation (degree_of_saturation(), which the
+//     unit weight follows) is its committed cell's S_r = V_l / V_voids of the
+//     wet record (PointRecord::degree_of_saturation, exact) and in (0, 1);
+//     after set_suction(1.9 kPa) it is the S_r of the cell re-formed at that
+//     suction (not the committed one: the bridges' volume depends on s), it is
+//     kept by commit() (the record agrees) and undone by revert(); a dry point
+//     has none (negative: Material's S_r applies).
 #include "unit/coupling_dem_fixture.h"
 
 #include <gtest/gtest.h>
@@ -125,4 +132,31 @@ TEST(DemSuctionChange, DryPointCannotFollow)
 {
   DryMaterialPoint p(prepared_cell(), control());
   EXPECT_FALSE(p.set_suction(1e3));
+}
+
+TEST(DemSuctionChange, OwnDegreeOfSaturation)
+{
+  WetMaterialPoint p(wet_cell(), control(), s0);
+  PointRecord rec;
+  p.record(rec);
+  const double sr0 = p.degree_of_saturation();
+  std::printf("S_r %.6g at %g Pa\n", sr0, s0);
+  EXPECT_EQ(sr0, rec.degree_of_saturation);
+  EXPECT_GT(sr0, 0.0);
+  EXPECT_LT(sr0, 1.0);
+  ASSERT_TRUE(p.set_suction(s1));
+  const double sr1 = p.degree_of_saturation();
+  std::printf("S_r %.6g at %g Pa (re-formed cell)\n", sr1, s1);
+  EXPECT_NE(sr1, sr0);
+  p.revert();
+  EXPECT_EQ(p.degree_of_saturation(), sr0);
+  ASSERT_TRUE(p.set_suction(s1));
+  p.trial(macro::Strain3());
+  p.commit();
+  p.record(rec);
+  EXPECT_EQ(p.degree_of_saturation(), rec.degree_of_saturation);
+  EXPECT_NE(p.degree_of_saturation(), sr0);
+
+  DryMaterialPoint d(prepared_cell(), control());
+  EXPECT_LT(d.degree_of_saturation(), 0.0);
 }

@@ -45,15 +45,15 @@ cat > bad.ucd <<'UCD'
 UCD
 printf 'subsection Macro\n  set Mesh file = bad.ucd\nend\nsubsection Loading\n  set Self weight = false\nend\nsubsection Output\n  set Directory = o3\nend\n' > mesh.prm
 check "inverted mesh cell" nonzero "mesh" o3 "$bin/fe2" mesh.prm
-# suction stages (examples/slope/slope_wetting_continuum.prm, slope_fe2.prm)
+# suction stages (examples/slope/slope_wetting_linear.prm, slope_fe2.prm)
 ex=$2/examples
-sed -e 's/Final suction *= *0/Final suction = -5e3/' -e 's|out/slope_wetting_continuum|o4|' \
-  "$ex/slope/slope_wetting_continuum.prm" > negative.prm
+sed -e 's/Final suction *= *0/Final suction = -5e3/' -e 's|out/slope_wetting_linear|o4|' \
+  "$ex/slope/slope_wetting_linear.prm" > negative.prm
 check "negative final suction: entry" 2 "Final suction" o4 "$bin/fe2" negative.prm
 check "negative final suction: file" 2 "negative.prm" o4 "$bin/fe2" negative.prm
 check "negative final suction: range" 2 "Double 0\.\.\.MAX_DOUBLE" o4 "$bin/fe2" negative.prm
 check "negative final suction (--set): range" 2 "Double 0\.\.\.MAX_DOUBLE" o4 "$bin/fe2" \
-  "$ex/slope/slope_wetting_continuum.prm" --output o4 --set "Loading/Final suction=-5e3"
+  "$ex/slope/slope_wetting_linear.prm" --output o4 --set "Loading/Final suction=-5e3"
 # D50 = 20 um: s* = s R / gamma = 0.027 at 200 Pa, below Table smallest s* = 0.1
 sstar=(--output o5 --set "Coupling/Fidelity=continuum" --set "Loading/Type=suction change"
        --set "Loading/Final suction=200" --set "Capillary bridges/Table cache directory=")
@@ -67,6 +67,6 @@ check "FE² suction stage below Minimum suction: entry" 2 "Loading/Final suction
 check "FE² suction stage below Minimum suction: range" 2 "Minimum suction = 100 Pa" o7 "$bin/fe2" "$ex/slope/slope_fe2.prm" "${full[@]}"
 check "adaptive suction stage" 2 "material, continuum or full" o7 "$bin/fe2" "$ex/slope/slope_fe2.prm" \
   --output o7 --set "Coupling/Fidelity=adaptive" --set "Loading/Type=suction change"
-check "water table stage on a uniform field" 2 "Suction distribution" o6 "$bin/fe2" "$ex/slope/slope_wetting_continuum.prm" \
+check "water table stage on a uniform field" 2 "Suction distribution" o6 "$bin/fe2" "$ex/slope/slope_wetting_linear.prm" \
   --output o6 --set "Loading/Suction change=water table"
 exit $fail

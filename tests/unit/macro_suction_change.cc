@@ -24,7 +24,7 @@ macro::MohrCoulombParameters soil()
   return p;
 }
 
-// p_s(s) = s / 2 (the table of examples/slope/slope_wetting_continuum.prm)
+// p_s(s) = s / 2 (the table of examples/slope/slope_wetting_linear.prm)
 const macro::SuctionStress half = macro::SuctionStress::parse("0:0, 200e3:100e3");
 } // namespace
 
@@ -131,4 +131,58 @@ TEST(SuctionChange, StageFields)
   ld.final_suction        = 10e3;
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-2.9, 0.5, 1000.0), 10e3);
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-3.1, 0.5, 1000.0), 100e3);
+}
+
+// Suction path = geometric (uniform change): s = s0^(1 - lambda) s1^lambda, by
+// hand for 100 -> 2 kPa: s(0.5) = sqrt(100e3 * 2e3) = 14142.136 Pa, s(0.25) =
+// 100e3 * 50^(-1/4) = 37606.031 Pa, the ends exact; equal steps are equal ratios.
+TEST(SuctionChange, GeometricPath)
+{
+  macro::LoadingParameters ld;
+  ld.type          = "suction change";
+  ld.suction       = 100e3;
+  ld.final_suction = 2e3;
+  ld.suction_path  = "geometric";
+  EXPECT_DOUBLE_EQ(ld.suction_change_at(-1.0, 0.0, 1000.0), 100e3);
+  EXPECT_NEAR(ld.suction_change_at(-1.0, 0.5, 1000.0), 14142.136, 1e-3);
+  EXPECT_NEAR(ld.suction_change_at(0.0, 0.25, 1000.0), 37606.031, 1e-3);
+  EXPECT_DOUBLE_EQ(ld.suction_change_at(0.0, 1.0, 1000.0), 2e3);
+  EXPECT_NEAR(
+      ld.suction_change_at(0.0, 0.3, 1000.0) / ld.suction_change_at(0.0, 0.2, 1000.0),
+      ld.suction_change_at(0.0, 0.9, 1000.0) / ld.suction_change_at(0.0, 0.8, 1000.0),
+      1e-12);
+}
+
+// Bad input: geometric with a zero final suction, or with a water table, is
+// an error naming the entries (parse_parameters).
+TEST(SuctionChange, GeometricPathBadInput)
+{
+  auto parse = [](const std::string &entries)
+  {
+    dealii::ParameterHandler prm;
+    macro::LoadingParameters::declare_parameters(prm);
+    prm.parse_input_from_string("subsection Loading\n set Type = suction change\n" +
+                                entries + "end\n");
+    macro::LoadingParameters ld;
+    ld.parse_parameters(prm);
+  };
+  EXPECT_NO_THROW(
+      parse(" set Suction = 100e3\n set Final suction = 2e3\n set Suction path = "
+            "geometric\n"));
+  try
+  {
+    parse(
+        " set Suction = 100e3\n set Final suction = 0\n set Suction path = geometric\n");
+    FAIL() << "no error";
+  }
+  catch (const std::invalid_argument &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Loading/Final suction"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("> 0 Pa"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(
+      parse(" set Suction distribution = hydrostatic\n set Suction change = water "
+            "table\n set Suction path = geometric\n"),
+      std::invalid_argument);
 }

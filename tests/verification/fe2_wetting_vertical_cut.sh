@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A vertical cut that fails by wetting (examples/slope/slope_wetting_continuum.prm:
+# A vertical cut that fails by wetting (examples/slope/slope_wetting_linear.prm:
 # c' = 0, phi' = psi = 30 deg, H = 3 m, FE_Q(2) with reduced 2x2 integration,
 # Global refinements = 1: 512 cells; suction steps of 0.005 of the stage, i.e.
 # 0.5 kPa). It stands at gravity factor 1 at a
@@ -29,7 +29,7 @@ set -u
 bin=$1; src=$2; work=$3
 mkdir -p "$work"; cd "$work" || exit 1
 rm -rf m512 m128
-prm=$src/examples/slope/slope_wetting_continuum.prm
+prm=$src/examples/slope/slope_wetting_linear.prm
 common=(--set "Output/Write fields=false" --set "Output/Histories=false")
 "$bin/fe2" "$prm" --output m512 "${common[@]}" --set "Macro/Global refinements=1" > m512.log 2>&1 \
   || { echo "FAIL run m512"; tail -5 m512.log; exit 1; }
@@ -39,7 +39,7 @@ grep "failure suction" m512.log m128.log
 python3 - <<'PY'
 import json, math, sys
 m512 = json.load(open("m512/summary.json")); m128 = json.load(open("m128/summary.json"))
-# the example's tables (examples/slope/slope_wetting_continuum.prm)
+# the example's tables (examples/slope/slope_wetting_linear.prm)
 H, phi, g = 3.0, math.radians(30.0), 9.81
 n, rho_s, rho_w = 0.4, 2650.0, 1000.0
 Ns = 6.687  # Chen (1975) log-spiral bound at 30 deg (macro/limit_analysis.h)
