@@ -15,23 +15,34 @@ The model, per load step of a run
     t_step = t_dem + t_macro + t_comm
 
     t_dem   = T_pp * c_trial(S) * 4 * L_max(N_c, P)          (the busiest rank's cells)
-    t_macro = n_it * (a_asm * 4 * L_max_count + t_solve(n_dofs, P))   Newton
-            = n_ts * a_asm * 4 * L_max_count + t_mass                 explicit
-    t_comm  = n_msg * alpha * ceil(log2 P)                    (latency of allreduces)
+    t_macro = T_pp * a_asm * 4 * ceil(N_c / P) + n_it * t_it(n_dofs, P)     Newton
+            = n_ts * a_asm * 4 * ceil(N_c / P)                               explicit
+    t_comm  = (n_it * m_N  or  n_ts * m_E) * alpha * ceil(log2 P)    (allreduce latency)
 
     wall    = t_setup(S) + n_steps * t_step
 
 with
     N_c = N / 4             mesh cells (Q2, 2 x 2 reduced quadrature: 4 points a cell;
-                            a cell is the unit of the partition)
+                            a cell is the unit of the partition, so at most N_c ranks
+                            have work)
     T_pp                    DEM trials per point per load step (Newton: iterations,
-                            line-search evaluations; explicit: one per time step)
-    c_trial(S)              CPU seconds of one trial at S spheres per cell:
-                            (DEM steps per trial at S) * (CPU s per DEM step at S)
-    L_max(N_c, P)           the cost of the busiest rank in mean-cell units: N_c / P
-                            times the imbalance (below); L_max_count = ceil(N_c / P)
+                            line-search evaluations and cut attempts; explicit: one a
+                            time step), from the measured runs
+    c_trial(S)              seconds of one trial at S spheres per cell:
+                            Newton: KAPPA * (DEM steps per trial at S) * (CPU s per DEM
+                            step at S, trial_cost), the steps per trial at 150 from the
+                            footing run and their growth to S from trial_cost; KAPPA =
+                            the 1 x 1 check run's measured load-step time over the
+                            model's prediction without it (1.20: what a DEM step costs
+                            inside FE² beyond the benchmark's CPU time);
+                            explicit: the trial time measured inside the FE² slope at
+                            150 spheres, times the short trials' per-step cost ratio
+    L_max(N_c, P)           the busiest rank's cost in mean-cell units (imbalance below)
+    a_asm                   assembly without DEM per point evaluation
+    t_it(n_dofs, P)         one macro Newton iteration (continuum assembly + MUMPS):
+                            a n^beta on 1 rank (fitted), / min(P, n/2e4)^gamma
     n_it, n_ts              Newton iterations / explicit time steps per load step
-    n_dofs = 2 N + O(sqrt N)   (Q2 in 2D: about 8 dofs per cell; measured below)
+    n_dofs = 2 N + 4 sqrt(N)   (Q2 in 2D: 182 dofs at 72 points, 148,610 at 73,728)
 
 Imbalance. With the cost-weighted repartitioning of the code (`Coupling/Repartition
 every`, docs/fe2.md) p4est balances the summed cell weights of the previous steps to
@@ -58,20 +69,33 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 # --------------------------------------------------------------------------------------
 # MEASURED inputs
 # --------------------------------------------------------------------------------------
-# (1) Cost of one DEM trial, benchmarks/trial_cost.cc, Dec 25, 2026, 04:31-04:34 UTC and
-# 04:5x UTC (two series, see the note), load 6-8 (two FE² runs and builds of other
-# sessions beside it): the footing_fe2.prm cells (Micro, Coupling: damping relaxation,
-# tolerance 1e-3; wet: table bridges at 20 kPa suction) prepared to 20 kPa, 3 steps of
-# the plane-strain path x 4 trials. Thread CPU time per trial [s] and DEM steps per
-# trial, means of the two series (filled in from the note's table).
+# (1) Cost of one DEM trial, benchmarks/trial_cost.cc, Dec 25, 2026, two series (04:31-04:34
+# UTC in the order 150, 500, 1000 spheres; 04:45-04:52 UTC in the reverse order), load
+# average 6-10 (two FE² runs of the lead and builds of other sessions beside them):
+#   trial_cost examples/footing/footing_fe2.prm --spheres 150,500,1000 --scenes dry,wet
+#       --methods damping --reference damping --steps 3 --iterations 4
+# the footing_fe2.prm cells (Micro, Coupling: damping relaxation, tolerance 1e-3; wet:
+# table bridges at 20 kPa suction) prepared to 20 kPa, 3 steps of the plane-strain path
+# x 4 trials = 12 trials a row. Thread CPU time per trial (the mean of the two series,
+# which differ by at most 6.6 %) and DEM steps per trial (the same in both series).
 TRIAL_COST = {
     # (scene, spheres): (cpu_s_per_trial, dem_steps_per_trial)
-    ("dry", 150): (12216.5e-6, 1136.3),
-    ("wet", 150): (23473.0e-6, 1209.2),
-    ("dry", 500): (39993.7e-6, 1109.1),
-    ("wet", 500): (84294.7e-6, 1264.6),
-    ("dry", 1000): (105806.0e-6, 1395.8),
-    ("wet", 1000): (196254.3e-6, 1467.1),
+    ("dry", 150): (12182.9e-6, 1136.3),    # series 12216.5, 12149.2 us
+    ("wet", 150): (23331.9e-6, 1209.2),    # 23473.0, 23190.7
+    ("dry", 500): (40051.5e-6, 1109.1),    # 39993.7, 40109.2
+    ("wet", 500): (83949.4e-6, 1264.6),    # 84294.7, 83604.1
+    ("dry", 1000): (102437.8e-6, 1395.8),  # 105806.0, 99069.6
+    ("wet", 1000): (198068.3e-6, 1467.1),  # 196254.3, 199882.3
+}
+
+# (1b) Short trials (the explicit slope's kind), the same benchmark with --increment
+# 1e-5 --steps 2 --iterations 4 (1 trial a step converged the fixed point), Dec 25,
+# 04:54-04:56 UTC, load 9: CPU s per trial and DEM steps per trial.
+SHORT_TRIAL_COST = {
+    ("wet", 150): (7078.1e-6, 266.5),
+    ("dry", 150): (1327.4e-6, 116.5),
+    ("wet", 1000): (54010.7e-6, 316.5),
+    ("dry", 1000): (14039.3e-6, 179.0),
 }
 
 # (2) The default footing (examples/footing/footing_fe2.prm, 72 points, 150 dry
@@ -107,6 +131,13 @@ SLOPE = dict(
     scene="wet",
     strategy="explicit",
     imbalance_2_ranks=1.024,
+    # DEM wall time per trial inside that run, steps 1-27: sum of dem_s_mean (369.4 s)
+    # over the trials per rank (306,332); wall time at load 2.4-4.6 on the 2 cores
+    # (docs/notes/2026-12-24-motion-hold.md), so an upper bound of its CPU time. These
+    # short trials (18 DEM steps) cost 3x what 18 DEM steps cost in a long trial: the
+    # fixed part of a trial (restoring the committed cell, the fully measured steps
+    # with the bridge tensors) dominates.
+    trial_s_150=369.4 / 306332,
     source="docs/notes/data/2026-12-24-slope_fe2_explicit_motion_curve.csv (Dec 24, 2026)",
 )
 
@@ -117,13 +148,18 @@ FOOTING_CELL_STEPS = [10137.8, 9707.25, 8978, 7770, 5601.5, 4153.25, 13081.2, 13
                       13252.8, 8367, 4627, 4051.25, 10613, 14352, 17780.5, 5927.5,
                       4994.25, 4235.5]
 
-# (5) Macro side without DEM, Dec 25 (this note): assembly without DEM per point
-# evaluation, and the direct solve (MUMPS) per Newton iteration against the dofs (the
-# footing_fe2.prm mesh globally refined 0-5 times, continuum points). Filled from the
-# runs: ASM_PER_POINT [s], SOLVE_1 = [(dofs, s per solve)], SOLVE_2 likewise on 2 ranks.
-ASM_PER_POINT = 0.060576489 / 792  # r1t1: assembly_without_dem / point evaluations
-SOLVE_1 = []  # filled below from the solve runs (see the note)
-SOLVE_2 = []
+# (5) Macro side without DEM, Dec 25, 2026 (this note).
+# ASM_PER_POINT: the DEM run's assembly without its DEM time per point evaluation, the
+# 1 x 1 check run (assembly_without_dem 0.0606 s over 792 point evaluations; wall time
+# at load 6, so an upper bound of its CPU time).
+# SOLVE_1: CPU seconds of one macro Newton iteration (assembly of continuum points +
+# MUMPS analysis, factorisation and solve) against the dofs, 1 rank: the footing_fe2.prm
+# mesh globally refined 2-5 times with linear elastic points, run with 1 and with 3 load
+# steps (one iteration each); (CPU of 3 steps - CPU of 1 step) / 2, getrusage of the
+# whole process (summary.json provenance cpu_time_s), because at load 9-10 the wall
+# times were 10-25x the CPU times.
+ASM_PER_POINT = 0.060576489 / 792
+SOLVE_1 = [(2450, 0.0147), (9506, 0.1226), (37442, 0.6206), (148610, 3.2674)]
 
 # (6) The check runs: footing_fe2.prm, 2 load steps to 1 cm (72 points, 150 dry
 # spheres), the lead's interleaved rounds on a quiet machine (load 1.4-1.6):
@@ -148,8 +184,10 @@ MSG_PER_NEWTON = 10  # allreduces per Newton iteration outside the solver (resid
 MSG_PER_TIME_STEP = 3  # explicit: kinetic energy, motion ratio, ghost exchange
 DRIFT = 0.10  # cost change of a cell between the steps that set its weight and the
 #               step being run (cost-weighted repartitioning)
-SOLVE_GAMMA_MAX = 0.7  # the solve time falls as P^-gamma, gamma from the 2-rank
-#                        measurement, at most this, and not past P = n_dofs / DOFS_PER_RANK
+SOLVE_GAMMA = 0.5  # the macro iteration's time falls as P^-gamma (MUMPS in 2D strong
+#                    scaling, a modest efficiency), and not past P = n_dofs / DOFS_PER_RANK;
+#                    the 2-rank runs on this machine (oversubscribed, load 9) gave no
+#                    usable number: 105 s of wall for a 182-dof continuum run
 DOFS_PER_RANK = 2e4  # below this many dofs per rank a direct solve gains nothing more
 SETUP_150 = 5.7  # s: serial start-up at 150 spheres (template packing + calibration),
 #                  measured by the lead (whole run minus load steps, 14.1 - 8.4 s,
@@ -168,6 +206,14 @@ def trial_cost_per_step(scene, spheres):
     return cpu / steps
 
 
+def kappa():
+    """Cost of a DEM step inside FE² over trial_cost's, from the 1 x 1 check run: its
+    measured load-step time (quiet machine) over the model's uncorrected prediction.
+    MEASURED on 1 rank, then applied to every rank count (the 2 x 1 and 1 x 2 runs
+    check it)."""
+    return MEASURED_STEPS_S[(1, 1)] / check_rows(kappa_=1.0)[0]["predicted"]
+
+
 def footing_steps_per_trial(problem, spheres):
     base = problem["dem_steps"] / problem["trials"]
     if problem["strategy"] == "explicit":
@@ -175,9 +221,27 @@ def footing_steps_per_trial(problem, spheres):
     return base * TRIAL_COST[(problem["scene"], spheres)][1] / TRIAL_COST[(problem["scene"], 150)][1]
 
 
-def c_trial(problem, spheres):
-    """CPU s of one trial of this problem at `spheres` spheres per cell."""
-    return footing_steps_per_trial(problem, spheres) * trial_cost_per_step(problem["scene"], spheres)
+def short_step_ratio(scene, spheres):
+    """CPU per DEM step of a short trial at `spheres` over that at 150 (measured at 150
+    and 1000; 500: interpolated with the long trials' per-step ratio)."""
+    if (scene, spheres) in SHORT_TRIAL_COST:
+        c, n = SHORT_TRIAL_COST[(scene, spheres)]
+        c0, n0 = SHORT_TRIAL_COST[(scene, 150)]
+        return (c / n) / (c0 / n0)
+    return trial_cost_per_step(scene, spheres) / trial_cost_per_step(scene, 150)
+
+
+def c_trial(problem, spheres, lower=False):
+    """Seconds of one trial of this problem at `spheres` spheres per cell.
+    Newton (footing): the benchmark's CPU per DEM step x the trial's DEM steps x KAPPA
+    (set from the 1 x 1 run).
+    Explicit (slope): the trial cost measured inside the FE² slope at 150 spheres,
+    times the short trials' per-step cost ratio S/150 (the DEM steps per trial are
+    capped by Max relaxation steps and kept); lower=True gives instead the per-DEM-step
+    estimate of the long trials (a lower bound: no fixed part)."""
+    if problem["strategy"] == "explicit" and not lower:
+        return problem["trial_s_150"] * short_step_ratio(problem["scene"], spheres)
+    return KAPPA * footing_steps_per_trial(problem, spheres) * trial_cost_per_step(problem["scene"], spheres)
 
 
 def cell_weights(problem):
@@ -212,6 +276,7 @@ def busiest_count(problem, n_cells, ranks):
     w = cell_weights(problem)
     if w is None or ranks == 1:
         return float(n_cells) if ranks == 1 else busiest_weighted(problem, n_cells, ranks)
+    n_cells = int(round(n_cells))
     idx = np.minimum((np.arange(n_cells) * len(w)) // n_cells, len(w) - 1)
     costs = w[idx]
     bounds = np.linspace(0, n_cells, min(ranks, n_cells) + 1).round().astype(int)
@@ -220,26 +285,16 @@ def busiest_count(problem, n_cells, ranks):
 
 
 def solve_time(n_dofs, ranks):
-    """Direct solve per Newton iteration: t1 = a n^beta fitted to the 1-rank runs,
-    divided by min(P, n/DOFS_PER_RANK)^gamma with gamma from the 2-rank runs."""
+    """Macro Newton iteration (continuum assembly + direct solve): t1 = a n^beta fitted
+    to the 1-rank runs (n >= 1e3 dofs), divided by min(P, n / DOFS_PER_RANK)^gamma."""
     d = np.array([x[0] for x in SOLVE_1], float)
     t = np.array([x[1] for x in SOLVE_1], float)
     big = d >= 1e3
     beta, loga = np.polyfit(np.log(d[big]), np.log(t[big]), 1)
     t1 = math.exp(loga) * n_dofs ** beta
-    # gamma from the largest size measured on both 1 and 2 ranks
-    g = gamma()
+    g = SOLVE_GAMMA
     p_eff = max(1.0, min(ranks, n_dofs / DOFS_PER_RANK))
     return t1 / p_eff ** g, beta
-
-
-def gamma():
-    if not SOLVE_2:
-        return 0.0
-    d2 = dict(SOLVE_2)
-    d1 = dict(SOLVE_1)
-    n = max(k for k in d2 if k in d1)
-    return min(SOLVE_GAMMA_MAX, max(0.0, -math.log2(d2[n] / d1[n])))
 
 
 def n_dofs_of(points):
@@ -264,12 +319,13 @@ def step_time(problem, points, ranks, spheres, partition="weighted", threads=1):
         n_ts = problem["time_steps"] / problem["steps"]
         t_macro = n_ts * ASM_PER_POINT * 4.0 * count_cells
         t_comm = n_ts * MSG_PER_TIME_STEP * ALPHA * hops
+    used = min(ranks, math.ceil(n_cells))
     return dict(t_dem=t_dem, t_macro=t_macro, t_comm=t_comm, t_step=t_dem + t_macro + t_comm,
-                busiest=busiest, imbalance=busiest / (n_cells / ranks))
+                busiest=busiest, imbalance=busiest / (n_cells / used), ranks_used=used)
 
 
 def setup_time(problem, spheres):
-    return SETUP_150 * c_trial(problem, spheres) / c_trial(problem, 150)
+    return SETUP_150 * c_trial(FOOTING, spheres) / c_trial(FOOTING, 150)
 
 
 def wall(problem, points, ranks, spheres, partition="weighted"):
@@ -283,7 +339,7 @@ def wall(problem, points, ranks, spheres, partition="weighted"):
 MEASURED_STEPS_S = {(1, 1): 8.37, (2, 1): 6.07, (1, 2): 5.03}  # threads-against-ranks.csv
 
 
-def check_rows():
+def check_rows(kappa_=None):
     """Predicted load-step time of the 2-step footing (72 points, 150 dry spheres)
     against the lead's measured means. The counts (trials, DEM steps, iterations, the
     2-rank DEM-step imbalance) are the runs' own; the model supplies the times."""
@@ -291,13 +347,14 @@ def check_rows():
     per_step = trial_cost_per_step("dry", 150)
     for c in CHECK:
         busiest_share = c["imbalance"] / c["ranks"]  # of all DEM steps
-        t_dem = c["dem_steps"] * per_step * busiest_share / c["threads"]
+        k = KAPPA if kappa_ is None else kappa_
+        t_dem = k * c["dem_steps"] * per_step * busiest_share / c["threads"]
         points_rank = 72 / c["ranks"]
         t_asm = (c["trials"] / 72) * ASM_PER_POINT * points_rank
         t_solve = c["newton"] * solve_time(182, c["ranks"])[0] if SOLVE_1 else 0.0
         pred = t_dem + t_asm + t_solve
         meas = MEASURED_STEPS_S[(c["ranks"], c["threads"])]
-        rows.append(dict(ranks=c["ranks"], threads=c["threads"], trials=c["trials"],
+        rows.append(dict(kappa=k, ranks=c["ranks"], threads=c["threads"], trials=c["trials"],
                          dem_steps=c["dem_steps"], newton=c["newton"],
                          imbalance=c["imbalance"], t_dem=t_dem, t_asm=t_asm,
                          t_solve=t_solve, predicted=pred, measured=meas,
@@ -323,7 +380,7 @@ def table(problems, points_list, ranks_list, spheres, partitions=("weighted", "c
                                     wall_s=w, wall_h=w / 3600.0, setup_s=setup_time(prob, spheres),
                                     t_step_s=s["t_step"], t_dem_s=s["t_dem"],
                                     t_macro_s=s["t_macro"], t_comm_s=s["t_comm"],
-                                    imbalance=s["imbalance"],
+                                    imbalance=s["imbalance"], ranks_used=s["ranks_used"],
                                     core_s_per_cell_step=w * p / cell_steps,
                                     speedup=None))
     # speed-up against 1 rank
@@ -344,7 +401,11 @@ def fmt_time(s):
     return "%.1f d" % (s / 86400)
 
 
+KAPPA = 1.0  # set in main() from the 1 x 1 check run
+
+
 def main():
+    global KAPPA
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--csv", default=os.path.join(ROOT, "docs/notes/data/2026-12-25-scaling-model.csv"))
     ap.add_argument("--png", default=os.path.join(ROOT, "docs/plots/scaling_model.png"))
@@ -353,6 +414,7 @@ def main():
     args = ap.parse_args()
 
     problems = [FOOTING, SLOPE]
+    KAPPA = kappa()
     print("Measured inputs")
     for (scene, n), (cpu, st) in sorted(TRIAL_COST.items(), key=lambda x: (x[0][0], x[0][1])):
         print("  trial_cost %s %4d spheres: %6.1f ms CPU per trial, %6.0f DEM steps, %5.1f us per DEM step"
@@ -365,15 +427,16 @@ def main():
                  1e3 * c_trial(prob, 150), args.spheres, 1e3 * c_trial(prob, args.spheres), prob["source"]))
     if SOLVE_1:
         t, beta = solve_time(2e4, 1)
-        print("  direct solve per Newton iteration: %.3g s at 2e4 dofs on 1 rank, exponent %.2f, "
-              "2-rank gamma %.2f" % (t, beta, gamma()))
+        print("  macro Newton iteration (assembly + MUMPS), 1 rank: %.3g s at 2e4 dofs, %.3g s at 2e5,"
+              " exponent %.2f (measured); P^-%.2f (assumed)" % (t, solve_time(2e5, 1)[0], beta, SOLVE_GAMMA))
     print("  assembly without DEM: %.0f us per point evaluation" % (1e6 * ASM_PER_POINT))
+    print("  kappa (DEM step inside FE², 1 x 1 quiet run, over trial_cost's CPU): %.3f" % KAPPA)
 
     print("\nCheck: footing_fe2.prm, 2 load steps to 1 cm, 72 points, 150 dry spheres")
     print("  ranks x threads | trials | DEM steps | Newton | imbalance | predicted [s] | measured [s] | ratio")
-    for r in check_rows():
-        print("  %d x %d | %d | %d | %d | %.3f | %.2f (DEM %.2f, asm %.2f, solve %.2f) | %.2f | %.2f"
-              % (r["ranks"], r["threads"], r["trials"], r["dem_steps"], r["newton"], r["imbalance"],
+    for r in check_rows(kappa_=1.0) + check_rows():
+        print("  kappa %.3f: %d x %d | %d | %d | %d | %.3f | %.2f (DEM %.2f, asm %.2f, solve %.2f) | %.2f | %.2f"
+              % (r["kappa"], r["ranks"], r["threads"], r["trials"], r["dem_steps"], r["newton"], r["imbalance"],
                  r["predicted"], r["t_dem"], r["t_asm"], r["t_solve"], r["measured"], r["ratio"]))
 
     points_list = [1000, 10000, 100000]
@@ -393,6 +456,23 @@ def main():
             cells = [r for r in rows if r["problem"] == prob["name"] and r["partition"] == "weighted"
                      and r["points"] == n]
             print("    %s %6d: " % (prob["name"], n) + ", ".join("P=%d %.2f" % (r["ranks"], r["core_s_per_cell_step"]) for r in cells))
+    for prob in problems:
+        w16, _ = wall(prob, 8192, 16, args.spheres)
+        w16 = setup_time(prob, args.spheres) + (w16 - setup_time(prob, args.spheres)) * 100 / prob["steps"]
+        print("  Yade's size, %s: 8,192 points x 100 load steps on 16 ranks: %s (Yade: 4.5 d), %.2f core-s per cell-step"
+              % (prob["name"], fmt_time(w16), w16 * 16 / (8192 * 100)))
+    lo = c_trial(SLOPE, args.spheres, lower=True)
+    print("  slope, trials from the long trials' cost per DEM step (no fixed part; a lower bound):"
+          " c_trial(%d) = %.2f ms against %.2f ms" % (args.spheres, 1e3 * lo, 1e3 * c_trial(SLOPE, args.spheres)))
+    print("  slope if its explicit time steps per load step grew as sqrt(N / 104) (the hold's dynamic"
+          " relaxation crossing a finer mesh; ASSUMPTION, not measured):")
+    for n in points_list:
+        grown = dict(SLOPE)
+        f = math.sqrt(n / SLOPE["points"])
+        grown["trials"] = SLOPE["trials"] * f
+        grown["time_steps"] = SLOPE["time_steps"] * f
+        grown["dem_steps"] = SLOPE["dem_steps"] * f
+        print("    %6d (x%.1f) | " % (n, f) + " | ".join(fmt_time(wall(grown, n, p, args.spheres)[0]) for p in ranks_list))
     print("  footing with a count partition (no repartitioning): ")
     for n in points_list:
         cells = [r for r in rows if r["problem"] == "footing" and r["partition"] == "count" and r["points"] == n]
@@ -400,18 +480,18 @@ def main():
 
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)
     cols = ["problem", "partition", "points", "ranks", "spheres", "load_steps", "wall_s", "wall_h",
-            "setup_s", "t_step_s", "t_dem_s", "t_macro_s", "t_comm_s", "imbalance",
+            "setup_s", "t_step_s", "t_dem_s", "t_macro_s", "t_comm_s", "imbalance", "ranks_used",
             "core_s_per_cell_step", "speedup"]
-    units = ["text", "text", "-", "-", "-", "-", "s", "h", "s", "s", "s", "s", "s", "-", "s", "-"]
+    units = ["text", "text", "-", "-", "-", "-", "s", "h", "s", "s", "s", "s", "s", "-", "-", "s", "-"]
     with open(args.csv, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         f.write("# units: " + ",".join(units) + "\n")
         for r in rows:
             w.writerow([("%.6g" % r[c]) if isinstance(r[c], float) else r[c] for c in cols])
-        for r in check_rows():
-            f.write("# check %dx%d: predicted %.3f s measured %.3f s ratio %.3f\n"
-                    % (r["ranks"], r["threads"], r["predicted"], r["measured"], r["ratio"]))
+        for r in check_rows(kappa_=1.0) + check_rows():
+            f.write("# check %dx%d (kappa %.3f): predicted %.3f s measured %.3f s ratio %.3f\n"
+                    % (r["ranks"], r["threads"], r["kappa"], r["predicted"], r["measured"], r["ratio"]))
     print("\nwrote %s" % os.path.relpath(args.csv, ROOT))
 
     if args.no_plot:
@@ -430,6 +510,11 @@ def main():
             axes[1].loglog(ranks_fine, cps, ls, color=colours[n], label="%s, %g points" % (prob["name"], n))
     yade_wall_h = 4.5 * 24
     axes[0].loglog([16], [yade_wall_h], "k*", ms=12, label="Yade FEMxDEM: 8,192 cells x 100 steps, 16 cores")
+    for prob, mk in ((FOOTING, "o"), (SLOPE, "s")):
+        w16 = wall(prob, 8192, 16, args.spheres)[0]
+        w16 = setup_time(prob, args.spheres) + (w16 - setup_time(prob, args.spheres)) * 100 / prob["steps"]
+        axes[0].loglog([16], [w16 / 3600.0], mk, mfc="none", color="k",
+                       label="this model, %s at Yade's size (8,192 points x 100 steps)" % prob["name"])
     axes[1].axhline(YADE_CORE_S_PER_CELL_STEP, color="k", lw=1, ls=":")
     axes[1].loglog([16], [YADE_CORE_S_PER_CELL_STEP], "k*", ms=12, label="Yade FEMxDEM (%.1f core-s)" % YADE_CORE_S_PER_CELL_STEP)
     axes[0].set_xlabel("MPI ranks (1 core each)")
@@ -440,7 +525,7 @@ def main():
     axes[1].set_title("cost per cell-step (footing: Newton, slope: explicit)")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7, loc="upper right")
+    axes[0].legend(fontsize=6.5, loc="lower left")
     axes[1].legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     os.makedirs(os.path.dirname(args.png), exist_ok=True)
