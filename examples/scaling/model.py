@@ -499,7 +499,7 @@ def main():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.6))
     ranks_fine = [1, 2, 4, 8, 10, 16, 32, 64, 100, 128, 256, 512, 1000]
     colours = {1000: "tab:blue", 10000: "tab:orange", 100000: "tab:green"}
     for prob, ls in ((FOOTING, "-"), (SLOPE, "--")):
@@ -525,8 +525,8 @@ def main():
     axes[1].set_title("cost per cell-step (footing: Newton, slope: explicit)")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=6.5, loc="lower left")
-    axes[1].legend(fontsize=7, loc="upper left")
+    axes[0].legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    axes[1].legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     fig.tight_layout()
     os.makedirs(os.path.dirname(args.png), exist_ok=True)
     fig.savefig(args.png, dpi=110)
