@@ -59,7 +59,6 @@ import argparse
 import csv
 import math
 import os
-import sys
 
 import numpy as np
 
@@ -101,7 +100,8 @@ SHORT_TRIAL_COST = {
 # (2) The default footing (examples/footing/footing_fe2.prm, 72 points, 150 dry
 # spheres, Newton, 6 cm): docs/notes/2026-12-17-footing-start-to-last-equilibrium.md
 # (Dec 17, 2026): 36 load steps, 159 Newton iterations, 47,304 trials, 26,550,967 DEM
-# steps, 178.5 s on 2 quiet ranks. Re-measured Dec 25 (this note): see FOOTING below.
+# steps, 178.5 s on 2 quiet ranks. Not re-run on Dec 25: at load 9-10 the run would have
+# taken far more than the 5 minutes a run was allowed (the 2-step runs of (6) were made).
 FOOTING = dict(
     name="footing",
     points=72,
@@ -134,9 +134,9 @@ SLOPE = dict(
     # DEM wall time per trial inside that run, steps 1-27: sum of dem_s_mean (369.4 s)
     # over the trials per rank (306,332); wall time at load 2.4-4.6 on the 2 cores
     # (docs/notes/2026-12-24-motion-hold.md), so an upper bound of its CPU time. These
-    # short trials (18 DEM steps) cost 3x what 18 DEM steps cost in a long trial: the
-    # fixed part of a trial (restoring the committed cell, the fully measured steps
-    # with the bridge tensors) dominates.
+    # short trials (18 DEM steps) took 3.4x what 18 DEM steps cost in trial_cost's long
+    # trials (CPU): the load, and the fixed part of a trial (restoring the committed
+    # cell, the fully measured steps with the bridge tensors).
     trial_s_150=369.4 / 306332,
     source="docs/notes/data/2026-12-24-slope_fe2_explicit_motion_curve.csv (Dec 24, 2026)",
 )
