@@ -47,10 +47,11 @@ with
 Imbalance. With the cost-weighted repartitioning of the code (`Coupling/Repartition
 every`, docs/fe2.md) p4est balances the summed cell weights of the previous steps to
 within one cell, so the busiest rank carries
-    L_max = max(w_max, (N_c / P) * (1 + drift) + w_max / 2)   for P > 1, N_c for P = 1
+    L_max = max(w_max, (N_c / P) * (1 + drift) + grain)   for P > 1, N_c for P = 1
 w_max is the costliest cell in mean-cell units (measured on the footing, derived for
-the slope) and `drift` the change of the cells' cost from the steps that set the weights
-to the step being run (ASSUMPTION). A plain count partition is given beside it for the
+the slope), `drift` the change of the cells' cost from the step that set the weights to
+the step being run and `grain` the overshoot of p4est's cut in mean cells (both
+measured on 2 ranks, (7), and ASSUMED to hold at every P). A plain count partition is given beside it for the
 footing (`partition = count`): contiguous pieces of the cells along the space-filling
 curve, the measured per-cell costs repeated to the finer mesh (ASSUMPTION: a refined
 cell costs what its parent cell cost), L_max = the largest piece.
@@ -173,6 +174,18 @@ CHECK = [
     dict(ranks=1, threads=2, trials=792, dem_steps=644777, newton=8, imbalance=1.0),
 ]
 
+# (7) Cost-weighted repartitioning on 2 ranks (Dec 25, 04:59-05:02 UTC, load 8-10):
+# footing_fe2.prm, 4 load steps to 2 cm, Coupling/Repartition every = 1, Repartition
+# weights = steps (DEM steps: deterministic), Repartition threshold = 1. curve.csv:
+# weight_imbalance_before (the step's DEM steps on the partition made from the step
+# before) 1.296 (step 1: the count partition), then 1.064, 1.060, 1.075; after the
+# repartitioning 1.042, 1.038, 1.105, 1.075; the largest cell 0.22-0.25 of a rank's
+# mean weight (2.0-2.3 mean cells). So a step runs 2-3 % above the balance its weights
+# reached (DRIFT) and the balance leaves 0.35-0.95 mean cells on the busiest of 9
+# (GRAIN = 0.5 with DRIFT gives 1.086 against the measured 1.060-1.075).
+REPARTITION_2 = dict(before=[1.06361, 1.05961, 1.0745], after=[1.04233, 1.03816, 1.10528, 1.0745],
+                     count=1.29567)
+
 # --------------------------------------------------------------------------------------
 # ASSUMPTIONS (modelled, not measured here)
 # --------------------------------------------------------------------------------------
@@ -182,8 +195,11 @@ ALPHA = 5e-6  # s: latency of one allreduce hop on a cluster network (InfiniBand
 MSG_PER_NEWTON = 10  # allreduces per Newton iteration outside the solver (residual
 #                      norms, convergence, line search, DEM counters)
 MSG_PER_TIME_STEP = 3  # explicit: kinetic energy, motion ratio, ghost exchange
-DRIFT = 0.10  # cost change of a cell between the steps that set its weight and the
-#               step being run (cost-weighted repartitioning)
+DRIFT = 0.03  # growth of the busiest rank's cost from the step that set the weights to
+#               the next step: MEASURED on 2 ranks (below, (7)), applied to every P
+GRAIN = 0.5  # mean cells by which p4est's cut overshoots the balanced share (the cell
+#              that straddles a cut goes to the lower rank): half a mean cell, MEASURED
+#              on 2 ranks as an upper estimate (7)
 SOLVE_GAMMA = 0.5  # the macro iteration's time falls as P^-gamma (MUMPS in 2D strong
 #                    scaling, a modest efficiency), and not past P = n_dofs / DOFS_PER_RANK;
 #                    the 2-rank runs on this machine (oversubscribed, load 9) gave no
@@ -267,7 +283,7 @@ def busiest_weighted(problem, n_cells, ranks):
     if ranks == 1:
         return float(n_cells)
     wm = w_max(problem, n_cells)
-    return max(wm, n_cells / ranks * (1.0 + DRIFT) + 0.5 * wm)
+    return max(wm, n_cells / ranks * (1.0 + DRIFT) + GRAIN)
 
 
 def busiest_count(problem, n_cells, ranks):
@@ -473,6 +489,8 @@ def main():
         grown["time_steps"] = SLOPE["time_steps"] * f
         grown["dem_steps"] = SLOPE["dem_steps"] * f
         print("    %6d (x%.1f) | " % (n, f) + " | ".join(fmt_time(wall(grown, n, p, args.spheres)[0]) for p in ranks_list))
+    print("  imbalance on 2 ranks, footing (18 cells): model weighted %.3f (measured 1.060-1.075), count %.3f"
+          " (measured 1.253, 1.296)" % (busiest_weighted(FOOTING, 18, 2) / 9, busiest_count(FOOTING, 18, 2) / 9))
     print("  footing with a count partition (no repartitioning): ")
     for n in points_list:
         cells = [r for r in rows if r["problem"] == "footing" and r["partition"] == "count" and r["points"] == n]
