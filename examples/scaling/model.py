@@ -2,7 +2,8 @@
 """Scaling model of an FE² run (issue #21): wall time of the FE² footing and slope with
 S-sphere DEM cells at N Gauss points on P MPI ranks.
 
-    /usr/bin/python3 examples/scaling/model.py [--csv FILE] [--png FILE] [--no-plot]
+    /usr/bin/python3 examples/scaling/model.py [--spheres 150|500|1000] [--csv FILE]
+        [--png FILE] [--no-plot]
 
 Writes docs/notes/data/2026-12-25-scaling-model.csv and docs/plots/scaling_model.png
 (defaults) and prints the table and the check against the measured 1- and 2-rank runs.
@@ -423,11 +424,19 @@ KAPPA = 1.0  # set in main() from the 1 x 1 check run
 def main():
     global KAPPA
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--csv", default=os.path.join(ROOT, "docs/notes/data/2026-12-25-scaling-model.csv"))
-    ap.add_argument("--png", default=os.path.join(ROOT, "docs/plots/scaling_model.png"))
+    ap.add_argument("--csv", default=None,
+                    help="default docs/notes/data/2026-12-25-scaling-model.csv (1,000 spheres; "
+                         "other sizes: ..._S<n>.csv)")
+    ap.add_argument("--png", default=None,
+                    help="default docs/plots/scaling_model.png (other sizes: ..._S<n>.png)")
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--spheres", type=int, default=1000, choices=(150, 500, 1000))
     args = ap.parse_args()
+    tag = "" if args.spheres == 1000 else "_S%d" % args.spheres
+    if args.csv is None:
+        args.csv = os.path.join(ROOT, "docs/notes/data/2026-12-25-scaling-model%s.csv" % tag)
+    if args.png is None:
+        args.png = os.path.join(ROOT, "docs/plots/scaling_model%s.png" % tag)
 
     problems = [FOOTING, SLOPE]
     KAPPA = kappa()
