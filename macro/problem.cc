@@ -432,7 +432,158 @@ struct AssemblyCopy
   std::string failure;      ///< the first failed point of the cell (empty: none)
   std::exception_ptr error; ///< an exception the worker caught
 };
+
+/// "point q of cell ID at (x, y) m: why", the message of a failed point.
+template <int dim>
+std::string describe_failed_point(const unsigned int q,
+                                  const CellId &cell,
+                                  const Point<dim> &x,
+                                  const std::string &why)
+{
+  std::ostringstream os;
+  os << "point " << q << " of cell " << cell << " at (";
+  for (unsigned int d = 0; d < dim; ++d)
+    os << (d ? ", " : "") << x[d];
+  os << ") m" << (why.empty() ? "" : ": " + why);
+  return os.str();
+}
 } // namespace
+
+template <int dim>
+Tensor<1, dim> Problem<dim>::body_force(const Point<dim> &x,
+                                        const MaterialPoint &point,
+                                        const Loads &loads,
+                                        const double suction) const
+{
+  const double gravity = loads.gravity;
+  if (gravity == 0.0)
+    return Tensor<1, dim>();
+  // the point's own S_r (a wet DEM cell at its current suction) first, then
+  // Material's S_r(s) at the stage's suction, then the constant
+  const double own_sr =
+      settings_.body_force_at_saturation ? point.degree_of_saturation() : -1.0;
+  if (own_sr >= 0.0)
+    return gravity * settings_.body_force_at_saturation(x, own_sr);
+  if (loads.suction && settings_.body_force_at_suction)
+    return gravity * settings_.body_force_at_suction(x, suction);
+  if (settings_.body_force)
+    return gravity * settings_.body_force(x);
+  return Tensor<1, dim>();
+}
+
+template <int dim>
+template <class CellIterator, class Scratch, class Copy>
+void Problem<dim>::assemble_cell(const CellIterator &cell,
+                                 Scratch &sc,
+                                 Copy &c,
+                                 const bool with_matrix,
+                                 const Loads &loads)
+{
+  const FEValuesExtractors::Vector disp(0);
+  const unsigned int n_dofs = fe_->n_dofs_per_cell();
+  const unsigned int n_q    = quadrature_.size();
+  const bool use_bbar       = settings_.solver.b_bar;
+  const Strain3 I3          = unit_symmetric_tensor<3>();
+
+  FEValues<dim> &fv = sc.fv;
+  fv.reinit(cell);
+  c.matrix   = 0.0;
+  c.internal = 0.0;
+  c.external = 0.0;
+  fv[disp].get_function_symmetric_gradients(solution_, sc.eps);
+  if (use_bbar)
+  {
+    sc.bbar.reinit(fv);
+    for (unsigned int q = 0; q < n_q; ++q)
+      sc.theta[q] = trace(sc.eps[q]);
+    sc.bbar.project(sc.theta, sc.theta_bar);
+  }
+  auto data = qp_data_.get_data(cell);
+  for (unsigned int q = 0; q < n_q; ++q)
+  {
+    Strain3 e = to_3d<dim>(sc.eps[q]);
+    if (use_bbar)
+      e += (sc.theta_bar[q] - sc.theta[q]) / 3.0 * I3;
+    MaterialPoint &point = *data[q]->point;
+    double suction       = 0.0; // of this trial, when the stage changes it
+    if (loads.suction)
+    {
+      // the field is checked before the run (s >= 0): every rank gets here
+      suction = loads.suction(fv.quadrature_point(q)[1]);
+      if (!point.set_suction(suction))
+        throw std::runtime_error(
+            "macro::Problem: a stage changes the suction, but the material "
+            "point at a quadrature point cannot follow a suction change");
+    }
+    MaterialResponse r;
+    std::string why;
+    try
+    {
+      r = point.trial(e);
+    }
+    catch (const std::exception &x)
+    {
+      r.ok = false; // e.g. no convergence of a local iteration: cut the step
+      why  = x.what();
+    }
+    c.ok = c.ok && r.ok;
+    if (!r.ok)
+    {
+      if (c.failure.empty()) // the first of this cell
+        c.failure = describe_failed_point(q,
+                                          cell->id(),
+                                          fv.quadrature_point(q),
+                                          why.empty() ? point.last_trial_problem() : why);
+      continue;
+    }
+    const double jxw       = fv.JxW(q);
+    const Tensor<1, dim> b = body_force(fv.quadrature_point(q), point, loads, suction);
+    for (unsigned int i = 0; i < n_dofs; ++i)
+    {
+      sc.b_op[i] = to_3d<dim>(fv[disp].symmetric_gradient(i, q));
+      if (use_bbar)
+        sc.b_op[i] += (sc.bbar.div_bar(i, q) - sc.bbar.div(i, q)) / 3.0 * I3;
+      c.internal(i) += (sc.b_op[i] * r.stress) * jxw;
+      c.external(i) += (fv[disp].value(i, q) * b) * jxw;
+    }
+    if (with_matrix)
+    {
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        sc.c_b[i] = r.tangent * sc.b_op[i];
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          c.matrix(i, j) += (sc.b_op[i] * sc.c_b[j]) * jxw;
+    }
+  }
+  add_surcharge(cell, sc.ff, c.external);
+  cell->get_dof_indices(c.dofs);
+  for (unsigned int i = 0; i < n_dofs; ++i)
+    c.rhs(i) = c.external(i) - c.internal(i);
+}
+
+template <int dim>
+template <class CellIterator>
+void Problem<dim>::add_surcharge(const CellIterator &cell,
+                                 FEFaceValues<dim> &ff,
+                                 Vector<double> &external) const
+{
+  const double surcharge = settings_.surcharge;
+  if (surcharge == 0.0 || !cell->at_boundary())
+    return;
+  const FEValuesExtractors::Vector disp(0);
+  for (const unsigned int f : cell->face_indices())
+    if (cell->face(f)->at_boundary() &&
+        cell->face(f)->boundary_id() == settings_.surcharge_id)
+    {
+      ff.reinit(cell, f);
+      for (unsigned int q = 0; q < ff.n_quadrature_points; ++q)
+      {
+        const Tensor<1, dim> t = -surcharge * ff.normal_vector(q);
+        for (unsigned int i = 0; i < external.size(); ++i)
+          external(i) += (ff[disp].value(i, q) * t) * ff.JxW(q);
+      }
+    }
+}
 
 template <int dim>
 typename Problem<dim>::Norms
@@ -440,20 +591,12 @@ Problem<dim>::assemble_system(const bool with_matrix,
                               const AffineConstraints<double> &constraints,
                               const Loads &loads)
 {
-  const double gravity = loads.gravity;
   TimerOutput::Scope t(timer_, "assembly");
   if (with_matrix)
     matrix_ = 0.0;
   rhs_   = 0.0;
   f_int_ = 0.0;
   f_ext_ = 0.0;
-
-  const FEValuesExtractors::Vector disp(0);
-  const unsigned int n_dofs = fe_->n_dofs_per_cell();
-  const unsigned int n_q    = quadrature_.size();
-  const double surcharge    = settings_.surcharge;
-  const bool use_bbar       = settings_.solver.b_bar;
-  const Strain3 I3          = unit_symmetric_tensor<3>();
   point_failure_.clear();
 
   // One cell: its points' trials (the DEM cells run here) and its matrix and
@@ -467,110 +610,7 @@ Problem<dim>::assemble_system(const bool with_matrix,
     c.error = nullptr;
     try
     {
-      FEValues<dim> &fv = sc.fv;
-      fv.reinit(cell);
-      c.matrix   = 0.0;
-      c.internal = 0.0;
-      c.external = 0.0;
-      fv[disp].get_function_symmetric_gradients(solution_, sc.eps);
-      if (use_bbar)
-      {
-        sc.bbar.reinit(fv);
-        for (unsigned int q = 0; q < n_q; ++q)
-          sc.theta[q] = trace(sc.eps[q]);
-        sc.bbar.project(sc.theta, sc.theta_bar);
-      }
-      auto data = qp_data_.get_data(cell);
-      for (unsigned int q = 0; q < n_q; ++q)
-      {
-        Strain3 e = to_3d<dim>(sc.eps[q]);
-        if (use_bbar)
-          e += (sc.theta_bar[q] - sc.theta[q]) / 3.0 * I3;
-        MaterialResponse r;
-        std::string why;
-        double suction = 0.0; // of this trial, when the stage changes it
-        if (loads.suction)
-        {
-          // the field is checked before the run (s >= 0): every rank gets here
-          suction = loads.suction(fv.quadrature_point(q)[1]);
-          if (!data[q]->point->set_suction(suction))
-            throw std::runtime_error(
-                "macro::Problem: a stage changes the suction, but the material "
-                "point at a quadrature point cannot follow a suction change");
-        }
-        try
-        {
-          r = data[q]->point->trial(e);
-        }
-        catch (const std::exception &x)
-        {
-          r.ok = false; // e.g. no convergence of a local iteration: cut the step
-          why  = x.what();
-        }
-        c.ok = c.ok && r.ok;
-        if (!r.ok)
-        {
-          if (c.failure.empty()) // the first of this cell
-          {
-            if (why.empty())
-              why = data[q]->point->last_trial_problem();
-            const Point<dim> x = fv.quadrature_point(q);
-            std::ostringstream os;
-            os << "point " << q << " of cell " << cell->id() << " at (";
-            for (unsigned int d = 0; d < dim; ++d)
-              os << (d ? ", " : "") << x[d];
-            os << ") m" << (why.empty() ? "" : ": " + why);
-            c.failure = os.str();
-          }
-          continue;
-        }
-        const double jxw = fv.JxW(q);
-        Tensor<1, dim> b;
-        // the point's own S_r (a wet DEM cell at its current suction) first,
-        // then Material's S_r(s) at the stage's suction, then the constant
-        const double own_sr = settings_.body_force_at_saturation && gravity != 0.0
-                                  ? data[q]->point->degree_of_saturation()
-                                  : -1.0;
-        if (own_sr >= 0.0)
-          b = gravity *
-              settings_.body_force_at_saturation(fv.quadrature_point(q), own_sr);
-        else if (loads.suction && settings_.body_force_at_suction && gravity != 0.0)
-          b = gravity * settings_.body_force_at_suction(fv.quadrature_point(q), suction);
-        else if (settings_.body_force && gravity != 0.0)
-          b = gravity * settings_.body_force(fv.quadrature_point(q));
-        for (unsigned int i = 0; i < n_dofs; ++i)
-        {
-          sc.b_op[i] = to_3d<dim>(fv[disp].symmetric_gradient(i, q));
-          if (use_bbar)
-            sc.b_op[i] += (sc.bbar.div_bar(i, q) - sc.bbar.div(i, q)) / 3.0 * I3;
-          c.internal(i) += (sc.b_op[i] * r.stress) * jxw;
-          c.external(i) += (fv[disp].value(i, q) * b) * jxw;
-        }
-        if (with_matrix)
-        {
-          for (unsigned int i = 0; i < n_dofs; ++i)
-            sc.c_b[i] = r.tangent * sc.b_op[i];
-          for (unsigned int i = 0; i < n_dofs; ++i)
-            for (unsigned int j = 0; j < n_dofs; ++j)
-              c.matrix(i, j) += (sc.b_op[i] * sc.c_b[j]) * jxw;
-        }
-      }
-      if (surcharge != 0.0 && cell->at_boundary())
-        for (const unsigned int f : cell->face_indices())
-          if (cell->face(f)->at_boundary() &&
-              cell->face(f)->boundary_id() == settings_.surcharge_id)
-          {
-            sc.ff.reinit(cell, f);
-            for (unsigned int q = 0; q < sc.ff.n_quadrature_points; ++q)
-            {
-              const Tensor<1, dim> t = -surcharge * sc.ff.normal_vector(q);
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                c.external(i) += (sc.ff[disp].value(i, q) * t) * sc.ff.JxW(q);
-            }
-          }
-      cell->get_dof_indices(c.dofs);
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        c.rhs(i) = c.external(i) - c.internal(i);
+      assemble_cell(cell, sc, c, with_matrix, loads);
     }
     catch (...)
     {
@@ -608,12 +648,23 @@ Problem<dim>::assemble_system(const bool with_matrix,
        it != Iterator(IteratorFilters::LocallyOwnedCell(), dof_handler_.end());
        ++it)
     cells.push_back(it);
-  run_in_order(
-      cells, settings_.solver.threads, sample, AssemblyCopy(n_dofs), worker, copier);
+  run_in_order(cells,
+               settings_.solver.threads,
+               sample,
+               AssemblyCopy(fe_->n_dofs_per_cell()),
+               worker,
+               copier);
   // an exception of a cell's work (a stage its points cannot follow), raised
   // on the assembling thread
   if (error)
     std::rethrow_exception(error);
+  return finish_assembly(with_matrix, ok);
+}
+
+template <int dim>
+typename Problem<dim>::Norms Problem<dim>::finish_assembly(const bool with_matrix,
+                                                           const bool points_ok)
+{
   if (with_matrix)
     matrix_.compress(VectorOperation::add);
   rhs_.compress(VectorOperation::add);
@@ -623,7 +674,7 @@ Problem<dim>::assemble_system(const bool with_matrix,
   f_ext_.compress(VectorOperation::add);
 
   Norms n;
-  n.points_ok = Utilities::MPI::min(ok ? 1 : 0, comm_) == 1;
+  n.points_ok = Utilities::MPI::min(points_ok ? 1 : 0, comm_) == 1;
   n.residual  = rhs_.l2_norm();
   n.scale     = f_int_.l2_norm() + f_ext_.l2_norm();
   return n;

@@ -19,8 +19,10 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/component_mask.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/generic_linear_algebra.h>
+#include <deal.II/lac/vector.h>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -525,9 +527,38 @@ class Problem
                         const LoadStage *stage,
                         double lambda_old,
                         double lambda_new) const;
+  /// The residual (and, with_matrix, the tangent) of the loads at the current
+  /// solution: every locally owned cell by assemble_cell, added in the cells'
+  /// order (bit for bit whatever SolverSettings::threads), then
+  /// finish_assembly.
   Norms assemble_system(bool with_matrix,
                         const dealii::AffineConstraints<double> &constraints,
                         const Loads &loads);
+  /// One cell into `c` (the per-cell copy of problem.cc): its points' trials
+  /// (the DEM cells run here), its internal and external forces and, with
+  /// with_matrix, its tangent. `sc` is its work space (FEValues, B-bar).
+  template <class CellIterator, class Scratch, class Copy>
+  void assemble_cell(const CellIterator &cell,
+                     Scratch &sc,
+                     Copy &c,
+                     bool with_matrix,
+                     const Loads &loads);
+  /// The body force [N/m^3] at x: gravity times the unit weight at the point's
+  /// own S_r (a wet DEM cell), else at Material's S_r(s) of the stage's
+  /// suction, else the constant one; zero without gravity.
+  dealii::Tensor<1, dim> body_force(const dealii::Point<dim> &x,
+                                    const MaterialPoint &point,
+                                    const Loads &loads,
+                                    double suction) const;
+  /// The surcharge's share of a cell's external force (its faces on the
+  /// loaded boundary, SolverSettings::surcharge_id).
+  template <class CellIterator>
+  void add_surcharge(const CellIterator &cell,
+                     dealii::FEFaceValues<dim> &ff,
+                     dealii::Vector<double> &external) const;
+  /// Compress the global system, take off the initial-state balance, and the
+  /// norms (points_ok: every point of every rank succeeded).
+  Norms finish_assembly(bool with_matrix, bool points_ok);
   unsigned int solve(LA::MPI::Vector &increment,
                      const dealii::AffineConstraints<double> &constraints);
   /// Newton iterations for the loads at lambda_new; true when converged.
