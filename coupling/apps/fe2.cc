@@ -28,7 +28,8 @@ const char *usage =
     "  --check    read and validate the parameters, print them, do no work\n"
     "  --version  print the version (and git describe of the build) and exit\n"
     "  --restart  continue the run from DIR/checkpoint.h5 (same parameters\n"
-    "             except subsection Output), writing into DIR (or --output)\n";
+    "             except subsection Output and Macro/Threads per rank),\n"
+    "             writing into DIR (or --output)\n";
 
 /// fe2 --restart of a run whose checkpoint is of its end: says so (root) and
 /// returns true (nothing to do); throws InputError on a checkpoint that does

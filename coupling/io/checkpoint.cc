@@ -5,6 +5,8 @@
 #include <deal.II/base/mpi.h>
 #include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace coupling
 {
@@ -98,9 +100,14 @@ inspect_checkpoint(const std::string &file, const std::string &fingerprint, MPI_
 
 std::string restart_fingerprint(const std::string &printed)
 {
+  // entries that set the run's resources, not its results (bit for bit the
+  // same whatever their value): a restart may change them
+  const std::vector<std::pair<std::string, std::string>> resources = {
+      {"Macro", "set Threads per rank "}};
   std::istringstream in(printed);
   std::ostringstream out;
   int depth = 0, skip_depth = -1;
+  std::string top; // the top-level subsection the line is in
   for (std::string line; std::getline(in, line);)
   {
     const auto first    = line.find_first_not_of(' ');
@@ -108,9 +115,14 @@ std::string restart_fingerprint(const std::string &printed)
     if (t.empty() || t[0] == '#')
       continue;
     const bool open = t.rfind("subsection ", 0) == 0, close = t == "end";
-    if (open && depth == 0 && t.substr(11) == "Output")
+    if (open && depth == 0)
+      top = t.substr(11);
+    if (open && depth == 0 && top == "Output")
       skip_depth = depth;
-    if (skip_depth < 0)
+    bool resource = false;
+    for (const auto &[section, entry] : resources)
+      resource = resource || (depth == 1 && top == section && t.rfind(entry, 0) == 0);
+    if (skip_depth < 0 && !resource)
       out << t << '\n';
     if (open)
       ++depth;

@@ -57,7 +57,8 @@ CheckpointInfo inspect_checkpoint(const std::string &file,
 
 /// The parameter text that must match between a run and its restart: the
 /// printed .prm without subsection Output (output and checkpoint settings may
-/// change on a restart).
+/// change on a restart) and without the entries that set resources only
+/// (`Macro/Threads per rank`: the results are bit for bit the same).
 std::string restart_fingerprint(const std::string &printed_prm);
 
 /// Write `file` (collective on the problem's communicator).

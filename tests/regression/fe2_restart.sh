@@ -110,7 +110,9 @@ ex=(--set "Loading/Self weight=false" --set "Macro/Solution strategy=explicit"
 run 2 ex_full "${ex[@]}" > ex_full.log 2>&1 || { echo "FAIL explicit run exit $?"; tail -5 ex_full.log; fail=1; }
 run 2 ex_split "${ex[@]}" --set "Output/Stop after steps=2" > ex_a.log 2>&1 \
   || { echo "FAIL explicit run stopped after 2 steps"; tail -5 ex_a.log; fail=1; }
-run 2 ex_split "${ex[@]}" --restart ex_split > ex_b.log 2>&1 \
+# the restart runs 2 threads per rank: Macro/Threads per rank sets resources
+# only (bit for bit the result of 1 thread), so it is not in the fingerprint
+run 2 ex_split "${ex[@]}" --restart ex_split --set "Macro/Threads per rank=2" > ex_b.log 2>&1 \
   || { echo "FAIL explicit restart exit $?"; tail -5 ex_b.log; fail=1; }
 python3 - <<'PY' || fail=1
 import csv
@@ -122,7 +124,7 @@ moving = [float(r["kinetic_energy_ratio"]) for r in a]
 assert moving[1] > 0, "the checkpointed step ended at rest: the test could not fail"
 for i, (x, y) in enumerate(zip(a, b)):
     assert x == y, ("row", i, {k: (x[k], y[k]) for k in x if x[k] != y[k]})
-print("ok   explicit restart after 2 of 4 steps, 2 ranks: curve.csv identical (kinetic/work at the split %.2g)" % moving[1])
+print("ok   explicit restart after 2 of 4 steps, 2 ranks (the restart on 2 threads each): curve.csv identical (kinetic/work at the split %.2g)" % moving[1])
 PY
 # Bad checkpoints: clear errors naming the file, exit status non-zero.
 mkdir -p trunc junk other
