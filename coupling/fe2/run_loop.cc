@@ -1281,12 +1281,16 @@ void Fe2Run<dim>::write_summary()
       const auto it = t.find(k);
       return it == t.end() ? 0.0 : it->second;
     };
-    res.split.total    = res.wall_time;
-    res.split.dem      = driver ? Utilities::MPI::max(driver->dem_seconds(), comm) : 0.0;
-    res.split.setup    = get("setup") + get("material setup");
-    res.split.assembly = get("assembly") - (driver ? driver->dem_seconds() : 0.0);
-    res.split.solve    = get("linear solver");
-    res.split.output   = get("output");
+    res.split.total = res.wall_time;
+    res.split.dem   = driver ? Utilities::MPI::max(driver->dem_seconds(), comm) : 0.0;
+    res.split.setup = get("setup") + get("material setup");
+    // the DEM seconds are summed over the points, thus over a rank's threads:
+    // its share of the assembly's wall time is about that over the threads
+    const double threads = std::max(1u, m.threads_per_rank);
+    res.split.assembly =
+        std::max(0.0, get("assembly") - (driver ? driver->dem_seconds() / threads : 0.0));
+    res.split.solve  = get("linear solver");
+    res.split.output = get("output");
   }
   Json driver_json; // its members (collective: computed on all ranks)
   if (driver)
