@@ -184,6 +184,32 @@ void declare_bridge_parameters(dealii::ParameterHandler &prm)
   prm.leave_subsection();
 }
 
+micro::capillary::BridgeModel bridge_model(const std::string &name)
+{
+  using micro::capillary::BridgeModel;
+  if (name == "exact")
+    return BridgeModel::exact;
+  if (name == "table")
+    return BridgeModel::table;
+  if (name == "approx")
+    return BridgeModel::approx;
+  throw std::invalid_argument("bridge model '" + name + "' unknown: exact|table|approx");
+}
+
+std::string to_string(const micro::capillary::BridgeModel m)
+{
+  switch (m)
+  {
+    case micro::capillary::BridgeModel::exact:
+      return "exact";
+    case micro::capillary::BridgeModel::table:
+      return "table";
+    case micro::capillary::BridgeModel::approx:
+      return "approx";
+  }
+  return "?";
+}
+
 BridgeParameters parse_bridge_parameters(dealii::ParameterHandler &prm)
 {
   BridgeParameters b;
@@ -192,7 +218,7 @@ BridgeParameters parse_bridge_parameters(dealii::ParameterHandler &prm)
   b.suction                = prm.get_double("Suction");
   b.gamma                  = prm.get_double("Surface tension");
   b.theta_deg              = prm.get_double("Contact angle");
-  b.model                  = prm.get("Model");
+  b.model                  = bridge_model(prm.get("Model"));
   b.cache                  = prm.get("Table cache directory");
   b.table.ratio_max        = prm.get_double("Table largest radius ratio");
   b.table.sstar_min        = prm.get_double("Table smallest s*");
@@ -213,11 +239,9 @@ check_bridge_parameters(const BridgeParameters &b, double r_min, double r_max)
   p.suction             = b.suction;
   p.surface_tension     = b.gamma;
   p.contact_angle       = b.theta_deg * 3.14159265358979323846 / 180;
-  p.model               = b.model == "exact"    ? BridgeModel::exact
-                          : b.model == "approx" ? BridgeModel::approx
-                                                : BridgeModel::table;
+  p.model               = b.model;
   const std::string sub = "Capillary bridges/";
-  if (b.model != "exact")
+  if (b.model != BridgeModel::exact)
   {
     auto spec  = b.table;
     spec.theta = p.contact_angle;

@@ -41,15 +41,22 @@ cached_bridge_table(const std::string &cache_dir,
 /// The capillary part of a .prm file (subsection "Capillary bridges").
 struct BridgeParameters
 {
-  bool enabled      = false;   ///< a wet scene
-  double suction    = 10e3;    ///< [Pa]
-  double gamma      = 0.0728;  ///< surface tension [N/m]
-  double theta_deg  = 0.0;     ///< contact angle [deg]
-  std::string model = "table"; ///< exact | table | approx
-  std::string cache = "";      ///< table cache directory ("" = no cache)
+  bool enabled     = false;  ///< a wet scene
+  double suction   = 10e3;   ///< [Pa]
+  double gamma     = 0.0728; ///< surface tension [N/m]
+  double theta_deg = 0.0;    ///< contact angle [deg]
+  micro::capillary::BridgeModel model =
+      micro::capillary::BridgeModel::table; ///< Model: exact | table | approx
+  std::string cache = "";                   ///< table cache directory ("" = no cache)
   micro::capillary::BridgeTableSpec
       table; ///< range and resolution (theta set from theta_deg)
 };
+
+/// The bridge model of its entry name (exact | table | approx); throws
+/// std::invalid_argument naming the allowed values.
+micro::capillary::BridgeModel bridge_model(const std::string &name);
+/// The entry name of a bridge model.
+std::string to_string(micro::capillary::BridgeModel m);
 
 /// Declare subsection "Capillary bridges" (entries: Enabled, Suction, Surface
 /// tension, Contact angle, Model, Table cache directory, Table largest radius

@@ -1,6 +1,10 @@
 #include "coupling/point/dem_parameters.h"
 
+#include <atomic>
 #include <cmath>
+#include <deal.II/base/utilities.h>
+#include <iostream>
+#include <memory>
 #include <stdexcept>
 
 namespace coupling
@@ -14,7 +18,45 @@ void check(const bool ok, const std::string &entry, const std::string &range, do
                                 " is out of range: " + range);
 }
 constexpr double deg = M_PI / 180.0;
+
+/// A Double pattern that also takes the empty string (an entry that is
+/// derived from another one unless it is given).
+class OptionalDouble : public dealii::Patterns::PatternBase
+{
+ public:
+  explicit OptionalDouble(const double lower)
+      : value(lower)
+  {
+  }
+  bool match(const std::string &s) const override
+  {
+    return dealii::Utilities::trim(s).empty() || value.match(s);
+  }
+  std::string description(const OutputStyle style = Machine) const override
+  {
+    return value.description(style) + " or empty";
+  }
+  std::unique_ptr<dealii::Patterns::PatternBase> clone() const override
+  {
+    return std::make_unique<OptionalDouble>(*this);
+  }
+
+ private:
+  dealii::Patterns::Double value;
+};
 } // namespace
+
+CellEntryDefaults CellEntryDefaults::rve()
+{
+  return {"1000", "3", "100e3", "26.565", true};
+}
+
+CellEntryDefaults CellEntryDefaults::fe2()
+{
+  // atan(0.5) in degrees: tan(26.56505117707799 pi / 180) = 0.5 exactly, the
+  // friction coefficient fe2 had before its friction was an angle
+  return {"200", "2", "50e3", "26.56505117707799", false};
+}
 
 void DemControl::validate() const
 {
@@ -107,9 +149,9 @@ MicroParameters::MicroParameters()
 
 void MicroParameters::validate() const
 {
-  if (packing_source != "generate")
-    throw std::invalid_argument("Micro/Packing source = " + packing_source +
-                                ": only 'generate' is available");
+  if (packing_source != PackingSource::generate)
+    throw std::invalid_argument("Micro/Packing source = file: only 'generate' is "
+                                "available");
   packing.validate();
   contact.validate();
   damping.validate();
@@ -176,6 +218,15 @@ PerturbationScheme perturbation_scheme(const std::string &n)
   throw std::invalid_argument("perturbation scheme '" + n + "' unknown: forward|central");
 }
 
+PackingSource packing_source(const std::string &n)
+{
+  if (n == "generate")
+    return PackingSource::generate;
+  if (n == "file")
+    return PackingSource::file;
+  throw std::invalid_argument("packing source '" + n + "' unknown: generate|file");
+}
+
 RotationMode rotation_mode(const std::string &n)
 {
   if (n == "none")
@@ -197,6 +248,128 @@ void declare_contact_entries(dealii::ParameterHandler &prm)
   prm.declare_entry("Stiffness ratio", "0.5", Double(0.0, 10.0), "ks / kn [-].");
   prm.declare_entry(
       "Damping", "0.2", Double(0.0, 0.999), "Local non-viscous damping coefficient [-].");
+}
+
+void declare_packing_entries(dealii::ParameterHandler &prm, const CellEntryDefaults &d)
+{
+  using namespace dealii::Patterns;
+  prm.declare_entry("Packing source",
+                    "generate",
+                    Selection(d.file_source ? "generate|file" : "generate"),
+                    d.file_source
+                        ? "generate: random cloud compressed isotropically to "
+                          "'Packing pressure'; file: read the HDF5 packing 'File'."
+                        : "Where the template packing comes from: generate (micro's "
+                          "packing generator with the entries below).");
+  prm.declare_entry("Number of spheres",
+                    d.n_spheres,
+                    Integer(2, 10000000),
+                    "Number of spheres of a generated packing (per cell) [-].");
+  prm.declare_entry("Seed",
+                    "1",
+                    Integer(0),
+                    "Seed of the packing generator (same seed, same packing).");
+  prm.declare_entry("D50", "1e-3", Double(1e-9), "Median diameter [m].");
+  prm.declare_entry("Size ratio",
+                    d.size_ratio,
+                    Double(1, 20),
+                    "D_max / D_min; diameters uniform in [D_min, D_max] [-].");
+  prm.declare_entry("Packing pressure",
+                    d.packing_pressure,
+                    Double(1e-3),
+                    "Isotropic pressure to which the generated packing is compressed "
+                    "[Pa].");
+  prm.declare_entry("Target porosity",
+                    "0",
+                    Double(0, 0.9),
+                    "Porosity reached by lowering friction during compression (0: none; "
+                    "the achieved value is reported) [-].");
+  prm.declare_entry("Initial solid fraction",
+                    "0.1",
+                    Double(0.001, 0.3),
+                    "Solid fraction of the random cloud before compression [-].");
+}
+
+PackingSource parse_packing_entries(dealii::ParameterHandler &prm,
+                                    micro::PackingParameters &p)
+{
+  p.n_spheres              = prm.get_integer("Number of spheres");
+  p.seed                   = prm.get_integer("Seed");
+  p.d50                    = prm.get_double("D50");
+  p.size_ratio             = prm.get_double("Size ratio");
+  p.pressure               = prm.get_double("Packing pressure");
+  p.target_porosity        = prm.get_double("Target porosity");
+  p.initial_solid_fraction = prm.get_double("Initial solid fraction");
+  return packing_source(prm.get("Packing source"));
+}
+
+void declare_density_entries(dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.declare_entry("Density", "2650", Double(1), "Solid density [kg/m^3].");
+  prm.declare_entry("Density scaling",
+                    "1",
+                    Double(1),
+                    "Factor on all masses (quasi-static speed-up; the inertial number "
+                    "is reported with the scaled density) [-].");
+}
+
+double parse_density_entries(dealii::ParameterHandler &prm, double *nominal)
+{
+  const double rho = prm.get_double("Density");
+  if (nominal)
+    *nominal = rho;
+  return rho * prm.get_double("Density scaling");
+}
+
+void declare_time_step_entries(dealii::ParameterHandler &prm)
+{
+  prm.declare_entry("Time step safety",
+                    "0.2",
+                    dealii::Patterns::Double(1e-4, 1),
+                    "Time step = safety x min sqrt(m/kn) [-].");
+}
+
+void declare_friction_entries(dealii::ParameterHandler &prm, const CellEntryDefaults &d)
+{
+  prm.declare_entry("Inter-particle friction angle",
+                    d.friction_angle,
+                    dealii::Patterns::Double(0, 89),
+                    "Inter-particle friction angle phi_mu [deg], mu = tan(phi_mu) "
+                    "(26.565 = tan^-1 0.5 to 5 digits; 26.56505117707799: mu = 0.5 "
+                    "exactly).");
+  prm.declare_entry("Inter-particle friction coefficient",
+                    "",
+                    OptionalDouble(0.0),
+                    "Deprecated: use Inter-particle friction angle. The inter-particle "
+                    "Coulomb coefficient mu [-], used as given when set (then the angle "
+                    "must stay at its default); empty: mu = tan(Inter-particle friction "
+                    "angle).");
+}
+
+double parse_friction_entries(dealii::ParameterHandler &prm,
+                              const std::string &subsection,
+                              const CellEntryDefaults &d)
+{
+  const std::string angle_entry = subsection + "/Inter-particle friction angle";
+  const std::string mu_entry    = subsection + "/Inter-particle friction coefficient";
+  const double angle            = prm.get_double("Inter-particle friction angle");
+  const std::string mu_text =
+      dealii::Utilities::trim(prm.get("Inter-particle friction coefficient"));
+  if (mu_text.empty())
+    return std::tan(angle * M_PI / 180.0);
+  if (angle != dealii::Utilities::string_to_double(d.friction_angle))
+    throw std::invalid_argument(angle_entry + " = " +
+                                prm.get("Inter-particle friction angle") + " and " +
+                                mu_entry + " = " + mu_text +
+                                " are both given: give one, the angle [deg] (the "
+                                "coefficient is deprecated)");
+  static std::atomic<bool> warned{false};
+  if (!warned.exchange(true))
+    std::cerr << "warning: " << mu_entry << " is deprecated: use " << angle_entry
+              << " [deg] (mu = tan of it); the coefficient " << mu_text
+              << " is used as given\n";
+  return dealii::Utilities::string_to_double(mu_text);
 }
 
 void declare_coupling_parameters(dealii::ParameterHandler &prm)
@@ -380,41 +553,13 @@ void declare_micro_parameters(dealii::ParameterHandler &prm)
 {
   using namespace dealii::Patterns;
   prm.enter_subsection("Micro");
-  prm.declare_entry("Packing source",
-                    "generate",
-                    Selection("generate"),
-                    "Where the template packing comes from: generate (micro's packing "
-                    "generator with the entries below).");
-  prm.declare_entry("Number of spheres", "200", Integer(2), "Spheres per cell [-].");
-  prm.declare_entry("D50", "1e-3", Double(0.0), "Median diameter [m].");
-  prm.declare_entry("Size ratio",
-                    "2",
-                    Double(1.0, 20.0),
-                    "D_max / D_min, uniform distribution of diameters [-].");
-  prm.declare_entry("Seed", "1", Integer(0), "Seed of the packing generator [-].");
-  prm.declare_entry("Packing pressure",
-                    "50e3",
-                    Double(0.0),
-                    "Isotropic pressure at which the template is generated [Pa].");
-  prm.declare_entry(
-      "Target porosity",
-      "0",
-      Double(0.0, 0.9),
-      "Porosity reached by lowering friction during generation; 0: none [-].");
+  const CellEntryDefaults d = CellEntryDefaults::fe2();
+  declare_packing_entries(prm, d);
   declare_contact_entries(prm);
-  prm.declare_entry("Inter-particle friction coefficient",
-                    "0.5",
-                    Double(0.0),
-                    "Inter-particle Coulomb coefficient mu = tan(phi_mu) [-].");
+  declare_friction_entries(prm, d);
   prm.declare_alias("Inter-particle friction coefficient", "Friction coefficient", true);
-  prm.declare_entry("Density",
-                    "2650",
-                    Double(0.0),
-                    "Solid density, including any density scaling [kg/m^3].");
-  prm.declare_entry("Time step safety",
-                    "0.2",
-                    Double(0.0, 1.0),
-                    "Time step as a fraction of min sqrt(m/kn) [-].");
+  declare_density_entries(prm);
+  declare_time_step_entries(prm);
   prm.declare_entry(
       "Replicate thin cells",
       "false",
@@ -443,24 +588,18 @@ MicroParameters parse_micro_parameters(dealii::ParameterHandler &prm)
 {
   MicroParameters m;
   prm.enter_subsection("Micro");
-  m.packing_source          = prm.get("Packing source");
-  m.packing.n_spheres       = prm.get_integer("Number of spheres");
-  m.packing.d50             = prm.get_double("D50");
-  m.packing.size_ratio      = prm.get_double("Size ratio");
-  m.packing.seed            = prm.get_integer("Seed");
-  m.packing.pressure        = prm.get_double("Packing pressure");
-  m.packing.target_porosity = prm.get_double("Target porosity");
+  m.packing_source          = parse_packing_entries(prm, m.packing);
   m.contact.youngs_modulus  = prm.get_double("Young modulus");
   m.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
-  m.contact.friction        = prm.get_double("Inter-particle friction coefficient");
-  m.damping.coefficient     = prm.get_double("Damping");
-  m.cell.density            = prm.get_double("Density");
-  m.cell.safety             = prm.get_double("Time step safety");
-  m.cell.replicate_thin     = prm.get_bool("Replicate thin cells");
-  m.rotation                = rotation_mode(prm.get("Rotation"));
-  m.rotation_seed           = prm.get_integer("Rotation seed");
-  m.vertical_axis           = prm.get_integer("Vertical axis");
-  m.effects                 = parse_effect_entries(prm, "Micro");
+  m.contact.friction    = parse_friction_entries(prm, "Micro", CellEntryDefaults::fe2());
+  m.damping.coefficient = prm.get_double("Damping");
+  m.cell.density        = parse_density_entries(prm);
+  m.cell.safety         = prm.get_double("Time step safety");
+  m.cell.replicate_thin = prm.get_bool("Replicate thin cells");
+  m.rotation            = rotation_mode(prm.get("Rotation"));
+  m.rotation_seed       = prm.get_integer("Rotation seed");
+  m.vertical_axis       = prm.get_integer("Vertical axis");
+  m.effects             = parse_effect_entries(prm, "Micro");
   prm.leave_subsection();
   m.validate();
   return m;

@@ -118,14 +118,40 @@ struct DemControl
   void validate() const;
 };
 
+/// Packing source (rve `Packing/Packing source`, fe2 `Micro/Packing source`).
+enum class PackingSource
+{
+  generate, ///< micro's packing generator with the packing entries
+  file      ///< an HDF5 packing (rve only: Packing/File)
+};
+
+/// The defaults of the DEM cell's entries that differ between the two
+/// programs (a standalone rve cell is larger than a cell at a Gauss point);
+/// names, units, ranges and documentation are the same in both
+/// (docs/architecture.md, "One vocabulary").
+struct CellEntryDefaults
+{
+  const char *n_spheres;        ///< Number of spheres [-]
+  const char *size_ratio;       ///< Size ratio [-]
+  const char *packing_pressure; ///< Packing pressure [Pa]
+  const char *friction_angle;   ///< Inter-particle friction angle [deg]
+  bool file_source;             ///< Packing source may be `file`
+
+  /// rve: 1000 spheres, ratio 3, 100 kPa, 26.565 deg, generate|file.
+  static CellEntryDefaults rve();
+  /// fe2: 200 spheres, ratio 2, 50 kPa, atan(0.5) deg (mu = 0.5 exactly),
+  /// generate only.
+  static CellEntryDefaults fe2();
+};
+
 /// The DEM cell of every Gauss point (subsection `Micro`).
 struct MicroParameters
 {
-  std::string packing_source = "generate"; ///< only "generate" for now
-  micro::PackingParameters packing;        ///< generator: N, D50, ratio, seed, p, n
-  micro::LinearContact::Params contact;    ///< E or kn, ks/kn, friction
-  micro::LocalDamping::Params damping;     ///< local damping coefficient
-  micro::CellParameters cell;              ///< density, time-step safety
+  PackingSource packing_source = PackingSource::generate; ///< only generate for now
+  micro::PackingParameters packing;     ///< generator: N, D50, ratio, seed, p, n
+  micro::LinearContact::Params contact; ///< E or kn, ks/kn, friction
+  micro::LocalDamping::Params damping;  ///< local damping coefficient
+  micro::CellParameters cell;           ///< density, time-step safety
   ExtraEffects effects; ///< extra contact effects (coupling/point/scenes.h)
   RotationMode rotation       = RotationMode::none;
   std::uint64_t rotation_seed = 1; ///< seed of the per-point rotations [-]
@@ -140,10 +166,45 @@ struct MicroParameters
 /// and damping laws that rve (subsection `Material`) and fe2 (subsection
 /// `Micro`) share: `Young modulus` [Pa], `Stiffness ratio` [-], `Damping`
 /// [-], with one default, range and documentation (the cell's vocabulary:
-/// docs/architecture.md). The friction entry says what it is in each:
-/// `Inter-particle friction angle` [deg] in rve, `Inter-particle friction
-/// coefficient` [-] in fe2 (old names: deprecated aliases).
+/// docs/architecture.md). The friction: declare_friction_entries.
 void declare_contact_entries(dealii::ParameterHandler &prm);
+
+/// Declare, in the current subsection (rve `Packing`, fe2 `Micro`), the
+/// packing generator's entries: `Packing source`, `Number of spheres`, `D50`
+/// [m], `Size ratio`, `Seed`, `Packing pressure` [Pa], `Target porosity`,
+/// `Initial solid fraction`.
+void declare_packing_entries(dealii::ParameterHandler &prm, const CellEntryDefaults &d);
+/// Read them (prm in the subsection of the declaration) into `p`; returns
+/// the packing source.
+PackingSource parse_packing_entries(dealii::ParameterHandler &prm,
+                                    micro::PackingParameters &p);
+
+/// Declare, in the current subsection (rve `Material`, fe2 `Micro`), the
+/// solid density: `Density` [kg/m^3] and `Density scaling` [-] (the cell's
+/// masses use their product).
+void declare_density_entries(dealii::ParameterHandler &prm);
+/// The solid density of the cell [kg/m^3]: Density x Density scaling.
+/// `nominal` (optional) receives Density alone.
+double parse_density_entries(dealii::ParameterHandler &prm, double *nominal = nullptr);
+
+/// Declare, in the current subsection (rve `Control`, fe2 `Micro`), `Time
+/// step safety` [-]: the time step as a fraction of min sqrt(m/kn).
+void declare_time_step_entries(dealii::ParameterHandler &prm);
+
+/// Declare, in the current subsection (rve `Material`, fe2 `Micro`), the
+/// grains' friction: `Inter-particle friction angle` phi_mu [deg], mu =
+/// tan(phi_mu), the entry of both programs; and the deprecated
+/// `Inter-particle friction coefficient` mu [-] (default empty: from the
+/// angle), read as given when set.
+void declare_friction_entries(dealii::ParameterHandler &prm, const CellEntryDefaults &d);
+/// The inter-particle friction coefficient mu of the entries above (prm in
+/// their subsection, named `subsection` in messages): the coefficient when
+/// it is set (a deprecation warning on stderr, once per process), else
+/// tan(angle). Both set (the angle not at its default) is an
+/// std::invalid_argument naming both entries.
+double parse_friction_entries(dealii::ParameterHandler &prm,
+                              const std::string &subsection,
+                              const CellEntryDefaults &d);
 
 /// Declare subsection `Coupling` (entries, defaults, Patterns, documentation).
 void declare_coupling_parameters(dealii::ParameterHandler &prm);
@@ -163,6 +224,7 @@ TangentUpdate tangent_update(const std::string &name);
 PerturbationScheme perturbation_scheme(const std::string &name);
 RotationMode rotation_mode(const std::string &name);
 RelaxationMethod relaxation_method(const std::string &name);
+PackingSource packing_source(const std::string &name);
 std::string to_string(TangentType t);
 
 } // namespace coupling

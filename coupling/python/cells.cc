@@ -233,7 +233,7 @@ void bind_bridges(py::module_ &m)
                  b.suction     = suction;
                  b.gamma       = surface_tension;
                  b.theta_deg   = contact_angle;
-                 b.model       = model;
+                 b.model       = coupling::bridge_model(model);
                  b.cache       = table_cache;
                  b.table.theta = contact_angle * 3.14159265358979323846 / 180;
                  coupling::check_bridge_parameters(b, 0, 0);
@@ -247,7 +247,8 @@ void bind_bridges(py::module_ &m)
       .def_readonly("suction", &B::suction)
       .def_readonly("surface_tension", &B::gamma)
       .def_readonly("contact_angle", &B::theta_deg)
-      .def_readonly("model", &B::model)
+      .def_property_readonly("model",
+                             [](const B &b) { return coupling::to_string(b.model); })
       .def_readonly("table_cache", &B::cache);
 }
 

@@ -154,7 +154,7 @@ void bind_packing(py::module_ &m)
       "A random cloud of n_spheres (diameters uniform in [D_min, D_max], mean "
       "d50 [m], D_max/D_min = size_ratio) compressed isotropically by the stress "
       "servo to `pressure` [Pa], dry (micro::generate_packing; the rve's "
-      "Packing/Source = generate). target_porosity > 0 lowers the friction while "
+      "Packing/Packing source = generate). target_porosity > 0 lowers the friction while "
       "compressing. Returns (Packing, report dict: porosity, pressure [Pa], "
       "unbalanced, friction_used, coordination, steps). Same seed, same packing.");
   m.def(

@@ -42,69 +42,33 @@ namespace
 /// rve's subsection `Packing`.
 void declare_rve_packing_entries(dealii::ParameterHandler &prm)
 {
-  using dealii::Patterns::Double;
   using dealii::Patterns::FileName;
-  using dealii::Patterns::Integer;
-  using dealii::Patterns::Selection;
   prm.enter_subsection("Packing");
-  prm.declare_entry("Source",
-                    "generate",
-                    Selection("generate|file"),
-                    "generate: random cloud compressed isotropically to 'Pressure'; "
-                    "file: read the HDF5 packing 'File'.");
+  const CellEntryDefaults d = CellEntryDefaults::rve();
+  declare_packing_entries(prm, d);
+  prm.declare_alias("Packing source", "Source", true);
+  prm.declare_alias("Packing pressure", "Pressure", true);
   prm.declare_entry("File",
                     "",
                     FileName(FileName::input),
-                    "HDF5 packing to load when Source = file (written by 'Save as').");
+                    "HDF5 packing to load when Packing source = file (written by 'Save "
+                    "as').");
   prm.declare_entry("Save as",
                     "",
                     FileName(FileName::output),
                     "If not empty: file name (in Output/Directory) of the HDF5 packing "
                     "used, saved after a successful run.");
-  prm.declare_entry("Number of spheres",
-                    "1000",
-                    Integer(2, 10000000),
-                    "Number of spheres of a generated packing.");
-  prm.declare_entry(
-      "Seed", "1", Integer(0), "Seed of the random generator (same seed, same packing).");
-  prm.declare_entry("D50", "1e-3", Double(1e-9), "Median diameter [m].");
-  prm.declare_entry("Size ratio",
-                    "3",
-                    Double(1, 20),
-                    "D_max / D_min; diameters uniform in [D_min, D_max] [-].");
-  prm.declare_entry("Pressure",
-                    "100e3",
-                    Double(1e-3),
-                    "Isotropic pressure of the generated packing [Pa].");
-  prm.declare_entry("Target porosity",
-                    "0",
-                    Double(0, 0.9),
-                    "Porosity reached by lowering friction during compression (0: none; "
-                    "the achieved value is reported) [-].");
-  prm.declare_entry("Initial solid fraction",
-                    "0.1",
-                    Double(0.001, 0.3),
-                    "Solid fraction of the random cloud before compression [-].");
   prm.leave_subsection();
 }
 
 /// rve's subsection `Material`.
 void declare_rve_material_entries(dealii::ParameterHandler &prm)
 {
-  using dealii::Patterns::Double;
   prm.enter_subsection("Material");
-  prm.declare_entry("Density", "2650", Double(1), "Solid density [kg/m^3].");
-  prm.declare_entry("Density scaling",
-                    "1",
-                    Double(1),
-                    "Factor on all masses (quasi-static speed-up; the inertial number "
-                    "is reported with the scaled density) [-].");
+  const CellEntryDefaults d = CellEntryDefaults::rve();
+  declare_density_entries(prm);
   declare_contact_entries(prm);
-  prm.declare_entry("Inter-particle friction angle",
-                    "26.565",
-                    Double(0, 89),
-                    "Inter-particle friction angle phi_mu [deg], mu = tan(phi_mu) "
-                    "(26.565 = tan^-1 0.5).");
+  declare_friction_entries(prm, d);
   prm.declare_alias("Inter-particle friction angle", "Friction angle", true);
   declare_effect_entries(prm);
   prm.leave_subsection();
@@ -131,16 +95,17 @@ void declare_rve_cell_entries(dealii::ParameterHandler &prm)
                     "walls: the periodic host cell is this factor times the initial box "
                     "(plus a margin of the search range); the box may not grow beyond "
                     "it [-].");
-  prm.declare_entry("Wall compaction friction",
-                    "-1",
-                    Double(-1, 10),
-                    "walls: before consolidation the box is compressed, dry, to "
-                    "Packing/Pressure with this inter-particle friction coefficient "
-                    "tan(phi), then friction is restored and the box re-equilibrated "
-                    "(the packing's loose layer along the new walls densifies; a wet "
-                    "scene is wetted after). -1: the friction the generator lowered to "
-                    "reach Packing/Target porosity (a loaded packing: the material "
-                    "friction, i.e. no low-friction stage) [-].");
+  prm.declare_entry(
+      "Wall compaction friction",
+      "-1",
+      Double(-1, 10),
+      "walls: before consolidation the box is compressed, dry, to "
+      "Packing/Packing pressure with this inter-particle friction coefficient "
+      "tan(phi), then friction is restored and the box re-equilibrated "
+      "(the packing's loose layer along the new walls densifies; a wet "
+      "scene is wetted after). -1: the friction the generator lowered to "
+      "reach Packing/Target porosity (a loaded packing: the material "
+      "friction, i.e. no low-friction stage) [-].");
   prm.leave_subsection();
 }
 
@@ -231,10 +196,7 @@ void declare_rve_control_entries(dealii::ParameterHandler &prm)
                     Double(0),
                     "Cap of servoed strain rates [1/s]; 0: 1e-4 per time step while "
                     "consolidating, 10 x the loading rate while loading.");
-  prm.declare_entry("Time step safety",
-                    "0.2",
-                    Double(1e-4, 1),
-                    "Time step = safety x min sqrt(m/kn) [-].");
+  declare_time_step_entries(prm);
   prm.declare_entry(
       "Skin factor", "0.3", Double(0.01, 2), "Verlet skin / mean radius [-].");
   prm.declare_entry("Max skew",
@@ -522,7 +484,8 @@ class OutputSet
 struct Settings
 {
   micro::PackingParameters packing;
-  std::string source, file, save_as;
+  PackingSource source = PackingSource::generate;
+  std::string file, save_as;
   micro::LinearContact::Params contact;
   micro::LocalDamping::Params damping;
   micro::CellParameters cell;
@@ -579,24 +542,23 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   auto &prm = const_cast<dealii::ParameterHandler &>(prm_in);
   Settings s;
   prm.enter_subsection("Packing");
-  s.source                         = prm.get("Source");
-  s.file                           = prm.get("File");
-  s.save_as                        = prm.get("Save as");
-  s.packing.n_spheres              = prm.get_integer("Number of spheres");
-  s.packing.seed                   = prm.get_integer("Seed");
-  s.packing.d50                    = prm.get_double("D50");
-  s.packing.size_ratio             = prm.get_double("Size ratio");
-  s.packing.pressure               = prm.get_double("Pressure");
-  s.packing.target_porosity        = prm.get_double("Target porosity");
-  s.packing.initial_solid_fraction = prm.get_double("Initial solid fraction");
+  s.source  = parse_packing_entries(prm, s.packing);
+  s.file    = prm.get("File");
+  s.save_as = prm.get("Save as");
   prm.leave_subsection();
   prm.enter_subsection("Material");
-  s.density_nominal         = prm.get_double("Density");
-  s.cell.density            = s.density_nominal * prm.get_double("Density scaling");
+  s.cell.density            = parse_density_entries(prm, &s.density_nominal);
   s.contact.youngs_modulus  = prm.get_double("Young modulus");
   s.contact.stiffness_ratio = prm.get_double("Stiffness ratio");
-  s.contact.friction =
-      std::tan(prm.get_double("Inter-particle friction angle") * M_PI / 180.0);
+  try
+  {
+    s.contact.friction =
+        parse_friction_entries(prm, "Material", CellEntryDefaults::rve());
+  }
+  catch (const std::invalid_argument &e)
+  {
+    throw InputError(std::string("rve: ") + e.what());
+  }
   s.damping.coefficient = prm.get_double("Damping");
   s.effects             = parse_effect_entries(prm, "Material");
   prm.leave_subsection();
@@ -659,9 +621,9 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
       throw InputError("rve: Loading/Path = suction needs Loading/Suction path (the "
                        "suctions to reach, Pa)");
   }
-  if (s.source == "file" && s.file.empty())
-    throw InputError("rve: Packing/Source = file needs Packing/File");
-  if (s.source == "file" && !fs::exists(s.file))
+  if (s.source == PackingSource::file && s.file.empty())
+    throw InputError("rve: Packing/Packing source = file needs Packing/File");
+  if (s.source == PackingSource::file && !fs::exists(s.file))
     throw InputError("rve: Packing/File '" + s.file + "' does not exist");
   try
   {
@@ -676,7 +638,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   // radii of a generated packing: diameters uniform in [D_min, ratio D_min],
   // median D50 (a packing file is checked when it is loaded)
   const double d_min = 2.0 * s.packing.d50 / (1.0 + s.packing.size_ratio);
-  if (s.source == "generate")
+  if (s.source == PackingSource::generate)
   {
     check_bridge_settings(s.bridges, 0.5 * d_min, 0.5 * d_min * s.packing.size_ratio);
     check_suction_path(s, 0.5 * d_min, 0.5 * d_min * s.packing.size_ratio);
@@ -686,7 +648,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   return s;
 }
 
-/// The packing of Packing/File (Source = file), checked like the rest of the
+/// The packing of Packing/File (Packing source = file), checked like the rest of the
 /// input: a missing, non-HDF5, truncated or malformed file is an InputError
 /// naming the entry and the file.
 micro::Packing read_packing_file(const Settings &s)
@@ -1706,7 +1668,7 @@ void add_wet(Json &o, const std::vector<Row> &rows, const BridgeParameters &b)
     res = std::max(res, r.wet[ir]);
   Json c;
   c["suction"]               = json_number(b.suction);
-  c["model"]                 = b.model;
+  c["model"]                 = to_string(b.model);
   c["initial_saturation"]    = json_number(rows.front().wet[sr]);
   c["final_saturation"]      = json_number(rows.back().wet[sr]);
   c["max_identity_residual"] = json_number(res);
@@ -1914,7 +1876,7 @@ SecantStiffness mean_secant(const std::vector<SecantStiffness> &secants)
 void check_rve(const dealii::ParameterHandler &prm)
 {
   const Settings s = read_settings(prm);
-  if (s.source == "file")
+  if (s.source == PackingSource::file)
     (void)read_packing_file(s);
 }
 
@@ -2018,19 +1980,19 @@ bool RveRun::read_restart(const std::string &dir)
   return true;
 }
 
-/// The packing of a restart or of Packing/Source = file: input, read before
+/// The packing of a restart or of Packing/Packing source = file: input, read before
 /// anything is written.
 void RveRun::read_input_packing()
 {
   if (resume)
     packing = resume->base;
-  else if (s.source == "file")
+  else if (s.source == PackingSource::file)
     packing = read_packing_file(s);
 }
 
 void RveRun::generate_packing_if_asked()
 {
-  if (resume || s.source == "file")
+  if (resume || s.source == PackingSource::file)
     return;
   micro::CellParameters gp = s.cell;
   gp.skin                  = -gp.skin * 0.5 * s.packing.d50; // mean radius

@@ -138,7 +138,7 @@ TEST(BridgeTableIo, PrmSubsectionAndCoverage)
                               "end\n");
   auto b = coupling::parse_bridge_parameters(prm);
   EXPECT_TRUE(b.enabled);
-  EXPECT_EQ(b.model, "table");
+  EXPECT_EQ(b.model, micro::capillary::BridgeModel::table);
   const auto p = coupling::make_pendular_params(b, 0.4e-3, 0.8e-3);
   ASSERT_TRUE(p.table);
   EXPECT_EQ(p.table->spec().n_gap, 8);
@@ -162,6 +162,6 @@ TEST(BridgeTableIo, PrmSubsectionAndCoverage)
   b.suction = 0;
   expect_input_error([&] { coupling::make_pendular_params(b, 0.4e-3, 0.8e-3); },
                      "Suction");
-  b.model = "exact";
+  b.model = micro::capillary::BridgeModel::exact;
   EXPECT_NO_THROW(coupling::make_pendular_params(b, 0.4e-3, 0.8e-3));
 }
