@@ -227,12 +227,12 @@ packing() {  # N SEED -> case pk_N_sS
     --set "Packing/Save as=packing.h5" --output "$out/cases/pk_n${n}_s${s}/run"
 }
 from_packing() {  # N SEED: the --set words that load that packing
-  echo "--set" "Packing/Source=file" "--set" "Packing/File=$out/cases/pk_n$1_s$2/run/packing.h5"
+  echo "--set" "Packing/Packing source=file" "--set" "Packing/File=$out/cases/pk_n$1_s$2/run/packing.h5"
 }
 triaxial() {  # NAME N SEED I [extra --set ...]
   local name=$1 n=$2 s=$3 i=$4; shift 4
   run_case "$name" rve "$cell_prm" "${common_rve[@]}" --set "Packing/Number of spheres=$n" \
-    --set "Packing/Seed=$s" --set "Packing/Source=file" \
+    --set "Packing/Seed=$s" --set "Packing/Packing source=file" \
     --set "Packing/File=$out/cases/pk_n${n}_s${s}/run/packing.h5" \
     --set "Loading/Inertial number=$i" --set "Loading/Target strain=$strain" "$@" \
     --output "$out/cases/$name/run"
@@ -255,7 +255,7 @@ suction_path() {  # NAME N SEED MODEL: consolidated wet at 100 kPa suction, then
   local name=$1 n=$2 s=$3 m=$4
   to_sets < <(wet_set "$m")
   run_case "$name" rve "$cell_prm" "${common_rve[@]}" --set "Packing/Number of spheres=$n" \
-    --set "Packing/Seed=$s" --set "Packing/Source=file" \
+    --set "Packing/Seed=$s" --set "Packing/Packing source=file" \
     --set "Packing/File=$out/cases/pk_n${n}_s${s}/run/packing.h5" \
     "${SETS[@]}" --set "Capillary bridges/Suction=100e3" --set "Loading/Path=suction" \
     --set "Loading/Suction path=20e3" --set "Loading/Suction steps=1" \

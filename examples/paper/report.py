@@ -103,6 +103,22 @@ def ratio_of_phi(phi_deg):
     return 6 * s / (3 - s)
 
 
+# results.json keys -> the names to look up in used.prm, newest first: some
+# entries were renamed (docs/architecture.md, "One vocabulary"), and an
+# older run's used.prm has the older name
+NAMES = {"Packing/Pressure": ("Packing/Packing pressure", "Packing/Pressure"),
+         "Material/Inter-particle friction angle": ("Material/Inter-particle friction angle",
+                                                    "Material/Friction angle")}
+
+
+def prm_entry(prm, key):
+    """The value of results.json's `key` in a used.prm of any version."""
+    for name in NAMES.get(key, (key,)):
+        if name in prm:
+            return prm[name]
+    return None
+
+
 def used_prm(path):
     """'Subsection/Entry' -> value of a deal.II used.prm."""
     out, sec = {}, []
@@ -447,7 +463,7 @@ def main():
     box_d_study = box_d * (STUDY["spheres"] / nsph) ** (1 / 3) if box_d else None
     res = {
         "spheres": nsph, "seeds": seeds, "mode": a.mode, "processor": info0.get("cpu"),
-        "parameters": {k: prm.get(k, prm.get(k.replace("Inter-particle friction angle", "Friction angle"))) for k in (
+        "parameters": {k: prm_entry(prm, k) for k in (
             "Packing/D50", "Packing/Size ratio", "Packing/Pressure", "Packing/Target porosity", "Material/Density",
             "Material/Young modulus", "Material/Stiffness ratio", "Material/Inter-particle friction angle", "Material/Damping",
             "Loading/Inertial number", "Capillary bridges/Surface tension", "Capillary bridges/Contact angle",

@@ -216,7 +216,7 @@ cpu $(grep -m1 "model name" /proc/cpuinfo 2> /dev/null | sed 's/.*: *//')"
     elapsed=$(( $(date +%s) - t_start ))
     echo "run.sh: seed $seed [$k/$total] $name ($p, $boundary, $conf Pa, suction $suction Pa) elapsed ${elapsed} s" >&2
     mark_cpu; c0=$(read_cpu)
-    "$rve" "$prm" "${common[@]}" --set "Packing/Source=file" \
+    "$rve" "$prm" "${common[@]}" --set "Packing/Packing source=file" \
       --set "Packing/File=$out/packing/packing.h5" \
       --set "Loading/Path=$p" --set "Cell/Boundary=$boundary" \
       --set "Loading/Confining pressure=$conf" --set "Loading/Target strain=$target" \

@@ -43,12 +43,12 @@ PRM = os.path.join(HERE, "..", "rve", "triaxial_wet.prm")
 
 # The entries of triaxial_wet.prm this script reproduces (checked against the file).
 SETTINGS = {
-    "Packing/Source": "generate",
+    "Packing/Packing source": "generate",
     "Packing/Number of spheres": "300",
     "Packing/Seed": "1",
     "Packing/D50": "1e-3",
     "Packing/Size ratio": "3",
-    "Packing/Pressure": "10e3",
+    "Packing/Packing pressure": "10e3",
     "Material/Density": "2650",
     "Material/Young modulus": "1e8",
     "Material/Stiffness ratio": "0.5",
@@ -143,14 +143,14 @@ def main():
     check_prm(PRM)
     t_start, cpu_start, start_utc = time.time(), time.process_time(), time.gmtime()
 
-    # 1. the packing, generated dry as rve's Packing/Source = generate
+    # 1. the packing, generated dry as rve's Packing/Packing source = generate
     contact = uf.Contact(youngs_modulus=value("Material/Young modulus"),
                          stiffness_ratio=value("Material/Stiffness ratio"),
                          friction=math.tan(value("Material/Inter-particle friction angle") * math.pi / 180))
     packing, report = uf.generate_packing(
         n_spheres=int(SETTINGS["Packing/Number of spheres"]), d50=value("Packing/D50"),
         size_ratio=value("Packing/Size ratio"), seed=int(SETTINGS["Packing/Seed"]),
-        pressure=value("Packing/Pressure"), contact=contact,
+        pressure=value("Packing/Packing pressure"), contact=contact,
         damping=value("Material/Damping"), density=value("Material/Density"))
     print(f"packing: {len(packing)} spheres, porosity {report['porosity']:.4f}, "
           f"{report['steps']} steps")

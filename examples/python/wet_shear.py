@@ -4,7 +4,7 @@
     PYTHONPATH=build/python python3 examples/python/wet_shear.py [--spheres 200]
 
 1. generates a dry packing (200 spheres, D50 1 mm, D_max/D_min 2, 20 kPa) and saves it
-   (out/python/wet_shear/packing.h5, readable by rve's Packing/Source = file);
+   (out/python/wet_shear/packing.h5, readable by rve's Packing/Packing source = file);
 2. makes it wet at 50 kPa suction (water, theta = 0, table bridges) and consolidates it
    to 20 kPa of total stress;
 3. shears it: a mixed path, dv_x/dy imposed at the inertial number 1e-3 while the

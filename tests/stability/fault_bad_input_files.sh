@@ -51,7 +51,7 @@ before=$(sums)
 for f in junk trunc nan; do
   check "rve packing $f" 2 "o_$f" "Packing/File" "$f.h5" -- \
     "$bin/rve" "$rve_prm" --output "o_$f" "${small[@]}" \
-    --set "Packing/Source=file" --set "Packing/File=$f.h5"
+    --set "Packing/Packing source=file" --set "Packing/File=$f.h5"
 done
 [ "$(sums)" = "$before" ] || { echo "FAIL: an input packing changed"; fail=1; }
 

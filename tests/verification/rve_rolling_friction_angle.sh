@@ -25,10 +25,10 @@ subsection Packing
   set Seed              = 1
   set D50               = 1e-3
   set Size ratio        = 3
-  set Pressure          = 100e3
+  set Packing pressure  = 100e3
 end
 subsection Material
-  set Friction angle = 26.565
+  set Inter-particle friction angle = 26.565
   set Damping        = 0.2
 end
 subsection Loading

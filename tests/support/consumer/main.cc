@@ -2,7 +2,7 @@
 // one capillary bridge (exact Young-Laplace) and a small dry cell from micro.
 // Prints "force=... volume=..." of the bridge at the arguments, then the
 // porosity and coordination of a 100-sphere packing compressed dry to 10 kPa
-// (micro::generate_packing, the code of rve's Packing/Source = generate).
+// (micro::generate_packing, the code of rve's Packing/Packing source = generate).
 #include "micro/capillary/young_laplace.h"
 #include "micro/packing.h"
 #include "unsat_fe2_version.h"
