@@ -1,10 +1,14 @@
 // Subsections `Micro` and `Coupling` of the DEM points: defaults parse into
 // the documented values, every entry can be set, and bad values are errors
 // naming the entry (Patterns for ranges, validate() for the rest).
+#include <cmath>
 #include <coupling/point/dem_material_point.h>
 #include <coupling/point/dem_parameters.h>
+#include <coupling/rve/rve_run.h>
 #include <deal.II/base/parameter_handler.h>
 #include <gtest/gtest.h>
+#include <iostream>
+#include <sstream>
 
 using namespace coupling;
 
@@ -257,4 +261,158 @@ TEST(DemParameters, NewNamesAndDeprecatedAliasesAreOneEntry)
   prm.set("Friction angle", "40");
   EXPECT_EQ(prm.get("Envelope friction angle"), "40");
   prm.leave_subsection();
+}
+
+TEST(DemParameters, OneVocabularyForRveAndFe2)
+{
+  // The DEM cell's shared entries (docs/architecture.md, "One vocabulary"):
+  // rve's Packing and Material and fe2's Micro read the same text into the
+  // same values; an old name (a deprecated alias) reads as the new one; the
+  // deprecated friction coefficient converts and may not be given with the
+  // angle.
+  const std::string packing = "  set Number of spheres = 300\n"
+                              "  set D50 = 2e-5\n"
+                              "  set Size ratio = 2.5\n"
+                              "  set Seed = 7\n"
+                              "  set Target porosity = 0.37\n"
+                              "  set Initial solid fraction = 0.2\n";
+  dealii::ParameterHandler rve;
+  declare_rve_parameters(rve);
+  rve.parse_input_from_string("subsection Packing\n" + packing +
+                              "  set Packing pressure = 20e3\n"
+                              "end\n"
+                              "subsection Material\n"
+                              "  set Density = 2000\n"
+                              "  set Density scaling = 10\n"
+                              "  set Inter-particle friction angle = 30\n"
+                              "end\n");
+  dealii::ParameterHandler fe2;
+  declare(fe2);
+  fe2.parse_input_from_string("subsection Micro\n" + packing +
+                              "  set Packing pressure = 20e3\n"
+                              "  set Density = 2000\n"
+                              "  set Density scaling = 10\n"
+                              "  set Inter-particle friction angle = 30\n"
+                              "end\n");
+  micro::PackingParameters p_rve;
+  rve.enter_subsection("Packing");
+  EXPECT_EQ(parse_packing_entries(rve, p_rve), PackingSource::generate);
+  rve.leave_subsection();
+  rve.enter_subsection("Material");
+  const double rho_rve = parse_density_entries(rve);
+  const double mu_rve = parse_friction_entries(rve, "Material", CellEntryDefaults::rve());
+  rve.leave_subsection();
+  const MicroParameters m = parse_micro_parameters(fe2);
+  EXPECT_EQ(m.packing.n_spheres, 300u);
+  EXPECT_EQ(m.packing.n_spheres, p_rve.n_spheres);
+  EXPECT_EQ(m.packing.d50, p_rve.d50);
+  EXPECT_EQ(m.packing.size_ratio, p_rve.size_ratio);
+  EXPECT_EQ(m.packing.seed, p_rve.seed);
+  EXPECT_EQ(m.packing.pressure, 20e3);
+  EXPECT_EQ(m.packing.pressure, p_rve.pressure);
+  EXPECT_EQ(m.packing.target_porosity, p_rve.target_porosity);
+  EXPECT_EQ(m.packing.initial_solid_fraction, 0.2);
+  EXPECT_EQ(m.packing.initial_solid_fraction, p_rve.initial_solid_fraction);
+  EXPECT_EQ(m.cell.density, 2000.0 * 10.0);
+  EXPECT_EQ(m.cell.density, rho_rve);
+  EXPECT_EQ(m.contact.friction, std::tan(30.0 * M_PI / 180.0));
+  EXPECT_EQ(m.contact.friction, mu_rve);
+
+  // fe2's default angle is atan(0.5): mu = 0.5 exactly, as the coefficient
+  // default was; rve's is 26.565 deg, as before
+  {
+    dealii::ParameterHandler prm;
+    declare(prm);
+    EXPECT_EQ(parse_micro_parameters(prm).contact.friction, 0.5);
+    dealii::ParameterHandler r;
+    declare_rve_parameters(r);
+    r.enter_subsection("Material");
+    EXPECT_EQ(parse_friction_entries(r, "Material", CellEntryDefaults::rve()),
+              std::tan(26.565 * M_PI / 180.0));
+    r.leave_subsection();
+  }
+
+  // old names: the same parsed values
+  dealii::ParameterHandler rve_old;
+  declare_rve_parameters(rve_old);
+  rve_old.parse_input_from_string("subsection Packing\n"
+                                  "  set Source = generate\n"
+                                  "  set Pressure = 20e3\n"
+                                  "end\n"
+                                  "subsection Material\n"
+                                  "  set Friction angle = 30\n"
+                                  "end\n");
+  rve_old.enter_subsection("Packing");
+  EXPECT_EQ(rve_old.get_double("Packing pressure"), 20e3);
+  EXPECT_EQ(rve_old.get("Packing source"), "generate");
+  rve_old.leave_subsection();
+  rve_old.enter_subsection("Material");
+  EXPECT_EQ(parse_friction_entries(rve_old, "Material", CellEntryDefaults::rve()),
+            mu_rve);
+  rve_old.leave_subsection();
+
+  // the deprecated coefficient (and its older alias) of fe2: used as given,
+  // the same value as the angle atan(mu) gives to round-off
+  auto micro_of = [](const std::string &micro_entries)
+  {
+    dealii::ParameterHandler prm;
+    declare(prm);
+    prm.parse_input_from_string("subsection Micro\n" + micro_entries + "end\n");
+    return parse_micro_parameters(prm);
+  };
+  const double phi = std::atan(0.3) * 180.0 / M_PI;
+  const double mu_angle =
+      micro_of("  set Inter-particle friction angle = " + std::to_string(phi) + "\n")
+          .contact.friction;
+  const double mu_new =
+      micro_of("  set Inter-particle friction coefficient = 0.3\n").contact.friction;
+  const double mu_old = micro_of("  set Friction coefficient = 0.3\n").contact.friction;
+  EXPECT_EQ(mu_new, 0.3);
+  EXPECT_EQ(mu_old, mu_new);
+  EXPECT_NEAR(mu_angle, mu_new, 1e-6);
+
+  // both the angle and the coefficient: an error naming both entries
+  try
+  {
+    (void)micro_of("  set Inter-particle friction angle = 30\n"
+                   "  set Friction coefficient = 0.3\n");
+    FAIL() << "no error for a friction angle and a friction coefficient";
+  }
+  catch (const std::invalid_argument &e)
+  {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("Micro/Inter-particle friction angle"), std::string::npos) << w;
+    EXPECT_NE(w.find("Micro/Inter-particle friction coefficient"), std::string::npos)
+        << w;
+  }
+  // a bad value names the entry and its range (deal.II's pattern)
+  {
+    dealii::ParameterHandler prm;
+    declare(prm);
+    EXPECT_ANY_THROW(prm.parse_input_from_string(
+        "subsection Micro\n  set Inter-particle friction angle = 95\nend\n"));
+    EXPECT_ANY_THROW(prm.parse_input_from_string(
+        "subsection Micro\n  set Inter-particle friction coefficient = -1\nend\n"));
+  }
+}
+
+TEST(DemParameters, AnAliasAndItsNewNameAreOneEntryWithAWarning)
+{
+  // An old name and its new one in one file set one entry: the line read
+  // last wins, and the old spelling is named in a warning on stderr
+  // (deal.II's deprecated alias).
+  dealii::ParameterHandler prm;
+  declare_rve_parameters(prm);
+  std::ostringstream err;
+  std::streambuf *const old = std::cerr.rdbuf(err.rdbuf());
+  prm.parse_input_from_string("subsection Packing\n"
+                              "  set Packing pressure = 30e3\n"
+                              "  set Pressure = 20e3\n"
+                              "end\n");
+  std::cerr.rdbuf(old);
+  prm.enter_subsection("Packing");
+  EXPECT_EQ(prm.get_double("Packing pressure"), 20e3);
+  prm.leave_subsection();
+  EXPECT_NE(err.str().find("deprecated spelling"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("Pressure"), std::string::npos) << err.str();
 }

@@ -9,7 +9,10 @@
 # Loading/Final suction and the s* range; exit 2, before the calibration),
 # a water-table stage on a uniform field (names both entries; exit 2), an
 # FE² suction stage that would dry the cells (below Coupling/Minimum suction)
-# and one with adaptive fidelity (names the allowed fidelities).
+# and one with adaptive fidelity (names the allowed fidelities); an
+# inter-particle friction angle out of range (names the file, the entry and
+# the range [0, 89]; exit 2) and one given with the deprecated friction
+# coefficient (names both entries; exit 2).
 # Usage: fe2_bad_input.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 bin=$1; work=$3
@@ -69,4 +72,19 @@ check "adaptive suction stage" 2 "material, continuum or full" o7 "$bin/fe2" "$e
   --output o7 --set "Coupling/Fidelity=adaptive" --set "Loading/Type=suction change"
 check "water table stage on a uniform field" 2 "Suction distribution" o6 "$bin/fe2" "$ex/slope/slope_wetting_linear.prm" \
   --output o6 --set "Loading/Suction change=water table"
+# the DEM cell's friction (docs/architecture.md, "One vocabulary")
+fric=(--output o8 --set "Coupling/Fidelity=full")
+check "friction angle out of range: entry" 2 "Inter-particle friction angle" o8 "$bin/fe2" "$ex/footing/footing_fe2.prm" \
+  "${fric[@]}" --set "Micro/Inter-particle friction angle=95"
+check "friction angle out of range: range" 2 "Double 0\.\.\.89" o8 "$bin/fe2" "$ex/footing/footing_fe2.prm" \
+  "${fric[@]}" --set "Micro/Inter-particle friction angle=95"
+sed -e 's|^subsection Micro|subsection Micro\n  set Inter-particle friction angle = 95|' \
+  -e 's|out/footing_fe2|o8|' "$ex/footing/footing_fe2.prm" > friction.prm
+check "friction angle out of range: file" 2 "friction.prm" o8 "$bin/fe2" friction.prm
+check "friction angle and coefficient: angle" 2 "Micro/Inter-particle friction angle = 30" o8 "$bin/fe2" \
+  "$ex/footing/footing_fe2.prm" "${fric[@]}" --set "Micro/Inter-particle friction angle=30" \
+  --set "Micro/Friction coefficient=0.3"
+check "friction angle and coefficient: coefficient" 2 "Micro/Inter-particle friction coefficient = 0.3" o8 "$bin/fe2" \
+  "$ex/footing/footing_fe2.prm" "${fric[@]}" --set "Micro/Inter-particle friction angle=30" \
+  --set "Micro/Friction coefficient=0.3"
 exit $fail
