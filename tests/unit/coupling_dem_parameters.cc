@@ -1,4 +1,5 @@
-// Subsections `Micro` and `Coupling` of the DEM points: defaults parse into
+// Subsections `Micro` and `Coupling` of the DEM points (and the cell entries
+// rve shares with Micro, docs/architecture.md "One vocabulary"): defaults parse into
 // the documented values, every entry can be set, and bad values are errors
 // naming the entry (Patterns for ranges, validate() for the rest).
 #include <cmath>
