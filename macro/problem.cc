@@ -474,6 +474,7 @@ Tensor<1, dim> Problem<dim>::body_force(const Point<dim> &x,
 template <int dim>
 template <class CellIterator, class Scratch, class Copy>
 void Problem<dim>::assemble_cell(const CellIterator &cell,
+                                 const std::vector<double> &dof_values,
                                  Scratch &sc,
                                  Copy &c,
                                  const bool with_matrix,
@@ -490,7 +491,7 @@ void Problem<dim>::assemble_cell(const CellIterator &cell,
   c.matrix   = 0.0;
   c.internal = 0.0;
   c.external = 0.0;
-  fv[disp].get_function_symmetric_gradients(solution_, sc.eps);
+  fv[disp].get_function_symmetric_gradients_from_local_dof_values(dof_values, sc.eps);
   if (use_bbar)
   {
     sc.bbar.reinit(fv);
@@ -603,14 +604,19 @@ Problem<dim>::assemble_system(const bool with_matrix,
   // forces. Cells run on SolverSettings::threads threads (fe2: Macro/Threads
   // per rank); each point belongs to one cell, so no two threads touch it.
   using Iterator = FilteredIterator<typename DoFHandler<dim>::active_cell_iterator>;
-  auto worker    = [&](const Iterator &cell, AssemblyScratch<dim> &sc, AssemblyCopy &c)
+  struct Item
+  {
+    Iterator cell;
+    std::vector<double> dof_values; ///< of solution_, read before the threads start
+  };
+  auto worker = [&](const Item &item, AssemblyScratch<dim> &sc, AssemblyCopy &c)
   {
     c.ok = true;
     c.failure.clear();
     c.error = nullptr;
     try
     {
-      assemble_cell(cell, sc, c, with_matrix, loads);
+      assemble_cell(item.cell, item.dof_values, sc, c, with_matrix, loads);
     }
     catch (...)
     {
@@ -642,12 +648,20 @@ Problem<dim>::assemble_system(const bool with_matrix,
   const QGauss<dim - 1> face_quadrature(settings_.solver.fe_degree + 1);
   const AssemblyScratch<dim> sample(
       *fe_, quadrature_, face_quadrature, settings_.solver.fe_degree);
-  std::vector<Iterator> cells;
+  // The cells' dof values are read here, on one thread: reading a PETSc
+  // vector is not thread-safe (VecGhostGetLocalForm and VecGetArray change
+  // its reference counts and locks; reads from two threads corrupted the
+  // heap after hours of a 2-thread explicit run).
+  std::vector<Item> cells;
   for (auto it =
            Iterator(IteratorFilters::LocallyOwnedCell(), dof_handler_.begin_active());
        it != Iterator(IteratorFilters::LocallyOwnedCell(), dof_handler_.end());
        ++it)
-    cells.push_back(it);
+  {
+    cells.push_back({it, std::vector<double>(fe_->n_dofs_per_cell())});
+    auto &values = cells.back().dof_values;
+    it->get_dof_values(solution_, values.begin(), values.end());
+  }
   run_in_order(cells,
                settings_.solver.threads,
                sample,

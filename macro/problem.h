@@ -536,9 +536,13 @@ class Problem
                         const Loads &loads);
   /// One cell into `c` (the per-cell copy of problem.cc): its points' trials
   /// (the DEM cells run here), its internal and external forces and, with
-  /// with_matrix, its tangent. `sc` is its work space (FEValues, B-bar).
+  /// with_matrix, its tangent. `dof_values` are the cell's values of the
+  /// solution (read by the caller: this runs on several threads, and PETSc
+  /// vectors must not be read from two at once). `sc` is its work space
+  /// (FEValues, B-bar).
   template <class CellIterator, class Scratch, class Copy>
   void assemble_cell(const CellIterator &cell,
+                     const std::vector<double> &dof_values,
                      Scratch &sc,
                      Copy &c,
                      bool with_matrix,

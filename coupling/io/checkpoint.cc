@@ -80,7 +80,10 @@ void check_identity(const h5::File &f, const std::string &fingerprint)
 {
   if (!f.has_attribute("format") || f.string_attribute("format") != format_tag)
     f.fail(std::string("not a checkpoint (no format attribute \"") + format_tag + "\")");
-  const std::string diff = first_difference(f.read_string("parameters"), fingerprint);
+  // the stored text filtered again: a checkpoint of a binary whose filter
+  // kept more entries (Macro/Threads per rank before Dec 25, 2026) matches
+  const std::string diff =
+      first_difference(restart_fingerprint(f.read_string("parameters")), fingerprint);
   if (!diff.empty())
     f.fail("written with other parameters (" + diff + ")");
 }
