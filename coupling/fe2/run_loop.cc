@@ -357,6 +357,9 @@ class Fe2Run
   Timer wall;
   double last_written = -1.0;
   double stage_end    = 1.0;
+  // the wall time and load factor at which this invocation began the stage
+  // (the ETA on stderr)
+  double eta_start_time = 0.0, eta_start_lambda = 0.0;
   macro::StepInfo last;
   // explicit dynamics with a hold: steps that ended above Explicit tolerance
   unsigned int unbalanced_steps = 0;
@@ -624,9 +627,11 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
   if (root)
   {
     macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
-    const double f   = std::max(1e-9, i.load_factor / stage_end);
+    // share of the stage done in this invocation, and the time it took
+    const double f0  = std::min(eta_start_lambda / stage_end, 1.0 - 1e-9);
+    const double f   = std::max(1e-9, (i.load_factor / stage_end - f0) / (1.0 - f0));
     const double t   = wall.wall_time();
-    const double eta = t * (1.0 - f) / f;
+    const double eta = (t - eta_start_time) * (1.0 - f) / f;
     std::fprintf(
         stderr,
         "[fe2] %s step %u  lambda %.4g  settlement %.4g m  q %.5g Pa  newton %u  "
@@ -663,6 +668,10 @@ macro::StageResult Fe2Run<dim>::run_stage(const unsigned int k,
   current_stage = k;
   if (resumed && k < rs.stage)
     return macro::StageResult(); // finished before the checkpoint (counted in rs)
+  // the ETA counts from where this invocation starts the stage (a restart:
+  // the checkpoint's load factor, not 0)
+  eta_start_time   = wall.wall_time();
+  eta_start_lambda = resumed && k == rs.stage ? rs.stage_state.lambda : 0.0;
   return problem->run_stage(
       st,
       [this](const macro::StepInfo &i) { on_step(i); },
