@@ -28,6 +28,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace micro
@@ -333,7 +334,55 @@ class Cell
   /// through sums (r_max, solid volume, mean diameter, skin, range,
   /// cutoff), without the masses and the time step.
   void derive_sums();
+  /// The neighbour list built anew (pairs within the search cutoff, in
+  /// spatial order), by its steps: reshape_for_build, take_old_pairs,
+  /// sort_into_bins, find_pairs, carry_pair_states, record_build.
   void rebuild();
+  /// The cell re-mapped when skewed or thin, a thin cell replicated.
+  void reshape_for_build();
+  /// The list before a build: its pairs and their (id1, id2) keys, sorted.
+  struct OldPairs
+  {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys; ///< key, index
+    std::vector<PairEntry> pairs;
+  };
+  /// The key (id of i, id of j) of the pair of storage indices i, j.
+  std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) const;
+  /// Moves the list out of pairs_ (empty after it) with its keys.
+  OldPairs take_old_pairs();
+  /// The search bins (in reduced coordinates, at least the cutoff wide) and
+  /// each sphere's bin, after the spheres are sorted by bin.
+  struct NeighbourBins
+  {
+    std::array<int, 3> n{};             ///< bins per direction
+    std::vector<std::uint32_t> start;   ///< first sphere of each bin, and n
+    std::vector<std::array<int, 3>> of; ///< each sphere's bin
+  };
+  /// One of the 27 bins around a sphere's: its index, the periodic image.
+  struct NeighbourBin
+  {
+    std::size_t bin;
+    std::uint32_t image;
+  };
+  /// Wraps the positions into the cell and sorts the spheres (and id_) by
+  /// bin (a counting sort: spatial order for the pair loop).
+  NeighbourBins sort_into_bins();
+  /// Every pair within the search cutoff into pairs_, per sphere i sorted
+  /// by j, with a fresh state.
+  void find_pairs(const NeighbourBins &bins);
+  /// The bin at offset d (each -1, 0 or 1) from sphere i's.
+  NeighbourBin neighbour_bin(const NeighbourBins &bins,
+                             std::uint32_t i,
+                             const std::array<int, 3> &d) const;
+  /// The pairs of sphere i with the later spheres of one bin.
+  void add_pairs_in_bin(std::uint32_t i,
+                        const NeighbourBin &nbin,
+                        const NeighbourBins &bins,
+                        const std::array<Vec3, 27> &shift);
+  /// The effects' states of the pairs that persist, from the old list.
+  void carry_pair_states(const OldPairs &old);
+  /// The build's reference positions and cell, the counters.
+  void record_build();
   /// One step; Measure: stresses, stiffness and measures (what the servo
   /// needs); Full: also the effects' accumulators.
   template <bool Measure, bool Full>

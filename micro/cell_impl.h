@@ -250,6 +250,20 @@ __attribute__((noinline))
 #endif
 void Cell<S>::rebuild()
 {
+  reshape_for_build();
+  validate_geometry_limits();
+  // the old states keyed before the spheres are re-sorted
+  const OldPairs old       = take_old_pairs();
+  const NeighbourBins bins = sort_into_bins();
+  pairs_.reserve(old.pairs.size() + old.pairs.size() / 8 + 64);
+  find_pairs(bins);
+  carry_pair_states(old);
+  record_build();
+}
+
+template <typename S>
+void Cell<S>::reshape_for_build()
+{
   if (cell_.remap(parameters_.max_skew))
     ++remaps_;
   // a thin cell below the skew threshold: a full reduction of its basis
@@ -271,22 +285,34 @@ void Cell<S>::rebuild()
             k = c;
         replicate(k);
       }
-  validate_geometry_limits();
-  const std::size_t n = spheres_.size();
+}
 
-  // Old states keyed by (id1, id2), computed before the re-sort.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> old_keys;
-  old_keys.reserve(pairs_.size());
+template <typename S>
+std::uint64_t Cell<S>::pair_key(std::uint32_t i, std::uint32_t j) const
+{
+  return (static_cast<std::uint64_t>(id_[i]) << 32) | id_[j];
+}
+
+template <typename S>
+typename Cell<S>::OldPairs Cell<S>::take_old_pairs()
+{
+  OldPairs old;
+  old.keys.reserve(pairs_.size());
   for (std::uint32_t k = 0; k < pairs_.size(); ++k)
-    old_keys.emplace_back(
-        (static_cast<std::uint64_t>(id_[pairs_[k].i]) << 32) | id_[pairs_[k].j], k);
-  std::sort(old_keys.begin(), old_keys.end());
-  std::vector<PairEntry> old_pairs;
-  old_pairs.swap(pairs_);
+    old.keys.emplace_back(pair_key(pairs_[k].i, pairs_[k].j), k);
+  std::sort(old.keys.begin(), old.keys.end());
+  old.pairs.swap(pairs_);
+  return old;
+}
 
+template <typename S>
+typename Cell<S>::NeighbourBins Cell<S>::sort_into_bins()
+{
   // Bins in reduced coordinates, at least the search cutoff wide in space.
-  const Vec3 w = cell_.widths();
-  std::array<int, 3> nb;
+  NeighbourBins bins;
+  const std::size_t n    = spheres_.size();
+  const Vec3 w           = cell_.widths();
+  std::array<int, 3> &nb = bins.n;
   for (int k = 0; k < 3; ++k)
     nb[k] = std::max(1, std::min(1024, static_cast<int>(std::floor(w[k] / cutoff_max_))));
   const std::size_t n_bins = static_cast<std::size_t>(nb[0]) * nb[1] * nb[2];
@@ -304,7 +330,8 @@ void Cell<S>::rebuild()
     bin[i]  = static_cast<std::uint32_t>(b[0] + nb[0] * (b[1] + nb[1] * b[2]));
   }
   // Counting sort of the spheres by bin: spatial order for the pair loop.
-  std::vector<std::uint32_t> start(n_bins + 1, 0);
+  std::vector<std::uint32_t> &start = bins.start;
+  start.assign(n_bins + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
     ++start[bin[i] + 1];
   for (std::size_t b = 0; b < n_bins; ++b)
@@ -315,23 +342,23 @@ void Cell<S>::rebuild()
     for (std::size_t i = 0; i < n; ++i)
       order[fill[bin[i]]++] = static_cast<std::uint32_t>(i);
   }
+  std::vector<Sphere> s2(n);
+  std::vector<std::uint32_t> id2(n);
+  bins.of.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
   {
-    std::vector<Sphere> s2(n);
-    std::vector<std::uint32_t> id2(n);
-    std::vector<std::array<int, 3>> b2(n);
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      s2[k]  = spheres_[order[k]];
-      id2[k] = id_[order[k]];
-      b2[k]  = bin3[order[k]];
-    }
-    spheres_.swap(s2);
-    id_.swap(id2);
-    bin3.swap(b2);
+    s2[k]      = spheres_[order[k]];
+    id2[k]     = id_[order[k]];
+    bins.of[k] = bin3[order[k]];
   }
+  spheres_.swap(s2);
+  id_.swap(id2);
+  return bins;
+}
 
-  pairs_.reserve(old_pairs.size() + old_pairs.size() / 8 + 64);
-
+template <typename S>
+void Cell<S>::find_pairs(const NeighbourBins &bins)
+{
   const Mat3 &h = cell_.h();
   std::array<Vec3, 27> shift;
   for (int z = -1; z <= 1; ++z)
@@ -339,61 +366,84 @@ void Cell<S>::rebuild()
       for (int x = -1; x <= 1; ++x)
         shift[detail::image_index(x, y, z)] = h * Vec3(x, y, z);
 
-  for (std::uint32_t i = 0; i < n; ++i)
+  for (std::uint32_t i = 0; i < spheres_.size(); ++i)
   {
-    const Sphere &a         = spheres_[i];
-    const auto &b           = bin3[i];
     const std::size_t first = pairs_.size();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-        {
-          // with fewer than 3 bins a direction is visited once per image
-          const int d[3] = {dx, dy, dz};
-          int c[3], img[3];
-          for (int k = 0; k < 3; ++k)
-          {
-            int ck = b[k] + d[k];
-            img[k] = 0;
-            if (ck < 0)
-            {
-              ck += nb[k];
-              img[k] = -1;
-            }
-            else if (ck >= nb[k])
-            {
-              ck -= nb[k];
-              img[k] = 1;
-            }
-            c[k] = ck;
-          }
-          const std::uint32_t image = detail::image_index(img[0], img[1], img[2]);
-          const std::size_t cb      = c[0] + nb[0] * (c[1] + nb[1] * c[2]);
-          for (std::uint32_t j = start[cb]; j < start[cb + 1]; ++j)
-          {
-            if (id_[j] <= id_[i])
-              continue;
-            const Sphere &bs = spheres_[j];
-            const Vec3 l     = bs.x + shift[image] - a.x;
-            const double cut = a.radius + bs.radius + range_ + skin_;
-            if (l.squaredNorm() < cut * cut)
-              pairs_.push_back(PairEntry{i, j, image, PairState{}});
-          }
-        }
+          add_pairs_in_bin(i, neighbour_bin(bins, i, {dx, dy, dz}), bins, shift);
     std::sort(pairs_.begin() + first,
               pairs_.end(),
               [](const PairEntry &p, const PairEntry &q) { return p.j < q.j; });
   }
-  // Transfer the states of pairs that persist.
+}
+
+template <typename S>
+typename Cell<S>::NeighbourBin Cell<S>::neighbour_bin(const NeighbourBins &bins,
+                                                      std::uint32_t i,
+                                                      const std::array<int, 3> &d) const
+{
+  // with fewer than 3 bins a direction is visited once per image
+  const std::array<int, 3> &b  = bins.of[i];
+  const std::array<int, 3> &nb = bins.n;
+  int c[3], img[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    int ck = b[k] + d[k];
+    img[k] = 0;
+    if (ck < 0)
+    {
+      ck += nb[k];
+      img[k] = -1;
+    }
+    else if (ck >= nb[k])
+    {
+      ck -= nb[k];
+      img[k] = 1;
+    }
+    c[k] = ck;
+  }
+  return {static_cast<std::size_t>(c[0] + nb[0] * (c[1] + nb[1] * c[2])),
+          detail::image_index(img[0], img[1], img[2])};
+}
+
+template <typename S>
+void Cell<S>::add_pairs_in_bin(std::uint32_t i,
+                               const NeighbourBin &nbin,
+                               const NeighbourBins &bins,
+                               const std::array<Vec3, 27> &shift)
+{
+  const Sphere &a = spheres_[i];
+  for (std::uint32_t j = bins.start[nbin.bin]; j < bins.start[nbin.bin + 1]; ++j)
+  {
+    if (id_[j] <= id_[i])
+      continue;
+    const Sphere &bs = spheres_[j];
+    const Vec3 l     = bs.x + shift[nbin.image] - a.x;
+    const double cut = a.radius + bs.radius + range_ + skin_;
+    if (l.squaredNorm() < cut * cut)
+      pairs_.push_back(PairEntry{i, j, nbin.image, PairState{}});
+  }
+}
+
+template <typename S>
+void Cell<S>::carry_pair_states(const OldPairs &old)
+{
   for (PairEntry &p : pairs_)
   {
-    const std::uint64_t key = (static_cast<std::uint64_t>(id_[p.i]) << 32) | id_[p.j];
+    const std::uint64_t key = pair_key(p.i, p.j);
     auto it                 = std::lower_bound(
-        old_keys.begin(), old_keys.end(), std::make_pair(key, std::uint32_t(0)));
-    if (it != old_keys.end() && it->first == key)
-      p.state = old_pairs[it->second].state;
+        old.keys.begin(), old.keys.end(), std::make_pair(key, std::uint32_t(0)));
+    if (it != old.keys.end() && it->first == key)
+      p.state = old.pairs[it->second].state;
   }
+}
 
+template <typename S>
+void Cell<S>::record_build()
+{
+  const std::size_t n = spheres_.size();
   x_build_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     x_build_[i] = spheres_[i].x;
