@@ -123,6 +123,11 @@ struct CellState
   std::vector<double> accumulators; ///< PairModel::accumulator_size numbers
 };
 
+namespace simd
+{
+struct PairSums; // micro/simd_kernels.h
+} // namespace simd
+
 namespace detail
 {
 // Scenes whose pair model is LinearContact and one more effect X: the
@@ -412,6 +417,42 @@ class Cell
   /// with the divergence checks, and the measures of a measured step.
   template <bool Measure, bool Full>
   void pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot);
+  /// pair_forces' steps: the vectorised kernel (unmeasured and servo steps,
+  /// not the effects' accumulators of a full measure, of the dry scene and
+  /// of contact + X where X adds no stiffness: K's k is the contact's kn)
+  /// with its sums, then the scalar loop, pair by pair: its geometry, the
+  /// effects, the wrenches, the measures.
+  template <bool Measure, bool Full>
+  static constexpr bool simd_pair_step =
+      !Full && vectorised_pairs &&
+      (std::is_same_v<Pair, PairModel<LinearContact>> || !Measure ||
+       detail::ContactPlusOne<Pair>::no_stiffness);
+  template <bool Measure>
+  std::size_t simd_pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot);
+  void take_simd_sums(const simd::PairSums &sums, PairTotals &tot);
+  template <bool Measure, bool Full>
+  void scalar_pair_forces(std::size_t first,
+                          const std::array<Vec3, 27> &shift,
+                          PairTotals &tot);
+  /// What the scalar pair loop reads of the cell, copied once.
+  struct ScalarPairInput
+  {
+    const Sphere *spheres;
+    Wrench *wrench;
+    double range; ///< search range beyond contact [m]
+    double dt;    ///< [s]
+    double L[9];  ///< velocity gradient, row-major [1/s]
+  };
+  static bool pair_geometry(const ScalarPairInput &in,
+                            const PairEntry &p,
+                            const Vec3 &sh,
+                            PairGeometry &g);
+  static void add_pair_wrench(Wrench *wr,
+                              const PairEntry &p,
+                              const PairGeometry &g,
+                              const Vec3 &f,
+                              const Vec3 &couple);
+  void measure_pair(const PairGeometry &g, const Vec3 &f, PairTotals &tot);
   template <bool Measure, bool Full>
   IntegrationTotals integrate();
   void advance_cell(const IntegrationTotals &it);

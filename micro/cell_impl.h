@@ -484,110 +484,96 @@ void Cell<S>::step_impl() // flatten: its parts below are inlined into it
 }
 
 /// The forces and torques of every pair into wrench_ (and, measured, the
-/// stress, K_ and the counts into `tot`).
+/// stress, K_ and the counts into `tot`): the vectorised kernel first where
+/// it runs, the scalar pair loop for the pairs it leaves.
 template <typename S>
 template <bool Measure, bool Full>
 void Cell<S>::pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot)
 {
-  const double range = range_;
-  const double dt    = dt_;
-  const Mat3 L       = L_;
-  Sphere *const sp   = spheres_.data();
-  Wrench *const wr   = wrench_.data();
-
-  const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
-               L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
-  // Vectorised pairs: unmeasured and servo steps (stresses, K, counts: not
-  // the effects' accumulators of a full measure) of the dry scene and of
-  // contact + X where X adds no stiffness (K's k is the contact's kn).
   std::size_t first_pair = 0; // pairs before it done by the vectorised kernel
-  if constexpr (!Full && vectorised_pairs &&
-                (std::is_same_v<Pair, PairModel<LinearContact>> || !Measure ||
-                 detail::ContactPlusOne<Pair>::no_stiffness))
+  if constexpr (simd_pair_step<Measure, Full>)
     if (simd::enabled())
-    {
-      double shift4[27][4], L_rows[9];
-      for (int k = 0; k < 27; ++k)
-        for (int c = 0; c < 4; ++c)
-          shift4[k][c] = c < 3 ? shift[k][c] : 0.0;
-      for (int k = 0; k < 9; ++k)
-        L_rows[k] = L(k / 3, k % 3);
-      const simd::PairInput in{
-          sp, wr, shift4, L_rows, range, dt, std::get<0>(pair_params_)};
-      simd::PairSums sums;
-      if constexpr (detail::ContactPlusOne<Pair>::value)
-      {
-        using X = typename detail::ContactPlusOne<Pair>::Extra;
-        typename simd::ExtraFor<X>::type extra;
-        extra.params = &std::get<1>(pair_params_);
-        extra.dt     = dt;
-        first_pair =
-            simd::pair_forces<Measure>(pairs_.data(), pairs_.size(), in, extra, &sums);
-      }
-      else
-        first_pair = simd::pair_forces<Measure>(
-            pairs_.data(), pairs_.size(), in, simd::NoExtra{}, &sums);
-      if constexpr (Measure)
-      {
-        // the scalar loop continues these sums with the remaining pairs
-        for (std::size_t e = 0; e < Pair::size; ++e)
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              tot.stress[e](i, j) = sums.stress[e][i][j];
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            K_(i, j) = sums.stiffness[i][j];
-        tot.contacts  = sums.contacts;
-        tot.loaded    = sums.loaded;
-        tot.force_sum = sums.force_sum;
-      }
-    }
-  // The pair loop. Mirror: simd::pair_forces (micro/simd_kernels.h) repeats
-  // it for the dry scene and contact + X; change both together;
-  // tests/unit/micro_dem_simd_kernels.cc checks both bit for bit.
-  for (std::size_t k = first_pair; k < pairs_.size(); ++k)
+      first_pair = simd_pair_forces<Measure>(shift, tot);
+  scalar_pair_forces<Measure, Full>(first_pair, shift, tot);
+}
+
+/// The vectorised kernel (simd::pair_forces) on the leading pairs; returns
+/// how many it did. Measured: its sums into `tot` and K_, where the scalar
+/// loop continues them.
+template <typename S>
+template <bool Measure>
+std::size_t Cell<S>::simd_pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot)
+{
+  double shift4[27][4], L_rows[9];
+  for (int k = 0; k < 27; ++k)
+    for (int c = 0; c < 4; ++c)
+      shift4[k][c] = c < 3 ? shift[k][c] : 0.0;
+  for (int k = 0; k < 9; ++k)
+    L_rows[k] = L_(k / 3, k % 3);
+  const simd::PairInput in{spheres_.data(),
+                           wrench_.data(),
+                           shift4,
+                           L_rows,
+                           range_,
+                           dt_,
+                           std::get<0>(pair_params_)};
+  simd::PairSums sums;
+  std::size_t done = 0;
+  if constexpr (detail::ContactPlusOne<Pair>::value)
   {
-    PairEntry &p       = pairs_[k];
-    const Sphere &a    = sp[p.i];
-    const Sphere &b    = sp[p.j];
-    const double *sh   = shift[p.image].data();
-    const double lx    = b.x[0] - a.x[0] + sh[0];
-    const double ly    = b.x[1] - a.x[1] + sh[1];
-    const double lz    = b.x[2] - a.x[2] + sh[2];
-    const double d2    = lx * lx + ly * ly + lz * lz;
-    const double reach = a.radius + b.radius + range;
-    if (d2 >= reach * reach)
+    using X = typename detail::ContactPlusOne<Pair>::Extra;
+    typename simd::ExtraFor<X>::type extra;
+    extra.params = &std::get<1>(pair_params_);
+    extra.dt     = dt_;
+    done = simd::pair_forces<Measure>(pairs_.data(), pairs_.size(), in, extra, &sums);
+  }
+  else
+    done = simd::pair_forces<Measure>(
+        pairs_.data(), pairs_.size(), in, simd::NoExtra{}, &sums);
+  if constexpr (Measure)
+    take_simd_sums(sums, tot);
+  return done;
+}
+
+template <typename S>
+void Cell<S>::take_simd_sums(const simd::PairSums &sums, PairTotals &tot)
+{
+  for (std::size_t e = 0; e < Pair::size; ++e)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        tot.stress[e](i, j) = sums.stress[e][i][j];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      K_(i, j) = sums.stiffness[i][j];
+  tot.contacts  = sums.contacts;
+  tot.loaded    = sums.loaded;
+  tot.force_sum = sums.force_sum;
+}
+
+/// The scalar pair loop from pair `first` on (all pairs where no kernel
+/// runs). Mirror: simd::pair_forces (micro/simd_kernels.h) repeats it (its
+/// steps pair_geometry, the reset out of range, the effects, add_pair_wrench
+/// and measure_pair) for the dry scene and contact + X; change both
+/// together; tests/unit/micro_dem_simd_kernels.cc checks both bit for bit.
+template <typename S>
+template <bool Measure, bool Full>
+void Cell<S>::scalar_pair_forces(std::size_t first,
+                                 const std::array<Vec3, 27> &shift,
+                                 PairTotals &tot)
+{
+  // copies: the loop's stores into the wrenches cannot change them
+  ScalarPairInput in{spheres_.data(), wrench_.data(), range_, dt_, {}};
+  for (int k = 0; k < 9; ++k)
+    in.L[k] = L_(k / 3, k % 3);
+  for (std::size_t k = first; k < pairs_.size(); ++k)
+  {
+    PairEntry &p = pairs_[k];
+    PairGeometry g;
+    if (!pair_geometry(in, p, shift[p.image], g))
     {
-      p.state = PairState{};
+      p.state = PairState{}; // out of range: the effects forget the pair
       continue;
     }
-    const double d   = std::sqrt(d2);
-    const double inv = 1.0 / d;
-    const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
-    const double gap = d - a.radius - b.radius;
-    const double a1 = a.radius + 0.5 * gap, a2 = b.radius + 0.5 * gap;
-    // contact-point velocity of b relative to a: v_b - a2 w_b x n - v_a - a1 w_a x n + L
-    // l
-    const double wbx = b.w[1] * nz - b.w[2] * ny, wby = b.w[2] * nx - b.w[0] * nz,
-                 wbz = b.w[0] * ny - b.w[1] * nx;
-    const double wax = a.w[1] * nz - a.w[2] * ny, way = a.w[2] * nx - a.w[0] * nz,
-                 waz = a.w[0] * ny - a.w[1] * nx;
-    PairGeometry g;
-    g.branch   = Vec3(lx, ly, lz);
-    g.distance = d;
-    g.normal   = Vec3(nx, ny, nz);
-    g.r1       = a.radius;
-    g.r2       = b.radius;
-    g.gap      = gap;
-    g.a1       = a1;
-    g.a2       = a2;
-    g.w1       = a.w;
-    g.w2       = b.w;
-    g.v_rel =
-        Vec3(b.v[0] - a.v[0] - a2 * wbx - a1 * wax + L00 * lx + L01 * ly + L02 * lz,
-             b.v[1] - a.v[1] - a2 * wby - a1 * way + L10 * lx + L11 * ly + L12 * lz,
-             b.v[2] - a.v[2] - a2 * wbz - a1 * waz + L20 * lx + L21 * ly + L22 * lz);
-    g.dt = dt;
     Vec3 f, couple; // couple: pure couples on b (effects that carry one)
     if constexpr (Pair::has_torque)
     {
@@ -598,49 +584,120 @@ void Cell<S>::pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot)
     else
       f = Pair::template evaluate<Measure, Full>(
           pair_params_, g, p.state, &tot.stress, &acc_);
-    const double fx = f[0], fy = f[1], fz = f[2];
-    const double tx = ny * fz - nz * fy, ty = nz * fx - nx * fz, tz = nx * fy - ny * fx;
-    Wrench &wa = wr[p.i];
-    Wrench &wb = wr[p.j];
-    wa.f[0] -= fx;
-    wa.f[1] -= fy;
-    wa.f[2] -= fz;
-    wb.f[0] += fx;
-    wb.f[1] += fy;
-    wb.f[2] += fz;
-    wa.t[0] -= a1 * tx;
-    wa.t[1] -= a1 * ty;
-    wa.t[2] -= a1 * tz;
-    wb.t[0] -= a2 * tx;
-    wb.t[1] -= a2 * ty;
-    wb.t[2] -= a2 * tz;
-    if constexpr (Pair::has_torque)
-      for (int c = 0; c < 3; ++c)
-      {
-        wa.t[c] -= couple[c];
-        wb.t[c] += couple[c];
-      }
+    add_pair_wrench(in.wrench, p, g, f, couple);
     if constexpr (Measure)
+      measure_pair(g, f, tot);
+  }
+}
+
+/// The geometry of pair p (image shift `sh`) into g; false (g untouched)
+/// when the pair is out of range. Mirror: simd::detail::load_block,
+/// block_geometry and contact_velocity (micro/simd_kernels.h; the columns an
+/// extra effect gets: add_extra_force).
+template <typename S>
+bool Cell<S>::pair_geometry(const ScalarPairInput &in,
+                            const PairEntry &p,
+                            const Vec3 &sh,
+                            PairGeometry &g)
+{
+  const Sphere &a    = in.spheres[p.i];
+  const Sphere &b    = in.spheres[p.j];
+  const double lx    = b.x[0] - a.x[0] + sh[0];
+  const double ly    = b.x[1] - a.x[1] + sh[1];
+  const double lz    = b.x[2] - a.x[2] + sh[2];
+  const double d2    = lx * lx + ly * ly + lz * lz;
+  const double reach = a.radius + b.radius + in.range;
+  if (d2 >= reach * reach)
+    return false;
+  const double d   = std::sqrt(d2);
+  const double inv = 1.0 / d;
+  const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
+  const double gap = d - a.radius - b.radius;
+  const double a1 = a.radius + 0.5 * gap, a2 = b.radius + 0.5 * gap;
+  // contact-point velocity of b relative to a: v_b - a2 w_b x n - v_a - a1 w_a x n + L
+  // l
+  const double wbx = b.w[1] * nz - b.w[2] * ny, wby = b.w[2] * nx - b.w[0] * nz,
+               wbz = b.w[0] * ny - b.w[1] * nx;
+  const double wax = a.w[1] * nz - a.w[2] * ny, way = a.w[2] * nx - a.w[0] * nz,
+               waz = a.w[0] * ny - a.w[1] * nx;
+  const double *L  = in.L;
+  g.branch         = Vec3(lx, ly, lz);
+  g.distance       = d;
+  g.normal         = Vec3(nx, ny, nz);
+  g.r1             = a.radius;
+  g.r2             = b.radius;
+  g.gap            = gap;
+  g.a1             = a1;
+  g.a2             = a2;
+  g.w1             = a.w;
+  g.w2             = b.w;
+  g.v_rel =
+      Vec3(b.v[0] - a.v[0] - a2 * wbx - a1 * wax + L[0] * lx + L[1] * ly + L[2] * lz,
+           b.v[1] - a.v[1] - a2 * wby - a1 * way + L[3] * lx + L[4] * ly + L[5] * lz,
+           b.v[2] - a.v[2] - a2 * wbz - a1 * waz + L[6] * lx + L[7] * ly + L[8] * lz);
+  g.dt = in.dt;
+  return true;
+}
+
+/// The pair force f (on b, -f on a), its lever-arm torques and the pure
+/// couple (effects that carry one) added to the two spheres' wrenches.
+/// Mirror: simd::detail::add_wrenches (micro/simd_kernels.h).
+template <typename S>
+void Cell<S>::add_pair_wrench(Wrench *wr,
+                              const PairEntry &p,
+                              const PairGeometry &g,
+                              const Vec3 &f,
+                              const Vec3 &couple)
+{
+  const double nx = g.normal[0], ny = g.normal[1], nz = g.normal[2];
+  const double a1 = g.a1, a2 = g.a2;
+  const double fx = f[0], fy = f[1], fz = f[2];
+  const double tx = ny * fz - nz * fy, ty = nz * fx - nx * fz, tz = nx * fy - ny * fx;
+  Wrench &wa = wr[p.i];
+  Wrench &wb = wr[p.j];
+  wa.f[0] -= fx;
+  wa.f[1] -= fy;
+  wa.f[2] -= fz;
+  wb.f[0] += fx;
+  wb.f[1] += fy;
+  wb.f[2] += fz;
+  wa.t[0] -= a1 * tx;
+  wa.t[1] -= a1 * ty;
+  wa.t[2] -= a1 * tz;
+  wb.t[0] -= a2 * tx;
+  wb.t[1] -= a2 * ty;
+  wb.t[2] -= a2 * tz;
+  if constexpr (Pair::has_torque)
+    for (int c = 0; c < 3; ++c)
     {
-      const double fm = f.norm();
-      if (fm > 0.0)
-      {
-        ++tot.loaded;
-        tot.force_sum += fm;
-      }
-      if (gap < 0.0) // mechanical contact (not a distant bridge)
-      {
-        ++tot.contacts;
-        const double k = Pair::stiffness(pair_params_, g.r1, g.r2);
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-          {
-            const double ni2 = g.normal[i] * g.normal[i];
-            K_(i, j) += (i == j ? k * ni2 : k * (ni2 + 0.5 * (1.0 - ni2))) * g.branch[j] *
-                        g.branch[j];
-          }
-      }
+      wa.t[c] -= couple[c];
+      wb.t[c] += couple[c];
     }
+}
+
+/// A measured step's counts, force sum and servo stiffness K_ of one pair
+/// (its stresses: the effects, in evaluate). Mirror: simd::detail::
+/// measure_block and store_sums (simd::PairSums, micro/simd_kernels.h).
+template <typename S>
+void Cell<S>::measure_pair(const PairGeometry &g, const Vec3 &f, PairTotals &tot)
+{
+  const double fm = f.norm();
+  if (fm > 0.0)
+  {
+    ++tot.loaded;
+    tot.force_sum += fm;
+  }
+  if (g.gap < 0.0) // mechanical contact (not a distant bridge)
+  {
+    ++tot.contacts;
+    const double k = Pair::stiffness(pair_params_, g.r1, g.r2);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+      {
+        const double ni2 = g.normal[i] * g.normal[i];
+        K_(i, j) += (i == j ? k * ni2 : k * (ni2 + 0.5 * (1.0 - ni2))) * g.branch[j] *
+                    g.branch[j];
+      }
   }
 }
 

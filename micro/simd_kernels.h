@@ -7,7 +7,7 @@
 // - integrate: the integration loop of scenes whose only body effect is
 //   LocalDamping, one sphere per register row.
 // Both run on unmeasured and servo steps (Cell::step_impl<Measure, false>).
-// The generic scalar loops of Cell::step_impl (Cell::pair_forces,
+// The generic scalar loops of Cell::step_impl (Cell::scalar_pair_forces,
 // Cell::integrate) stay the reference: they run on fully measured steps, on
 // the pairs and spheres the kernels leave (at least the last of each list),
 // for every other scene (rolling resistance, walls, any effect with a couple
@@ -24,9 +24,15 @@
 //
 // Mirrors (each kernel repeats these scalar functions; change both together,
 // the scalar sources name this file):
-//   pair_forces     <- Cell::pair_forces' scalar loop (micro/cell_impl.h, "pair
-//                      loop") and LinearContact::apply (micro/contact.h);
-//                      its sums <- the loop's `if constexpr (Measure)` block
+//   pair_forces     <- Cell::scalar_pair_forces, the scalar pair loop
+//                      (micro/cell_impl.h), step by step: load_block,
+//                      block_geometry and contact_velocity <- pair_geometry;
+//                      reset_block <- the loop's reset out of range;
+//                      linear_contact, store_springs, contact_force <-
+//                      LinearContact::apply (micro/contact.h); add_wrenches
+//                      <- add_pair_wrench; measure_block and store_sums <-
+//                      measure_pair (and the effects' stress sums);
+//                      Cell::take_simd_sums hands the sums to the loop
 //   LaneEffect      <- PairModel::evaluate_one (micro/effects.h): X::apply
 //                      into a zero force, state reset out of range
 //   integrate       <- Cell::integrate's scalar loop (micro/cell_impl.h,
@@ -119,8 +125,9 @@ struct PairInput
 };
 
 /// Sums of a measured (servo) step over the pairs a kernel did, each formed
-/// in list order exactly as Cell::pair_forces' scalar loop forms it (so the
-/// scalar loop continues them with the remaining pairs): per effect the
+/// in list order exactly as Cell::scalar_pair_forces forms it (measure_pair
+/// and the effects' stresses; the scalar loop continues them with the
+/// remaining pairs, Cell::take_simd_sums): per effect the
 /// Love-Weber sum f_E (x) l, the servo stiffness sum of the contacts, the
 /// counts and the sum of |pair force|. Row-major rows of 4 (the 4th unused).
 struct PairSums
@@ -168,7 +175,7 @@ struct NoExtra
 };
 
 /// Columns of the lane geometry pair_forces hands to an extra effect:
-/// G[c][lane], the numbers of Cell::pair_forces' PairGeometry.
+/// G[c][lane], the numbers of the PairGeometry of Cell::pair_geometry.
 enum GeometryColumn
 {
   g_branch   = 0, ///< 0..2 branch vector l [m]
@@ -191,7 +198,7 @@ enum GeometryColumn
 /// reset out of range, as the scalar loop does. ExtraFor<X> may name a
 /// faster equivalent (micro/capillary/bridge_kernel.h).
 /// Mirrors PairModel::evaluate_one (micro/effects.h) and the scalar pair
-/// loop's reset of an out-of-range pair (Cell::pair_forces, micro/cell_impl.h);
+/// loop's reset of an out-of-range pair (Cell::scalar_pair_forces, micro/cell_impl.h);
 /// checked bit for bit by ContactKernel.WetSceneSameAsScalarLoop and
 /// WetServoStepsSameAsScalarLoop (tests/unit/micro_dem_simd_kernels.cc).
 template <typename X>
@@ -337,7 +344,7 @@ select(__m256d mask, __m256d yes, __m256d no)
 }
 
 // Row I of a contact's servo stiffness term, (c_Ij l_j) l_j with c_II =
-// A_I and c_Ij = B_I (j != I) of lane q (Cell::pair_forces' K_ term).
+// A_I and c_Ij = B_I (j != I) of lane q (Cell::measure_pair's K_ term).
 template <int I>
 __attribute__((target("avx2"), always_inline)) inline __m256d
 stiffness_row(const double (*A)[4], const double (*B)[4], int q, __m256d l)
@@ -495,7 +502,7 @@ MICRO_SIMD_INLINE void load_block(const Entry *e, const PairInput &in, PairBlock
   b.r2 = column3(xb[0], xb[1], xb[2], xb[3]);
 }
 
-/// The pair geometry (as Cell::pair_forces): distance, normal, gap, the
+/// The pair geometry (as Cell::pair_geometry): distance, normal, gap, the
 /// lever arms, and the lanes in range and touching.
 MICRO_SIMD_INLINE void block_geometry(const PairConstants &c, PairBlock &b)
 {
@@ -649,7 +656,7 @@ template <bool Measure, typename Entry, typename Extra>
 MICRO_SIMD_INLINE void
 add_extra_force(const Extra &extra, Entry *e, PairBlock &b, double (*fe)[4])
 {
-  // the pair geometry lane by lane, as Cell::pair_forces builds it
+  // the pair geometry lane by lane, as Cell::pair_geometry builds it
   const BlockGeometry bg{{b.lx, b.ly, b.lz},
                          b.d,
                          {b.nx, b.ny, b.nz},
@@ -795,9 +802,9 @@ MICRO_SIMD_INLINE void store_sums(const BlockSums &s, PairSums *sums)
 /// vectorised equivalent named by ExtraFor<X>; one with in_registers gets
 /// the geometry as a BlockGeometry of registers through
 /// extra.block_registers(e, g, X) instead and stores it only if it needs it);
-/// they are added to the contact forces as Cell::pair_forces does (contact + X). Without
-/// Extra, blocks of 4 pairs of which none touches only reset the springs; with it, blocks
-/// of which none is in range.
+/// they are added to the contact forces as Cell::scalar_pair_forces does (contact + X).
+/// Without Extra, blocks of 4 pairs of which none touches only reset the springs; with
+/// it, blocks of which none is in range.
 ///
 /// Measure (a servo step, Cell::step_impl<true, false>): also the sums of
 /// PairSums into *sums (from zero), lane by lane in list order with the
@@ -806,10 +813,10 @@ MICRO_SIMD_INLINE void store_sums(const BlockSums &s, PairSums *sums)
 /// of squares in x, y, z order), so they are bit for bit the scalar loop's.
 /// Rows of 4 in registers: row i of a sum gets f_i l (a broadcast times the
 /// branch row), so no transposes are needed.
-// Mirrors the scalar pair loop of Cell::pair_forces (micro/cell_impl.h, "The
-// pair loop", with its `if constexpr (Measure)` sums) and LinearContact::apply
-// (micro/contact.h); checked bit for bit by the ContactKernel tests of
-// tests/unit/micro_dem_simd_kernels.cc (SameAsScalarLoop*, ServoSteps*, Wet*).
+// Mirrors the scalar pair loop Cell::scalar_pair_forces (micro/cell_impl.h:
+// pair_geometry, the reset out of range, add_pair_wrench, measure_pair) and
+// LinearContact::apply (micro/contact.h); checked bit for bit by the ContactKernel tests
+// of tests/unit/micro_dem_simd_kernels.cc (SameAsScalarLoop*, ServoSteps*, Wet*).
 template <bool Measure = false, typename Entry, typename Extra = NoExtra>
 __attribute__((target("avx2"), noinline)) std::size_t
 pair_forces(Entry *pairs,
