@@ -28,6 +28,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace micro
@@ -121,6 +122,11 @@ struct CellState
   std::vector<Mat3> effect_stress;  ///< per effect [Pa]
   std::vector<double> accumulators; ///< PairModel::accumulator_size numbers
 };
+
+namespace simd
+{
+struct PairSums; // micro/simd_kernels.h
+} // namespace simd
 
 namespace detail
 {
@@ -333,7 +339,55 @@ class Cell
   /// through sums (r_max, solid volume, mean diameter, skin, range,
   /// cutoff), without the masses and the time step.
   void derive_sums();
+  /// The neighbour list built anew (pairs within the search cutoff, in
+  /// spatial order), by its steps: reshape_for_build, take_old_pairs,
+  /// sort_into_bins, find_pairs, carry_pair_states, record_build.
   void rebuild();
+  /// The cell re-mapped when skewed or thin, a thin cell replicated.
+  void reshape_for_build();
+  /// The list before a build: its pairs and their (id1, id2) keys, sorted.
+  struct OldPairs
+  {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys; ///< key, index
+    std::vector<PairEntry> pairs;
+  };
+  /// The key (id of i, id of j) of the pair of storage indices i, j.
+  std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) const;
+  /// Moves the list out of pairs_ (empty after it) with its keys.
+  OldPairs take_old_pairs();
+  /// The search bins (in reduced coordinates, at least the cutoff wide) and
+  /// each sphere's bin, after the spheres are sorted by bin.
+  struct NeighbourBins
+  {
+    std::array<int, 3> n{};             ///< bins per direction
+    std::vector<std::uint32_t> start;   ///< first sphere of each bin, and n
+    std::vector<std::array<int, 3>> of; ///< each sphere's bin
+  };
+  /// One of the 27 bins around a sphere's: its index, the periodic image.
+  struct NeighbourBin
+  {
+    std::size_t bin;
+    std::uint32_t image;
+  };
+  /// Wraps the positions into the cell and sorts the spheres (and id_) by
+  /// bin (a counting sort: spatial order for the pair loop).
+  NeighbourBins sort_into_bins();
+  /// Every pair within the search cutoff into pairs_, per sphere i sorted
+  /// by j, with a fresh state.
+  void find_pairs(const NeighbourBins &bins);
+  /// The bin at offset d (each -1, 0 or 1) from sphere i's.
+  NeighbourBin neighbour_bin(const NeighbourBins &bins,
+                             std::uint32_t i,
+                             const std::array<int, 3> &d) const;
+  /// The pairs of sphere i with the later spheres of one bin.
+  void add_pairs_in_bin(std::uint32_t i,
+                        const NeighbourBin &nbin,
+                        const NeighbourBins &bins,
+                        const std::array<Vec3, 27> &shift);
+  /// The effects' states of the pairs that persist, from the old list.
+  void carry_pair_states(const OldPairs &old);
+  /// The build's reference positions and cell, the counters.
+  void record_build();
   /// One step; Measure: stresses, stiffness and measures (what the servo
   /// needs); Full: also the effects' accumulators.
   template <bool Measure, bool Full>
@@ -363,6 +417,42 @@ class Cell
   /// with the divergence checks, and the measures of a measured step.
   template <bool Measure, bool Full>
   void pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot);
+  /// pair_forces' steps: the vectorised kernel (unmeasured and servo steps,
+  /// not the effects' accumulators of a full measure, of the dry scene and
+  /// of contact + X where X adds no stiffness: K's k is the contact's kn)
+  /// with its sums, then the scalar loop, pair by pair: its geometry, the
+  /// effects, the wrenches, the measures.
+  template <bool Measure, bool Full>
+  static constexpr bool simd_pair_step =
+      !Full && vectorised_pairs &&
+      (std::is_same_v<Pair, PairModel<LinearContact>> || !Measure ||
+       detail::ContactPlusOne<Pair>::no_stiffness);
+  template <bool Measure>
+  std::size_t simd_pair_forces(const std::array<Vec3, 27> &shift, PairTotals &tot);
+  void take_simd_sums(const simd::PairSums &sums, PairTotals &tot);
+  template <bool Measure, bool Full>
+  void scalar_pair_forces(std::size_t first,
+                          const std::array<Vec3, 27> &shift,
+                          PairTotals &tot);
+  /// What the scalar pair loop reads of the cell, copied once.
+  struct ScalarPairInput
+  {
+    const Sphere *spheres;
+    Wrench *wrench;
+    double range; ///< search range beyond contact [m]
+    double dt;    ///< [s]
+    double L[9];  ///< velocity gradient, row-major [1/s]
+  };
+  static bool pair_geometry(const ScalarPairInput &in,
+                            const PairEntry &p,
+                            const Vec3 &sh,
+                            PairGeometry &g);
+  static void add_pair_wrench(Wrench *wr,
+                              const PairEntry &p,
+                              const PairGeometry &g,
+                              const Vec3 &f,
+                              const Vec3 &couple);
+  void measure_pair(const PairGeometry &g, const Vec3 &f, PairTotals &tot);
   template <bool Measure, bool Full>
   IntegrationTotals integrate();
   void advance_cell(const IntegrationTotals &it);
