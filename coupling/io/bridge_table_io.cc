@@ -2,6 +2,7 @@
 
 #include "coupling/app/errors.h"
 #include "coupling/io/hdf5_file.h"
+#include "macro/choice.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,12 @@ std::vector<double> spec_vector(const BridgeTableSpec &s)
           double(s.n_gap),
           double(s.rupture_refine)};
 }
+
+/// The names of Capillary bridges/Model, in the order of its Selection.
+const macro::Choices<micro::capillary::BridgeModel> bridge_model_choices = {
+    {"exact", micro::capillary::BridgeModel::exact},
+    {"table", micro::capillary::BridgeModel::table},
+    {"approx", micro::capillary::BridgeModel::approx}};
 } // namespace
 
 void write_bridge_table(const std::string &path, const BridgeTable &table)
@@ -154,7 +161,7 @@ void declare_bridge_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Model",
       "table",
-      Selection("exact|table|approx"),
+      Selection(macro::choice_names(bridge_model_choices)),
       "exact: Young-Laplace solver per pair (reference, slow); table: "
       "interpolated exact solutions (docs/capillary.md); approx: Willett et "
       "al. (2000) at the contact volume.");
@@ -184,30 +191,15 @@ void declare_bridge_parameters(dealii::ParameterHandler &prm)
   prm.leave_subsection();
 }
 
-micro::capillary::BridgeModel bridge_model(const std::string &name)
+micro::capillary::BridgeModel bridge_model(const std::string &name,
+                                           const std::string &entry)
 {
-  using micro::capillary::BridgeModel;
-  if (name == "exact")
-    return BridgeModel::exact;
-  if (name == "table")
-    return BridgeModel::table;
-  if (name == "approx")
-    return BridgeModel::approx;
-  throw std::invalid_argument("bridge model '" + name + "' unknown: exact|table|approx");
+  return macro::parse_choice(name, bridge_model_choices, entry);
 }
 
 std::string to_string(const micro::capillary::BridgeModel m)
 {
-  switch (m)
-  {
-    case micro::capillary::BridgeModel::exact:
-      return "exact";
-    case micro::capillary::BridgeModel::table:
-      return "table";
-    case micro::capillary::BridgeModel::approx:
-      return "approx";
-  }
-  return "?";
+  return macro::choice_name(m, bridge_model_choices);
 }
 
 BridgeParameters parse_bridge_parameters(dealii::ParameterHandler &prm)

@@ -53,8 +53,10 @@ struct BridgeParameters
 };
 
 /// The bridge model of its entry name (exact | table | approx); throws
-/// std::invalid_argument naming the allowed values.
-micro::capillary::BridgeModel bridge_model(const std::string &name);
+/// std::invalid_argument naming `entry` and the allowed values.
+micro::capillary::BridgeModel
+bridge_model(const std::string &name,
+             const std::string &entry = "Capillary bridges/Model");
 /// The entry name of a bridge model.
 std::string to_string(micro::capillary::BridgeModel m);
 

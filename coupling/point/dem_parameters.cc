@@ -1,5 +1,7 @@
 #include "coupling/point/dem_parameters.h"
 
+#include "macro/choice.h"
+
 #include <atomic>
 #include <cmath>
 #include <deal.II/base/utilities.h>
@@ -161,81 +163,69 @@ void MicroParameters::validate() const
                                 std::to_string(vertical_axis) + ")");
 }
 
+namespace
+{
+// The names of the choice-valued entries, in the order of their Selection.
+const macro::Choices<TangentType> tangent_choices = {
+    {"micromechanical", TangentType::micromechanical},
+    {"numerical", TangentType::numerical},
+    {"secant", TangentType::secant},
+    {"algorithmic", TangentType::algorithmic}};
+
+const macro::Choices<RelaxationMethod> relaxation_choices = {
+    {"damping", RelaxationMethod::damping}, {"fire", RelaxationMethod::fire}};
+
+const macro::Choices<TangentUpdate> tangent_update_choices = {
+    {"iteration", TangentUpdate::iteration}, {"step", TangentUpdate::step}};
+
+const macro::Choices<PerturbationScheme> scheme_choices = {
+    {"forward", PerturbationScheme::forward}, {"central", PerturbationScheme::central}};
+
+const macro::Choices<PackingSource> packing_source_choices = {
+    {"generate", PackingSource::generate}, {"file", PackingSource::file}};
+
+const macro::Choices<RotationMode> rotation_choices = {
+    {"none", RotationMode::none},
+    {"random", RotationMode::random},
+    {"vertical", RotationMode::vertical}};
+
+/// Tangent without contacts: the last tangent with contacts (true) or the floor.
+const macro::Choices<bool> contactless_choices = {{"floor", false}, {"last", true}};
+} // namespace
+
 TangentType tangent_type(const std::string &n)
 {
-  if (n == "micromechanical")
-    return TangentType::micromechanical;
-  if (n == "numerical")
-    return TangentType::numerical;
-  if (n == "secant")
-    return TangentType::secant;
-  if (n == "algorithmic")
-    return TangentType::algorithmic;
-  throw std::invalid_argument("tangent type '" + n +
-                              "' unknown: micromechanical|numerical|secant|algorithmic");
+  return macro::parse_choice(n, tangent_choices, "Coupling/Tangent");
 }
 
 RelaxationMethod relaxation_method(const std::string &n)
 {
-  if (n == "damping")
-    return RelaxationMethod::damping;
-  if (n == "fire")
-    return RelaxationMethod::fire;
-  throw std::invalid_argument("relaxation method '" + n + "' unknown: damping|fire");
+  return macro::parse_choice(n, relaxation_choices, "Coupling/Relaxation");
 }
 
 TangentUpdate tangent_update(const std::string &n)
 {
-  if (n == "iteration")
-    return TangentUpdate::iteration;
-  if (n == "step")
-    return TangentUpdate::step;
-  throw std::invalid_argument("tangent update '" + n + "': allowed iteration|step");
+  return macro::parse_choice(n, tangent_update_choices, "Coupling/Tangent update");
 }
 
 std::string to_string(const TangentType t)
 {
-  switch (t)
-  {
-    case TangentType::micromechanical:
-      return "micromechanical";
-    case TangentType::numerical:
-      return "numerical";
-    case TangentType::secant:
-      return "secant";
-    case TangentType::algorithmic:
-      return "algorithmic";
-  }
-  return "?";
+  return macro::choice_name(t, tangent_choices);
 }
 
 PerturbationScheme perturbation_scheme(const std::string &n)
 {
-  if (n == "forward")
-    return PerturbationScheme::forward;
-  if (n == "central")
-    return PerturbationScheme::central;
-  throw std::invalid_argument("perturbation scheme '" + n + "' unknown: forward|central");
+  return macro::parse_choice(n, scheme_choices, "Coupling/Perturbation scheme");
 }
 
 PackingSource packing_source(const std::string &n)
 {
-  if (n == "generate")
-    return PackingSource::generate;
-  if (n == "file")
-    return PackingSource::file;
-  throw std::invalid_argument("packing source '" + n + "' unknown: generate|file");
+  return macro::parse_choice(n, packing_source_choices, "Packing source");
 }
 
 RotationMode rotation_mode(const std::string &n)
 {
-  if (n == "none")
-    return RotationMode::none;
-  if (n == "random")
-    return RotationMode::random;
-  if (n == "vertical")
-    return RotationMode::vertical;
-  throw std::invalid_argument("rotation '" + n + "' unknown: none|random|vertical");
+  return macro::parse_choice(n, rotation_choices, "Micro/Rotation");
 }
 
 void declare_contact_entries(dealii::ParameterHandler &prm)
@@ -407,7 +397,7 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "DEM steps between equilibrium checks during relaxation [-].");
   prm.declare_entry("Relaxation",
                     "damping",
-                    Selection("damping|fire"),
+                    Selection(macro::choice_names(relaxation_choices)),
                     "How a cell is relaxed after its strain increment: damping (DEM "
                     "steps with the local damping of Micro/Damping alone) or fire (the "
                     "same steps plus FIRE, Bitzek et al. 2006: the velocities are mixed "
@@ -435,7 +425,7 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "false: its stress is used and a warning is counted.");
   prm.declare_entry("Tangent",
                     "micromechanical",
-                    Selection("micromechanical|numerical|secant|algorithmic"),
+                    Selection(macro::choice_names(tangent_choices)),
                     "Tangent of the DEM point: micromechanical (affine contact "
                     "stiffness, an upper bound), numerical (strain perturbations of the "
                     "cell), secant (micromechanical scaled by the secant ratio of the "
@@ -445,7 +435,7 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "trial, 4 in plane strain; always per iteration).");
   prm.declare_entry("Perturbation scheme",
                     "central",
-                    Selection("forward|central"),
+                    Selection(macro::choice_names(scheme_choices)),
                     "Finite differences of the numerical tangent: forward (6 perturbed "
                     "relaxations) or central (12).");
   prm.declare_entry("Perturbation",
@@ -461,7 +451,7 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
                     "trial_roughness.cc).");
   prm.declare_entry("Tangent update",
                     "iteration",
-                    Selection("iteration|step"),
+                    Selection(macro::choice_names(tangent_update_choices)),
                     "Where the tangent is evaluated: iteration (at the trial cell, in "
                     "every trial) or step (at the committed, relaxed cell, once per load "
                     "step at its first trial, reused in every Newton iteration and step "
@@ -499,7 +489,7 @@ void declare_coupling_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Tangent without contacts",
       "floor",
-      Selection("floor|last"),
+      Selection(macro::choice_names(contactless_choices)),
       "Tangent of a committed cell that has no contacts: floor (Tangent "
       "floor x the initial moduli) or last (the isotropic part of the last "
       "committed tangent with contacts, x Tangent scale; for Macro/Solution "
@@ -541,7 +531,9 @@ DemControl parse_coupling_parameters(dealii::ParameterHandler &prm)
   c.friction_angle            = prm.get_double("Envelope friction angle") * deg;
   c.cohesion                  = prm.get_double("Envelope cohesion");
   c.tangent_floor             = prm.get_double("Tangent floor");
-  c.contactless_last_tangent  = prm.get("Tangent without contacts") == "last";
+  c.contactless_last_tangent  = macro::parse_choice(prm.get("Tangent without contacts"),
+                                                   contactless_choices,
+                                                   "Coupling/Tangent without contacts");
   c.stress_tolerance          = prm.get_double("Initial stress tolerance");
   c.max_preparation_steps     = prm.get_integer("Max preparation steps");
   prm.leave_subsection();
@@ -571,7 +563,7 @@ void declare_micro_parameters(dealii::ParameterHandler &prm)
       "false: the point fails, as before.");
   prm.declare_entry("Rotation",
                     "none",
-                    Selection("none|random|vertical"),
+                    Selection(macro::choice_names(rotation_choices)),
                     "Rotation of the prepared template per Gauss point: none, random "
                     "(uniform; isotropic initial states only) or vertical (about the "
                     "vertical axis; keeps a K0 state).");

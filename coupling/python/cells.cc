@@ -4,6 +4,7 @@
 // as numpy arrays (docs/python.md).
 #include "coupling/io/bridge_table_io.h"
 #include "coupling/python/bindings.h"
+#include "coupling/rve/rve_run.h"
 #include "coupling/rve/rve_wet.h"
 
 #include <algorithm>
@@ -16,7 +17,6 @@ namespace unsat_fe2_python
 namespace
 {
 using micro::BoundaryControl;
-using micro::ServoStress;
 
 /// Symmetric 3x3 from the columns NAME_xx ... NAME_yz of the wet history.
 Mat3 tensor_from(const std::vector<double> &v, const std::string &name)
@@ -134,16 +134,6 @@ Bool3 bools_of(const py::array_t<bool> &a)
   return b;
 }
 
-ServoStress servo_stress_of(const std::string &s)
-{
-  if (s == "total")
-    return ServoStress::total;
-  if (s == "contact")
-    return ServoStress::contact;
-  throw std::invalid_argument("Control: servo_stress '" + s +
-                              "': allowed are total, contact");
-}
-
 void bind_control(py::module_ &m)
 {
   py::class_<BoundaryControl>(
@@ -173,7 +163,7 @@ void bind_control(py::module_ &m)
                  c.max_strain_rate   = max_strain_rate;
                  c.gain              = gain;
                  c.servo_interval    = servo_interval;
-                 c.servo_stress      = servo_stress_of(servo_stress);
+                 c.servo_stress      = coupling::servo_stress(servo_stress);
                  c.validate();
                  return c;
                }),
@@ -205,10 +195,9 @@ void bind_control(py::module_ &m)
           { c.stress_controlled = bools_of(a); })
       .def_property(
           "servo_stress",
-          [](const BoundaryControl &c)
-          { return c.servo_stress == ServoStress::total ? "total" : "contact"; },
+          [](const BoundaryControl &c) { return coupling::to_string(c.servo_stress); },
           [](BoundaryControl &c, const std::string &s)
-          { c.servo_stress = servo_stress_of(s); })
+          { c.servo_stress = coupling::servo_stress(s); })
       .def("validate", &BoundaryControl::validate);
 }
 

@@ -67,15 +67,14 @@ BridgeResult solve_bridge(const micro::capillary::BridgeSpec &spec,
                           const std::string &model,
                           const std::string &table_cache)
 {
-  if (model != "exact" && model != "table" && model != "approx")
-    throw std::invalid_argument("model \"" + model +
-                                "\" is not one of exact, table, approx");
+  using micro::capillary::BridgeModel;
+  const BridgeModel m = bridge_model(model, "model");
   spec.validate();
   BridgeResult r;
-  if (model == "exact" || model == "approx")
+  if (m == BridgeModel::exact || m == BridgeModel::approx)
   {
     const micro::capillary::YoungLaplaceBridge b(spec);
-    if (model == "exact")
+    if (m == BridgeModel::exact)
     {
       const auto s  = b.solve(gap);
       const auto &p = s.profile;

@@ -14,6 +14,7 @@
 #include "coupling/rve/rve_lode.h"
 #include "coupling/rve/rve_wet.h"
 #include "macro/atomic_file.h"
+#include "macro/choice.h"
 #include "micro/capillary/suction.h"
 #include "micro/packing.h"
 
@@ -39,6 +40,25 @@ using micro::Mat3;
 
 namespace
 {
+// The names of the choice-valued entries, in the order of their Selection.
+const macro::Choices<LoadingPath> loading_path_choices = {
+    {"isotropic", LoadingPath::isotropic},
+    {"triaxial", LoadingPath::triaxial},
+    {"plane strain", LoadingPath::plane_strain},
+    {"simple shear", LoadingPath::simple_shear},
+    {"calibration", LoadingPath::calibration},
+    {"suction", LoadingPath::suction}};
+
+const macro::Choices<CalibrationTest> calibration_test_choices = {
+    {"triaxial", CalibrationTest::triaxial},
+    {"plane strain", CalibrationTest::plane_strain}};
+
+/// Cell/Boundary: walls (true) or periodic (false).
+const macro::Choices<bool> boundary_choices = {{"periodic", false}, {"walls", true}};
+
+const macro::Choices<micro::ServoStress> servo_stress_choices = {
+    {"total", micro::ServoStress::total}, {"contact", micro::ServoStress::contact}};
+
 /// rve's subsection `Packing`.
 void declare_rve_packing_entries(dealii::ParameterHandler &prm)
 {
@@ -83,7 +103,7 @@ void declare_rve_cell_entries(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Boundary",
       "periodic",
-      Selection("periodic|walls"),
+      Selection(macro::choice_names(boundary_choices)),
       "periodic: the deforming periodic cell; walls: six rigid frictionless "
       "walls around the generated (or loaded) packing (micro/walls.h, "
       "docs/rve.md 'Wall box'): stresses are wall forces over the current "
@@ -117,21 +137,20 @@ void declare_rve_loading_entries(dealii::ParameterHandler &prm)
   using dealii::Patterns::List;
   using dealii::Patterns::Selection;
   prm.enter_subsection("Loading");
-  prm.declare_entry(
-      "Path",
-      "triaxial",
-      Selection("isotropic|triaxial|plane strain|simple shear|calibration|suction"),
-      "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
-      "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
-      "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
-      "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
-      "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
-      "each 'Calibration pressures' and a Mohr-Coulomb fit; suction: "
-      "the suction goes from Capillary bridges/Suction through each "
-      "'Suction path' value in 'Suction steps' equal steps per leg, "
-      "at the constant total isotropic stress 'Confining pressure' "
-      "(the consolidation servo), relaxed at every step (wet periodic "
-      "cells only).");
+  prm.declare_entry("Path",
+                    "triaxial",
+                    Selection(macro::choice_names(loading_path_choices)),
+                    "isotropic: eps_xx = eps_yy = eps_zz rate imposed; triaxial: "
+                    "sigma_xx = sigma_zz held at the confining pressure, eps_yy rate "
+                    "imposed; plane strain: sigma_xx held, eps_zz = 0, eps_yy rate "
+                    "imposed (biaxial); simple shear: dv_x/dy imposed, sigma_yy = "
+                    "sigma_zz held, eps_xx = 0; calibration: the 'Calibration test' at "
+                    "each 'Calibration pressures' and a Mohr-Coulomb fit; suction: "
+                    "the suction goes from Capillary bridges/Suction through each "
+                    "'Suction path' value in 'Suction steps' equal steps per leg, "
+                    "at the constant total isotropic stress 'Confining pressure' "
+                    "(the consolidation servo), relaxed at every step (wet periodic "
+                    "cells only).");
   prm.declare_entry(
       "Confining pressure",
       "100e3",
@@ -174,7 +193,7 @@ void declare_rve_loading_entries(dealii::ParameterHandler &prm)
                     "Confining pressures of the calibration tests [Pa].");
   prm.declare_entry("Calibration test",
                     "triaxial",
-                    Selection("triaxial|plane strain"),
+                    Selection(macro::choice_names(calibration_test_choices)),
                     "calibration: triaxial compression (fit of the peaks (p, q)) or "
                     "plane strain (fit of the in-plane peaks (s, t)).");
   prm.leave_subsection();
@@ -222,7 +241,7 @@ void declare_rve_control_entries(dealii::ParameterHandler &prm)
                     "but the held stress then drifts by ~15 % at I = 1e-3 [-].");
   prm.declare_entry("Servo stress",
                     "total",
-                    Selection("total|contact"),
+                    Selection(macro::choice_names(servo_stress_choices)),
                     "Stress the servo holds (consolidation and the stress-controlled "
                     "components of the path): total = Love-Weber stress of all forces "
                     "(what a boundary carries; a triaxial at 10 kPa confinement has "
@@ -371,17 +390,12 @@ MohrCoulombFit fit_mohr_coulomb_plane(const std::vector<double> &s,
 
 CalibrationTest calibration_test(const std::string &name)
 {
-  if (name == "triaxial")
-    return CalibrationTest::triaxial;
-  if (name == "plane strain")
-    return CalibrationTest::plane_strain;
-  throw std::invalid_argument("calibration test '" + name +
-                              "': allowed are triaxial, plane strain");
+  return macro::parse_choice(name, calibration_test_choices, "Loading/Calibration test");
 }
 
 std::string calibration_test_name(const CalibrationTest t)
 {
-  return t == CalibrationTest::triaxial ? "triaxial" : "plane strain";
+  return macro::choice_name(t, calibration_test_choices);
 }
 
 LoadingPath calibration_path(const CalibrationTest t)
@@ -390,39 +404,24 @@ LoadingPath calibration_path(const CalibrationTest t)
                                         : LoadingPath::plane_strain;
 }
 
+micro::ServoStress servo_stress(const std::string &name)
+{
+  return macro::parse_choice(name, servo_stress_choices, "Control/Servo stress");
+}
+
+std::string to_string(const micro::ServoStress s)
+{
+  return macro::choice_name(s, servo_stress_choices);
+}
+
 LoadingPath loading_path(const std::string &name)
 {
-  for (const LoadingPath p : {LoadingPath::isotropic,
-                              LoadingPath::triaxial,
-                              LoadingPath::plane_strain,
-                              LoadingPath::simple_shear,
-                              LoadingPath::calibration,
-                              LoadingPath::suction})
-    if (name == loading_path_name(p))
-      return p;
-  throw std::invalid_argument("loading path '" + name +
-                              "': allowed are isotropic, triaxial, plane strain, simple "
-                              "shear, calibration, suction");
+  return macro::parse_choice(name, loading_path_choices, "Loading/Path");
 }
 
 std::string loading_path_name(const LoadingPath p)
 {
-  switch (p)
-  {
-    case LoadingPath::isotropic:
-      return "isotropic";
-    case LoadingPath::triaxial:
-      return "triaxial";
-    case LoadingPath::plane_strain:
-      return "plane strain";
-    case LoadingPath::simple_shear:
-      return "simple shear";
-    case LoadingPath::calibration:
-      return "calibration";
-    case LoadingPath::suction:
-      return "suction";
-  }
-  return "?";
+  return macro::choice_name(p, loading_path_choices);
 }
 
 namespace
@@ -563,7 +562,7 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.effects             = parse_effect_entries(prm, "Material");
   prm.leave_subsection();
   prm.enter_subsection("Cell");
-  s.walls         = prm.get("Boundary") == "walls";
+  s.walls = macro::parse_choice(prm.get("Boundary"), boundary_choices, "Cell/Boundary");
   s.host_factor   = prm.get_double("Host factor");
   s.wall_friction = prm.get_double("Wall compaction friction");
   prm.leave_subsection();
@@ -590,11 +589,9 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.tol            = prm.get_double("Consolidation tolerance");
   s.max_steps      = prm.get_integer("Max steps");
   s.servo_interval = prm.get_integer("Servo interval");
-  const std::string servo_stress = prm.get("Servo stress");
+  s.servo_stress   = servo_stress(prm.get("Servo stress"));
   prm.leave_subsection();
   s.bridges = parse_bridge_parameters(prm);
-  s.servo_stress =
-      servo_stress == "contact" ? micro::ServoStress::contact : micro::ServoStress::total;
   prm.enter_subsection("Output");
   s.dir                 = prm.get("Directory");
   s.rows                = prm.get_integer("History rows");

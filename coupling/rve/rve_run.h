@@ -76,6 +76,12 @@ std::string calibration_test_name(CalibrationTest t);
 /// The loading path of a calibration test.
 LoadingPath calibration_path(CalibrationTest t);
 
+/// "total" | "contact" (Control/Servo stress) to the enum; throws
+/// std::invalid_argument.
+micro::ServoStress servo_stress(const std::string &name);
+/// The enum's name as in the parameter files.
+std::string to_string(micro::ServoStress s);
+
 /// Least-squares line through (p, q) mapped to phi and c (docs/physics.md §1).
 /// Throws std::invalid_argument for fewer than 2 points or equal pressures.
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double> &p,
