@@ -1,3 +1,4 @@
+#include "macro/choice.h"
 #include "macro/parameters.h"
 
 #include <algorithm>
@@ -12,6 +13,57 @@ using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
 
+namespace
+{
+// The names of the choice-valued entries, in the order of their Selection.
+const Choices<Geometry> geometry_choices = {{"footing", Geometry::footing},
+                                            {"slope", Geometry::slope}};
+
+const Choices<bool> quadrature_choices = {{"full", false}, {"reduced", true}};
+
+const Choices<LinearSolver> linear_solver_choices = {{"direct", LinearSolver::direct},
+                                                     {"cg", LinearSolver::cg},
+                                                     {"gmres", LinearSolver::gmres}};
+
+const Choices<SolutionStrategy> solution_strategy_choices = {
+    {"newton", SolutionStrategy::newton},
+    {"impl-ex", SolutionStrategy::impl_ex},
+    {"explicit", SolutionStrategy::explicit_dynamics}};
+
+const Choices<LoadingType> loading_type_choices = {
+    {"settlement", LoadingType::settlement},
+    {"gravity increase", LoadingType::gravity_increase},
+    {"strength reduction", LoadingType::strength_reduction},
+    {"suction change", LoadingType::suction_change}};
+
+const Choices<SuctionDistribution> suction_distribution_choices = {
+    {"uniform", SuctionDistribution::uniform},
+    {"hydrostatic", SuctionDistribution::hydrostatic}};
+
+const Choices<SuctionChange> suction_change_choices = {
+    {"uniform", SuctionChange::uniform},
+    {"water table", SuctionChange::water_table},
+    {"wetting front", SuctionChange::wetting_front}};
+
+const Choices<SuctionPath> suction_path_choices = {{"linear", SuctionPath::linear},
+                                                   {"geometric", SuctionPath::geometric}};
+} // namespace
+
+std::string to_string(const Geometry g)
+{
+  return choice_name(g, geometry_choices);
+}
+
+std::string to_string(const LoadingType t)
+{
+  return choice_name(t, loading_type_choices);
+}
+
+std::string to_string(const SuctionChange c)
+{
+  return choice_name(c, suction_change_choices);
+}
+
 void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Macro");
@@ -19,7 +71,7 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Geometry",
       "footing",
-      Selection("footing|slope"),
+      Selection(choice_names(geometry_choices)),
       "footing: half domain [0, Width] x [-Depth, 0] with a rigid strip footing "
       "at x in [0, B/2] (x = 0 symmetry); slope: plane-strain slope or vertical "
       "cut (Slope angle 90), crest at y = 0.");
@@ -69,7 +121,7 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Quadrature",
       "full",
-      Selection("full|reduced"),
+      Selection(choice_names(quadrature_choices)),
       "full: QGauss(k+1); reduced: QGauss(k), 2x2 (2x2x2) points for Q2, the "
       "classical choice for plastic limit loads (fully integrated elements lock "
       "under plastic flow and over-estimate them, docs/fe2.md); degree 2 only.");
@@ -83,7 +135,7 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Linear solver",
       "direct",
-      Selection("direct|cg|gmres"),
+      Selection(choice_names(linear_solver_choices)),
       "direct: MUMPS (small problems); cg / gmres with BoomerAMG (large; gmres "
       "for non-associated flow).");
   prm.declare_entry(
@@ -133,7 +185,7 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Solution strategy",
       "newton",
-      Selection("newton|impl-ex|explicit"),
+      Selection(choice_names(solution_strategy_choices)),
       "How a load step finds its state (docs/fe2.md, \"Solution strategies\"). "
       "newton: Newton-Raphson to the Newton tolerance (cuts the step otherwise; "
       "stalls once softening points localise). impl-ex: one linear solve per step "
@@ -211,37 +263,40 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
 void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Macro");
-  dimension                 = prm.get_integer("Dimension");
-  geometry                  = prm.get("Geometry");
-  mesh_file                 = prm.get("Mesh file");
-  width                     = prm.get_double("Width");
-  depth                     = prm.get_double("Depth");
-  length                    = prm.get_double("Length");
-  footing_width             = prm.get_double("Footing width");
-  rough_footing             = prm.get_bool("Rough footing");
-  cells_under_footing       = prm.get_integer("Cells under footing");
-  cells_beside_footing      = prm.get_integer("Cells beside footing");
-  cells_in_depth            = prm.get_integer("Cells in depth");
-  cells_in_length           = prm.get_integer("Cells in length");
-  slope_height              = prm.get_double("Slope height");
-  slope_angle               = prm.get_double("Slope angle");
-  toe_distance              = prm.get_double("Toe distance");
-  depth_below_toe           = prm.get_double("Depth below toe");
-  cell_size                 = prm.get_double("Cell size");
-  refinements               = prm.get_integer("Global refinements");
-  fe_degree                 = prm.get_integer("Finite element degree");
-  b_bar                     = prm.get_bool("B-bar");
-  reduced_integration       = prm.get("Quadrature") == "reduced";
-  linear_solver             = prm.get("Linear solver");
-  linear_tolerance          = prm.get_double("Linear tolerance");
-  threads_per_rank          = prm.get_integer("Threads per rank");
-  newton_tolerance          = prm.get_double("Newton tolerance");
-  newton_noise_tolerance    = prm.get_double("Newton noise tolerance");
-  newton_stagnation_ratio   = prm.get_double("Newton stagnation ratio");
-  newton_patience           = prm.get_integer("Newton patience");
-  max_newton_iterations     = prm.get_integer("Max Newton iterations");
-  line_search               = prm.get_bool("Line search");
-  solution_strategy         = prm.get("Solution strategy");
+  dimension     = prm.get_integer("Dimension");
+  geometry      = parse_choice(prm.get("Geometry"), geometry_choices, "Macro/Geometry");
+  mesh_file     = prm.get("Mesh file");
+  width         = prm.get_double("Width");
+  depth         = prm.get_double("Depth");
+  length        = prm.get_double("Length");
+  footing_width = prm.get_double("Footing width");
+  rough_footing = prm.get_bool("Rough footing");
+  cells_under_footing  = prm.get_integer("Cells under footing");
+  cells_beside_footing = prm.get_integer("Cells beside footing");
+  cells_in_depth       = prm.get_integer("Cells in depth");
+  cells_in_length      = prm.get_integer("Cells in length");
+  slope_height         = prm.get_double("Slope height");
+  slope_angle          = prm.get_double("Slope angle");
+  toe_distance         = prm.get_double("Toe distance");
+  depth_below_toe      = prm.get_double("Depth below toe");
+  cell_size            = prm.get_double("Cell size");
+  refinements          = prm.get_integer("Global refinements");
+  fe_degree            = prm.get_integer("Finite element degree");
+  b_bar                = prm.get_bool("B-bar");
+  reduced_integration =
+      parse_choice(prm.get("Quadrature"), quadrature_choices, "Macro/Quadrature");
+  linear_solver = parse_choice(
+      prm.get("Linear solver"), linear_solver_choices, "Macro/Linear solver");
+  linear_tolerance        = prm.get_double("Linear tolerance");
+  threads_per_rank        = prm.get_integer("Threads per rank");
+  newton_tolerance        = prm.get_double("Newton tolerance");
+  newton_noise_tolerance  = prm.get_double("Newton noise tolerance");
+  newton_stagnation_ratio = prm.get_double("Newton stagnation ratio");
+  newton_patience         = prm.get_integer("Newton patience");
+  max_newton_iterations   = prm.get_integer("Max Newton iterations");
+  line_search             = prm.get_bool("Line search");
+  solution_strategy       = parse_choice(
+      prm.get("Solution strategy"), solution_strategy_choices, "Macro/Solution strategy");
   impl_ex_tolerance         = prm.get_double("IMPL-EX tolerance");
   impl_ex_iterations        = prm.get_integer("IMPL-EX iterations");
   impl_ex_acceleration      = prm.get_integer("IMPL-EX acceleration");
@@ -252,13 +307,14 @@ void MacroParameters::parse_parameters(dealii::ParameterHandler &prm)
   explicit_hold_substeps    = prm.get_integer("Explicit hold substeps");
   explicit_motion_tolerance = prm.get_double("Explicit motion tolerance");
   prm.leave_subsection();
-  if (geometry == "footing" && !(footing_width > 0.0 && footing_width / 2 < width))
+  if (geometry == Geometry::footing &&
+      !(footing_width > 0.0 && footing_width / 2 < width))
     throw std::invalid_argument("Macro/Footing width = " + std::to_string(footing_width) +
                                 " m must lie in (0, 2 Width)");
   if (reduced_integration && fe_degree != 2)
     throw std::invalid_argument("Macro/Quadrature = reduced needs Macro/Finite element "
                                 "degree = 2 (Q1 with one point has hourglass modes)");
-  if (geometry == "slope" && dimension != 2)
+  if (geometry == Geometry::slope && dimension != 2)
     throw std::invalid_argument("Macro/Geometry = slope needs Macro/Dimension = 2");
 }
 
@@ -268,7 +324,7 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Type",
       "settlement",
-      Selection("settlement|gravity increase|strength reduction|suction change"),
+      Selection(choice_names(loading_type_choices)),
       "settlement: footing pushed down to Maximum settlement, limit = peak load; "
       "gravity increase: gravity multiplied up to Maximum gravity factor, limit = "
       "no equilibrium; strength reduction: factor of safety by bisection on "
@@ -304,7 +360,7 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Suction distribution",
       "uniform",
-      Selection("uniform|hydrostatic"),
+      Selection(choice_names(suction_distribution_choices)),
       "uniform: Suction everywhere; hydrostatic: rho_w g (y - y_w) above the "
       "water table y_w = -Water table depth, capped at Suction cap, 0 below.");
   prm.declare_entry("Suction", "0", Double(0.0), "[Pa] uniform matric suction.");
@@ -314,7 +370,7 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Suction change",
       "uniform",
-      Selection("uniform|water table|wetting front"),
+      Selection(choice_names(suction_change_choices)),
       "Type = suction change: uniform: from the initial field linearly to Final "
       "suction everywhere; water table: the table of the hydrostatic field moves "
       "linearly from Water table depth to Final water table depth (a rise when "
@@ -329,7 +385,7 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Suction path",
       "linear",
-      Selection("linear|geometric"),
+      Selection(choice_names(suction_path_choices)),
       "Type = suction change, Suction change = uniform: how the suction goes from "
       "Suction s0 to Final suction s1 over the stage's load factor lambda: linear, "
       "s = (1 - lambda) s0 + lambda s1; geometric, s = s0^(1 - lambda) s1^lambda "
@@ -417,22 +473,26 @@ void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
 void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Loading");
-  type                    = prm.get("Type");
-  self_weight             = prm.get_bool("Self weight");
-  gravity                 = prm.get_double("Gravitational acceleration");
-  surcharge               = prm.get_double("Surcharge");
-  max_settlement          = prm.get_double("Maximum settlement");
-  max_gravity_factor      = prm.get_double("Maximum gravity factor");
-  fs_low                  = prm.get_double("FS lower bound");
-  fs_high                 = prm.get_double("FS upper bound");
-  fs_tolerance            = prm.get_double("FS tolerance");
-  suction_distribution    = prm.get("Suction distribution");
-  suction                 = prm.get_double("Suction");
-  water_table_depth       = prm.get_double("Water table depth");
-  suction_cap             = prm.get_double("Suction cap");
-  suction_change          = prm.get("Suction change");
-  final_suction           = prm.get_double("Final suction");
-  suction_path            = prm.get("Suction path");
+  type           = parse_choice(prm.get("Type"), loading_type_choices, "Loading/Type");
+  self_weight    = prm.get_bool("Self weight");
+  gravity        = prm.get_double("Gravitational acceleration");
+  surcharge      = prm.get_double("Surcharge");
+  max_settlement = prm.get_double("Maximum settlement");
+  max_gravity_factor   = prm.get_double("Maximum gravity factor");
+  fs_low               = prm.get_double("FS lower bound");
+  fs_high              = prm.get_double("FS upper bound");
+  fs_tolerance         = prm.get_double("FS tolerance");
+  suction_distribution = parse_choice(prm.get("Suction distribution"),
+                                      suction_distribution_choices,
+                                      "Loading/Suction distribution");
+  suction              = prm.get_double("Suction");
+  water_table_depth    = prm.get_double("Water table depth");
+  suction_cap          = prm.get_double("Suction cap");
+  suction_change       = parse_choice(
+      prm.get("Suction change"), suction_change_choices, "Loading/Suction change");
+  final_suction = prm.get_double("Final suction");
+  suction_path =
+      parse_choice(prm.get("Suction path"), suction_path_choices, "Loading/Suction path");
   final_water_table_depth = prm.get_double("Final water table depth");
   final_front_depth       = prm.get_double("Final front depth");
   initial_step            = prm.get_double("Initial step");
@@ -456,24 +516,26 @@ void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (!(min_step <= initial_step && initial_step <= max_step))
     throw std::invalid_argument(
         "Loading: need Minimum step <= Initial step <= Maximum step");
-  if (type == "suction change")
+  if (type == LoadingType::suction_change)
   {
-    if (suction_change == "water table" && suction_distribution != "hydrostatic")
+    if (suction_change == SuctionChange::water_table &&
+        suction_distribution != SuctionDistribution::hydrostatic)
       throw std::invalid_argument(
           "Loading/Suction change = water table needs Loading/Suction distribution = "
           "hydrostatic (allowed with uniform: Suction change = uniform or wetting "
           "front)");
-    if (suction_path == "geometric" &&
-        (suction_change != "uniform" || suction_distribution != "uniform"))
+    if (suction_path == SuctionPath::geometric &&
+        (suction_change != SuctionChange::uniform ||
+         suction_distribution != SuctionDistribution::uniform))
       throw std::invalid_argument(
           "Loading/Suction path = geometric needs Loading/Suction change = uniform and "
           "Loading/Suction distribution = uniform (allowed otherwise: linear)");
-    if (suction_path == "geometric" && !(suction > 0.0 && final_suction > 0.0))
+    if (suction_path == SuctionPath::geometric && !(suction > 0.0 && final_suction > 0.0))
       throw std::invalid_argument(
           "Loading/Suction path = geometric needs Loading/Suction and Loading/Final "
           "suction > 0 Pa (given " +
           std::to_string(suction) + " and " + std::to_string(final_suction) + " Pa)");
-    if (suction_change == "wetting front" && !(final_front_depth > 0.0))
+    if (suction_change == SuctionChange::wetting_front && !(final_front_depth > 0.0))
       throw std::invalid_argument(
           "Loading/Final front depth = " + std::to_string(final_front_depth) +
           " m is not allowed (> 0 m)");
@@ -484,15 +546,16 @@ double LoadingParameters::suction_change_at(const double y,
                                             const double lambda,
                                             const double water_density) const
 {
-  if (suction_change == "water table")
+  if (suction_change == SuctionChange::water_table)
   {
     const double d =
         (1.0 - lambda) * water_table_depth + lambda * final_water_table_depth;
     return std::clamp(water_density * gravity * (y + d), 0.0, suction_cap);
   }
-  if (suction_change == "wetting front")
+  if (suction_change == SuctionChange::wetting_front)
     return -y < lambda * final_front_depth ? final_suction : suction_at(y, water_density);
-  if (suction_path == "geometric") // uniform field, both > 0 (checked on reading)
+  if (suction_path ==
+      SuctionPath::geometric) // uniform field, both > 0 (checked on reading)
     return lambda >= 1.0
                ? final_suction
                : std::pow(suction, 1.0 - lambda) * std::pow(final_suction, lambda);
@@ -501,7 +564,7 @@ double LoadingParameters::suction_change_at(const double y,
 
 double LoadingParameters::suction_at(const double y, const double water_density) const
 {
-  if (suction_distribution == "uniform")
+  if (suction_distribution == SuctionDistribution::uniform)
     return suction;
   const double s = water_density * gravity * (y + water_table_depth);
   return std::clamp(s, 0.0, suction_cap);

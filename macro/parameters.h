@@ -5,16 +5,62 @@
 // is documented with its unit and range in `fe2 --help`.
 #pragma once
 
+#include "macro/problem.h"
+
 #include <deal.II/base/parameter_handler.h>
 #include <string>
 
 namespace macro
 {
+/// Macro/Geometry.
+enum class Geometry
+{
+  footing, ///< half domain with a rigid strip footing (x = 0 symmetry)
+  slope    ///< plane-strain slope or vertical cut, crest at y = 0
+};
+
+/// Loading/Type: what a run's stage applies.
+enum class LoadingType
+{
+  settlement,         ///< the footing pushed down to Maximum settlement
+  gravity_increase,   ///< gravity multiplied up to Maximum gravity factor
+  strength_reduction, ///< factor of safety by bisection on c/F, tan(phi)/F
+  suction_change      ///< gravity to 1, then the suction field changes
+};
+
+/// Loading/Suction distribution: the initial suction field.
+enum class SuctionDistribution
+{
+  uniform,    ///< Suction everywhere
+  hydrostatic ///< rho_w g (y - y_w) above the water table, capped
+};
+
+/// Loading/Suction change: what a suction-change stage does to the field.
+enum class SuctionChange
+{
+  uniform,      ///< from the initial field to Final suction everywhere
+  water_table,  ///< the table of the hydrostatic field moves
+  wetting_front ///< a horizontal front descends, Final suction above it
+};
+
+/// Loading/Suction path of a uniform suction change.
+enum class SuctionPath
+{
+  linear,   ///< s0 + lambda (s1 - s0)
+  geometric ///< s0^(1 - lambda) s1^lambda
+};
+
+/// The .prm names of the choices above ("footing", "gravity increase",
+/// "water table", ...): for output labels and messages.
+std::string to_string(Geometry g);
+std::string to_string(LoadingType t);
+std::string to_string(SuctionChange c);
+
 /// Subsection `Macro`: geometry, mesh, finite element, solvers.
 struct MacroParameters
 {
-  unsigned int dimension = 2;         ///< 2 (plane strain) or 3
-  std::string geometry   = "footing"; ///< footing | slope
+  unsigned int dimension = 2; ///< 2 (plane strain) or 3
+  Geometry geometry      = Geometry::footing;
   std::string mesh_file;       ///< optional mesh (.msh, .ucd, .inp); empty: generated
   double width         = 10.0; ///< [m] footing: half domain; slope: domain
   double depth         = 6.0;  ///< [m] footing: depth below the surface
@@ -30,9 +76,9 @@ struct MacroParameters
   double cell_size               = 1.0;  ///< [m] slope mesh
   unsigned int refinements       = 0;
   unsigned int fe_degree         = 2;
-  bool b_bar                     = false;    ///< B-bar strain (volumetric projection)
-  bool reduced_integration       = false;    ///< Quadrature = reduced (QGauss(k))
-  std::string linear_solver      = "direct"; ///< direct | cg | gmres
+  bool b_bar                     = false; ///< B-bar strain (volumetric projection)
+  bool reduced_integration       = false; ///< Quadrature = reduced (QGauss(k))
+  LinearSolver linear_solver     = LinearSolver::direct;
   double linear_tolerance        = 1e-10;
   unsigned int threads_per_rank  = 1; ///< threads running the points of a rank
   double newton_tolerance        = 1e-8;
@@ -41,7 +87,7 @@ struct MacroParameters
   unsigned int newton_patience   = 0;   ///< see SolverSettings::newton_patience
   unsigned int max_newton_iterations  = 15;
   bool line_search                    = true;
-  std::string solution_strategy       = "newton"; ///< newton | impl-ex | explicit
+  SolutionStrategy solution_strategy  = SolutionStrategy::newton;
   double impl_ex_tolerance            = 0.0; ///< see SolverSettings::impl_ex_tolerance
   unsigned int impl_ex_iterations     = 1;   ///< see SolverSettings::impl_ex_iterations
   unsigned int impl_ex_acceleration   = 0;   ///< see SolverSettings::impl_ex_acceleration
@@ -59,23 +105,23 @@ struct MacroParameters
 /// Subsection `Loading`: what is applied and how the load steps are chosen.
 struct LoadingParameters
 {
-  std::string type = "settlement"; ///< settlement | gravity increase | strength reduction
-  bool self_weight = false;        ///< gravity acts (footing: geostatic initial state)
-  double gravity   = 9.81;         ///< [m/s^2]
-  double surcharge = 0.0; ///< [Pa] pressure on the free ground surface (settlement)
-  double max_settlement     = 0.1;                         ///< [m]
+  LoadingType type      = LoadingType::settlement;
+  bool self_weight      = false; ///< gravity acts (footing: geostatic initial state)
+  double gravity        = 9.81;  ///< [m/s^2]
+  double surcharge      = 0.0; ///< [Pa] pressure on the free ground surface (settlement)
+  double max_settlement = 0.1; ///< [m]
   double max_gravity_factor = 5.0;                         ///< [-] gravity increase
   double fs_low = 0.5, fs_high = 3.0, fs_tolerance = 0.01; ///< [-] strength reduction
-  std::string suction_distribution = "uniform";            ///< uniform | hydrostatic
-  double suction                   = 0.0;                  ///< [Pa] uniform value
-  double water_table_depth         = 1.0; ///< [m] below y = 0 (hydrostatic)
-  double suction_cap               = 1e5; ///< [Pa] hydrostatic suction is capped here
+  SuctionDistribution suction_distribution = SuctionDistribution::uniform;
+  double suction                           = 0.0; ///< [Pa] uniform value
+  double water_table_depth                 = 1.0; ///< [m] below y = 0 (hydrostatic)
+  double suction_cap = 1e5; ///< [Pa] hydrostatic suction is capped here
   /// Type = suction change: what the stage does to the suction field
   /// (uniform | water table | wetting front), see suction_change_at().
-  std::string suction_change = "uniform";
-  double final_suction       = 0.0; ///< [Pa] uniform: s_1; wetting front: above it
+  SuctionChange suction_change = SuctionChange::uniform;
+  double final_suction         = 0.0; ///< [Pa] uniform: s_1; wetting front: above it
   /// uniform change: linear, s0 + lambda (s1 - s0), or geometric, s0^(1-lambda) s1^lambda
-  std::string suction_path       = "linear";
+  SuctionPath suction_path       = SuctionPath::linear;
   double final_water_table_depth = 0.0; ///< [m] water table: depth at the end
   double final_front_depth       = 1.0; ///< [m] wetting front: depth at the end
   double initial_step = 0.02, min_step = 1e-4, max_step = 0.1, growth = 1.5;

@@ -109,10 +109,6 @@ Problem<dim>::Problem(MPI_Comm comm, const ProblemSettings<dim> &settings)
     throw std::invalid_argument(
         "macro::Problem: reduced integration needs FE degree 2 (Q1 with one Gauss "
         "point has hourglass modes; use B-bar or degree 2)");
-  const auto &ls = settings.solver.linear_solver;
-  if (ls != "direct" && ls != "cg" && ls != "gmres")
-    throw std::invalid_argument("macro::Problem: linear solver \"" + ls +
-                                "\" is not one of direct|cg|gmres");
 }
 
 template <int dim>
@@ -701,7 +697,7 @@ unsigned int Problem<dim>::solve(LA::MPI::Vector &increment,
   TimerOutput::Scope t(timer_, "linear solver");
   const auto &s    = settings_.solver;
   unsigned int its = 1;
-  if (s.linear_solver == "direct")
+  if (s.linear_solver == LinearSolver::direct)
   {
     SolverControl sc;
     PETScWrappers::SparseDirectMUMPS solver(sc, comm_);
@@ -711,10 +707,10 @@ unsigned int Problem<dim>::solve(LA::MPI::Vector &increment,
   {
     SolverControl sc(s.max_linear_iterations, s.linear_tolerance * rhs_.l2_norm());
     PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
-    data.symmetric_operator = s.linear_solver == "cg";
+    data.symmetric_operator = s.linear_solver == LinearSolver::cg;
     data.strong_threshold   = dim == 2 ? 0.25 : 0.5;
     PETScWrappers::PreconditionBoomerAMG prec(matrix_, data);
-    if (s.linear_solver == "cg")
+    if (s.linear_solver == LinearSolver::cg)
     {
       PETScWrappers::SolverCG solver(sc, comm_);
       solver.solve(matrix_, increment, rhs_, prec);

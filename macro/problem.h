@@ -73,6 +73,14 @@ enum class SolutionStrategy
   explicit_dynamics
 };
 
+/// The linear solver of every solve (Macro/Linear solver).
+enum class LinearSolver
+{
+  direct, ///< MUMPS
+  cg,     ///< conjugate gradients with BoomerAMG (symmetric operator)
+  gmres   ///< GMRES with BoomerAMG
+};
+
 /// Quasi-static explicit dynamics (SolutionStrategy::explicit_dynamics).
 struct ExplicitSettings
 {
@@ -141,9 +149,8 @@ struct SolverSettings
   /// Reduced integration: QGauss(degree) instead of QGauss(degree + 1), i.e.
   /// 2x2 (2x2x2) points for Q2; removes the locking of fully integrated Q2
   /// under plastic flow (limit loads). Degree 2 only.
-  bool reduced_integration = false;
-  std::string linear_solver =
-      "direct"; ///< "direct" (MUMPS), "cg" or "gmres" (+BoomerAMG)
+  bool reduced_integration           = false;
+  LinearSolver linear_solver         = LinearSolver::direct;
   double linear_tolerance            = 1e-10; ///< relative, iterative solvers
   unsigned int max_linear_iterations = 2000;
   double newton_tolerance            = 1e-8; ///< relative residual |r| / |f_int|+|f_ext|

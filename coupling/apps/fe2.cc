@@ -103,22 +103,22 @@ void print_result(const Result &r, const coupling::Fe2Parameters &params)
     std::cout << "fe2: " << r.message << "\n";
   else
   {
-    std::cout << "fe2: " << r.type << ": " << r.message << "\n";
+    std::cout << "fe2: " << macro::to_string(r.type) << ": " << r.message << "\n";
     // the headline says what was found, and compares only a found limit
     std::cout << "fe2: " << r.limit_description << "\n";
     if (!r.limit_detected)
       std::cout << "fe2: no limit reached"
-                << (r.type == "suction change"
+                << (r.type == macro::LoadingType::suction_change
                         ? " (the last suction that stood at y = 0: " +
                               std::to_string(r.failure_suction) + " Pa)"
                         : std::string());
-    else if (r.type == "settlement")
+    else if (r.type == macro::LoadingType::settlement)
       std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure << " Pa";
-    else if (r.type == "suction change")
+    else if (r.type == macro::LoadingType::suction_change)
       std::cout << "fe2: failure suction (" << r.limit_kind << ") " << r.failure_suction
                 << " Pa at y = 0 (suction stage load factor " << r.limit_load_factor
                 << ")";
-    else if (r.type == "gravity increase")
+    else if (r.type == macro::LoadingType::gravity_increase)
       std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
                 << r.limit_gravity_factor;
     else

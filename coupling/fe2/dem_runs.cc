@@ -2,6 +2,7 @@
 
 #include "coupling/app/cli.h"
 #include "coupling/rve/rve_run.h"
+#include "macro/choice.h"
 #include "macro/materials/mohr_coulomb.h"
 
 #include <algorithm>
@@ -25,34 +26,38 @@ using micro::Mat3;
 
 // ------------------------------------------------------------ parameters ----
 
+namespace
+{
+// The names of the choice-valued entries, in the order of their Selection.
+const macro::Choices<Fidelity> fidelity_choices = {{"material", Fidelity::material},
+                                                   {"continuum", Fidelity::continuum},
+                                                   {"adaptive", Fidelity::adaptive},
+                                                   {"full", Fidelity::full}};
+
+const macro::Choices<InitialState> initial_state_choices = {
+    {"geostatic", InitialState::geostatic}, {"uniform", InitialState::uniform}};
+
+/// Repartition weights: DEM steps (true) or DEM wall time (false).
+const macro::Choices<bool> repartition_weight_choices = {{"time", false},
+                                                         {"steps", true}};
+
+const macro::Choices<CalibrationTestChoice> calibration_test_choices = {
+    {"auto", CalibrationTestChoice::automatic},
+    {"triaxial", CalibrationTestChoice::triaxial},
+    {"plane strain", CalibrationTestChoice::plane_strain}};
+
+/// Envelope: calibrated (true) or hand-set (false).
+const macro::Choices<bool> envelope_choices = {{"calibrated", true}, {"hand-set", false}};
+} // namespace
+
 Fidelity fidelity(const std::string &n)
 {
-  if (n == "material")
-    return Fidelity::material;
-  if (n == "continuum")
-    return Fidelity::continuum;
-  if (n == "adaptive")
-    return Fidelity::adaptive;
-  if (n == "full")
-    return Fidelity::full;
-  throw std::invalid_argument("Coupling/Fidelity = " + n +
-                              ": allowed material|continuum|adaptive|full");
+  return macro::parse_choice(n, fidelity_choices, "Coupling/Fidelity");
 }
 
 std::string to_string(const Fidelity f)
 {
-  switch (f)
-  {
-    case Fidelity::material:
-      return "material";
-    case Fidelity::continuum:
-      return "continuum";
-    case Fidelity::adaptive:
-      return "adaptive";
-    case Fidelity::full:
-      return "full";
-  }
-  return "?";
+  return macro::choice_name(f, fidelity_choices);
 }
 
 void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
@@ -62,7 +67,7 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Fidelity",
       "material",
-      Selection("material|continuum|adaptive|full"),
+      Selection(macro::choice_names(fidelity_choices)),
       "What sits at the Gauss points: material (subsection Material as given, no DEM), "
       "continuum (Mohr-Coulomb on effective stress calibrated from DEM cells: dry "
       "friction angle from triaxial tests at the Calibration pressures, suction stress "
@@ -84,7 +89,7 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     "strain since its last DEM update) exceeds this [-].");
   prm.declare_entry("Initial state",
                     "geostatic",
-                    Selection("geostatic|uniform"),
+                    Selection(macro::choice_names(initial_state_choices)),
                     "Initial total stress of the cells: geostatic (sigma_v = "
                     "Loading/Surcharge + gamma depth under self weight, K0 sigma_v "
                     "horizontally) or uniform "
@@ -128,7 +133,7 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     "cells); 0: never.");
   prm.declare_entry("Repartition weights",
                     "time",
-                    Selection("time|steps"),
+                    Selection(macro::choice_names(repartition_weight_choices)),
                     "Cost of a mesh cell for Repartition every: time (measured DEM wall "
                     "time of its points since the last repartitioning) or steps (their "
                     "DEM time steps: deterministic, blind to the cost per step).");
@@ -149,7 +154,7 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
                     "continuum: confining pressures of the dry calibration tests [Pa].");
   prm.declare_entry("Calibration test",
                     "auto",
-                    Selection("auto|triaxial|plane strain"),
+                    Selection(macro::choice_names(calibration_test_choices)),
                     "continuum: the dry calibration test. triaxial: sigma_xx = "
                     "sigma_zz held, fit of the peaks (p, q); plane strain: sigma_xx "
                     "held, eps_zz = 0, fit of the in-plane peaks (s, t) (the state of a "
@@ -183,7 +188,7 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry(
       "Envelope",
       "calibrated",
-      Selection("calibrated|hand-set"),
+      Selection(macro::choice_names(envelope_choices)),
       "full / adaptive: the dry Mohr-Coulomb envelope of the utilisation field, the "
       "failed share that cuts steps, the adaptive switch and the analytic reference. "
       "calibrated: the cells' own peak envelope from the Calibration tests (a few "
@@ -196,11 +201,11 @@ void Fe2DemOptions::declare_parameters(dealii::ParameterHandler &prm)
 void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Coupling");
-  fidelity              = coupling::fidelity(prm.get("Fidelity"));
-  adaptive_utilisation  = prm.get_double("Adaptive utilisation");
-  adaptive_strain       = prm.get_double("Adaptive strain bound");
-  initial_state         = prm.get("Initial state") == "uniform" ? InitialState::uniform
-                                                                : InitialState::geostatic;
+  fidelity             = coupling::fidelity(prm.get("Fidelity"));
+  adaptive_utilisation = prm.get_double("Adaptive utilisation");
+  adaptive_strain      = prm.get_double("Adaptive strain bound");
+  initial_state        = macro::parse_choice(
+      prm.get("Initial state"), initial_state_choices, "Coupling/Initial state");
   uniform_pressure      = prm.get_double("Uniform initial pressure");
   k0                    = prm.get_double("K0");
   minimum_stress        = prm.get_double("Minimum initial stress");
@@ -208,7 +213,9 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
   suction_bin           = prm.get_double("Suction bin");
   minimum_suction       = prm.get_double("Minimum suction");
   repartition_every     = prm.get_integer("Repartition every");
-  repartition_by_steps  = prm.get("Repartition weights") == "steps";
+  repartition_by_steps  = macro::parse_choice(prm.get("Repartition weights"),
+                                             repartition_weight_choices,
+                                             "Coupling/Repartition weights");
   repartition_threshold = prm.get_double("Repartition threshold");
   print_newton          = prm.get_bool("Print Newton iterations");
   calibration_pressures.clear();
@@ -217,15 +224,12 @@ void Fe2DemOptions::parse_parameters(dealii::ParameterHandler &prm)
     calibration_pressures.push_back(dealii::Utilities::string_to_double(v));
   calibration_strain   = prm.get_double("Calibration target strain");
   calibration_inertial = prm.get_double("Calibration inertial number");
-  {
-    const std::string t = prm.get("Calibration test");
-    calibration_test    = t == "triaxial"       ? CalibrationTestChoice::triaxial
-                          : t == "plane strain" ? CalibrationTestChoice::plane_strain
-                                                : CalibrationTestChoice::automatic;
-  }
+  calibration_test     = macro::parse_choice(
+      prm.get("Calibration test"), calibration_test_choices, "Coupling/Calibration test");
   calibration_softening = prm.get_double("Calibration softening plastic strain");
   calibration_stiffness = prm.get_bool("Calibration stiffness");
-  calibrated_envelope   = prm.get("Envelope") == "calibrated";
+  calibrated_envelope =
+      macro::parse_choice(prm.get("Envelope"), envelope_choices, "Coupling/Envelope");
   prm.leave_subsection();
   if (repartition_every > 0 && fidelity != Fidelity::full &&
       fidelity != Fidelity::adaptive)
@@ -458,7 +462,8 @@ micro::WetCell wet_template(micro::Cell<S> dry,
 /// Largest suction of the macro field [Pa].
 double max_suction(const macro::LoadingParameters &ld)
 {
-  return ld.suction_distribution == "uniform" ? ld.suction : ld.suction_cap;
+  return ld.suction_distribution == macro::SuctionDistribution::uniform ? ld.suction
+                                                                        : ld.suction_cap;
 }
 
 /// The DEM fidelities; DryS: the contact scene of the points without
@@ -1075,9 +1080,9 @@ template std::unique_ptr<Fe2Driver<3>> make_fe2_dem_driver<3>(const Fe2Parameter
 std::vector<double> calibration_suctions(const macro::LoadingParameters &ld)
 {
   std::vector<double> s;
-  if (ld.type != "suction change")
+  if (ld.type != macro::LoadingType::suction_change)
   {
-    if (ld.suction_distribution == "uniform")
+    if (ld.suction_distribution == macro::SuctionDistribution::uniform)
       s = {ld.suction};
     else
       s = {ld.suction_cap / 3.0, 2.0 * ld.suction_cap / 3.0, ld.suction_cap};
@@ -1085,9 +1090,7 @@ std::vector<double> calibration_suctions(const macro::LoadingParameters &ld)
   }
   // a suction stage: the largest suction of the run and 1/4, 1/2, 3/4 of it,
   // and the smallest positive end of the stage
-  const double hi =
-      std::max({ld.suction_distribution == "uniform" ? ld.suction : ld.suction_cap,
-                ld.final_suction});
+  const double hi = std::max({max_suction(ld), ld.final_suction});
   for (const double f : {0.25, 0.5, 0.75, 1.0})
     if (f * hi > 0.0)
       s.push_back(f * hi);
@@ -1232,7 +1235,8 @@ namespace
 /// allowed range.
 void check_suction_change(const Fe2Parameters &p)
 {
-  if (p.loading.type != "suction change" || p.dem.fidelity == Fidelity::material)
+  if (p.loading.type != macro::LoadingType::suction_change ||
+      p.dem.fidelity == Fidelity::material)
     return;
   const auto &ld  = p.loading;
   const bool full = p.dem.fidelity == Fidelity::full;
@@ -1241,9 +1245,10 @@ void check_suction_change(const Fe2Parameters &p)
                      "continuum or full (allowed); the points of fidelity " +
                      to_string(p.dem.fidelity) + " do not follow a suction change yet");
   if (full &&
-      !(p.bridges.enabled && ld.suction_distribution == "uniform" &&
-        ld.suction_change != "water table" && ld.suction >= p.dem.minimum_suction &&
-        ld.final_suction >= p.dem.minimum_suction))
+      !(p.bridges.enabled &&
+        ld.suction_distribution == macro::SuctionDistribution::uniform &&
+        ld.suction_change != macro::SuctionChange::water_table &&
+        ld.suction >= p.dem.minimum_suction && ld.final_suction >= p.dem.minimum_suction))
   {
     std::ostringstream os;
     os << "Loading/Final suction = " << ld.final_suction
@@ -1302,7 +1307,8 @@ Fe2Result run_dim(const Fe2Parameters &p, MPI_Comm comm, const std::string &used
     {
       Fe2Parameters q        = p;
       q.control.plane_strain = dim == 2; // the macro points are plane-strain states
-      if (p.macro.solution_strategy == "explicit" && q.control.tangent_scale != 1.0)
+      if (p.macro.solution_strategy == macro::SolutionStrategy::explicit_dynamics &&
+          q.control.tangent_scale != 1.0)
       {
         // explicit dynamics uses the tangent only for the lumped masses, whose
         // stability bound needs the full (upper-bound) stiffness: a scaled

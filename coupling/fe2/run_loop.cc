@@ -111,7 +111,7 @@ void make_mesh(const macro::MacroParameters &m,
     tria.refine_global(m.refinements);
     return;
   }
-  if (m.geometry == "footing")
+  if (m.geometry == macro::Geometry::footing)
     macro::make_footing_domain<dim>(tria,
                                     m.width,
                                     m.depth,
@@ -142,22 +142,19 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
   const auto &m  = p.macro;
   const auto &ld = p.loading;
   macro::ProblemSettings<dim> s;
-  s.solver.fe_degree               = m.fe_degree;
-  s.solver.b_bar                   = m.b_bar;
-  s.solver.reduced_integration     = m.reduced_integration;
-  s.solver.linear_solver           = m.linear_solver;
-  s.solver.linear_tolerance        = m.linear_tolerance;
-  s.solver.threads                 = m.threads_per_rank;
-  s.solver.newton_tolerance        = m.newton_tolerance;
-  s.solver.newton_noise_tolerance  = m.newton_noise_tolerance;
-  s.solver.newton_stagnation_ratio = m.newton_stagnation_ratio;
-  s.solver.newton_patience         = m.newton_patience;
-  s.solver.max_newton_iterations   = m.max_newton_iterations;
-  s.solver.line_search             = m.line_search;
-  s.solver.strategy = m.solution_strategy == "impl-ex" ? macro::SolutionStrategy::impl_ex
-                      : m.solution_strategy == "explicit"
-                          ? macro::SolutionStrategy::explicit_dynamics
-                          : macro::SolutionStrategy::newton;
+  s.solver.fe_degree                          = m.fe_degree;
+  s.solver.b_bar                              = m.b_bar;
+  s.solver.reduced_integration                = m.reduced_integration;
+  s.solver.linear_solver                      = m.linear_solver;
+  s.solver.linear_tolerance                   = m.linear_tolerance;
+  s.solver.threads                            = m.threads_per_rank;
+  s.solver.newton_tolerance                   = m.newton_tolerance;
+  s.solver.newton_noise_tolerance             = m.newton_noise_tolerance;
+  s.solver.newton_stagnation_ratio            = m.newton_stagnation_ratio;
+  s.solver.newton_patience                    = m.newton_patience;
+  s.solver.max_newton_iterations              = m.max_newton_iterations;
+  s.solver.line_search                        = m.line_search;
+  s.solver.strategy                           = m.solution_strategy;
   s.solver.impl_ex_tolerance                  = m.impl_ex_tolerance;
   s.solver.impl_ex_iterations                 = m.impl_ex_iterations;
   s.solver.impl_ex_acceleration               = m.impl_ex_acceleration;
@@ -168,7 +165,7 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
   s.solver.explicit_dynamics.motion_tolerance = m.explicit_motion_tolerance;
   s.solver.explicit_dynamics.damping          = m.explicit_damping;
   s.solver.verbose                            = p.dem.print_newton;
-  const bool footing                          = m.geometry == "footing";
+  const bool footing                          = m.geometry == macro::Geometry::footing;
   if (footing)
   {
     s.footing.half_width = 0.5 * m.footing_width;
@@ -185,7 +182,7 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
     s.dirichlet.push_back({5, mz, nullptr});
   }
   const macro::MaterialParameters &mat = p.material;
-  const bool weight                    = ld.self_weight || ld.type != "settlement";
+  const bool weight = ld.self_weight || ld.type != macro::LoadingType::settlement;
   if (weight)
   {
     // gamma(s) = g [(1 - n) rho_s + n S_r(s) rho_w] at the point's suction
@@ -214,14 +211,14 @@ macro::ProblemSettings<dim> problem_settings(const Fe2Parameters &p,
     };
   }
   if (footing && weight && !mat.saturation_table.empty() &&
-      ld.suction_distribution != "uniform")
+      ld.suction_distribution != macro::SuctionDistribution::uniform)
     throw std::runtime_error(
         "fe2: Material/Degree of saturation table with a footing under self weight "
         "needs Loading/Suction distribution = uniform (the geostatic stress uses one "
         "unit weight)");
 
   const double q0 = ld.surcharge;
-  if (q0 > 0.0 && !(footing && ld.type == "settlement"))
+  if (q0 > 0.0 && !(footing && ld.type == macro::LoadingType::settlement))
     throw std::runtime_error("fe2: Loading/Surcharge (" + std::to_string(q0) +
                              " Pa) needs Macro/Geometry = footing and Loading/Type = "
                              "settlement; allowed: 0 otherwise");
@@ -394,12 +391,12 @@ Fe2Run<dim>::Fe2Run(const Fe2Parameters &p_,
     , ld(p_.loading)
     , mat(p_.material)
     , dir(p_.output.directory)
-    , footing(m.geometry == "footing")
+    , footing(m.geometry == macro::Geometry::footing)
     , gamma(mat.unit_weight_at(ld.suction_at(0.0, mat.water_density), ld.gravity))
-    , weight(ld.self_weight || ld.type != "settlement")
+    , weight(ld.self_weight || ld.type != macro::LoadingType::settlement)
     , q0(ld.surcharge)
     , geostatic(footing && weight)
-    , srm(ld.type == "strength reduction")
+    , srm(ld.type == macro::LoadingType::strength_reduction)
     , mc(mat.model == macro::MaterialParameters::Model::mohr_coulomb)
     , criteria(limit_criteria(ld))
     , ctl(step_control(ld))
@@ -476,7 +473,7 @@ void Fe2Run<dim>::warn_loose_slope_hold() const
   const bool force_hold = ex.tolerance > 0.0 && ex.tolerance <= slope_tolerance;
   const bool motion_hold =
       ex.motion_tolerance > 0.0 && ex.motion_tolerance <= motion_limit;
-  if (root && ld.type != "settlement" &&
+  if (root && ld.type != macro::LoadingType::settlement &&
       s.solver.strategy == macro::SolutionStrategy::explicit_dynamics && !force_hold &&
       !motion_hold)
     std::fprintf(
@@ -487,7 +484,7 @@ void Fe2Run<dim>::warn_loose_slope_hold() const
         "(docs/fe2.md, \"Failure detection\")\n",
         ex.tolerance,
         ex.motion_tolerance,
-        ld.type.c_str(),
+        macro::to_string(ld.type).c_str(),
         slope_tolerance,
         motion_limit);
 }
@@ -526,10 +523,11 @@ void Fe2Run<dim>::open_outputs()
              "max_utilisation,"
              "band_to_surface,wall_time_s,max_displacement_m,kinetic_energy_ratio,"
              "motion_ratio"
-          << (ld.type == "suction change" ? ",suction_Pa,stage_displacement_m,mean_"
-                                            "suction_stress_Pa,mean_degree_of_"
-                                            "saturation,mean_unit_weight_N_m3"
-                                          : "")
+          << (ld.type == macro::LoadingType::suction_change
+                  ? ",suction_Pa,stage_displacement_m,mean_"
+                    "suction_stress_Pa,mean_degree_of_"
+                    "saturation,mean_unit_weight_N_m3"
+                  : "")
           << (driver ? driver->curve_columns() : std::string()) << "\n";
   if (p.histories && !srm)
     histories = std::make_unique<HistoryWriter<dim>>(
@@ -603,7 +601,7 @@ void Fe2Run<dim>::on_step(const macro::StepInfo &i)
         << i.new_failed_share << ',' << i.max_utilisation << ','
         << (i.band_to_surface ? 1 : 0) << ',' << i.wall_time << ',' << i.max_displacement
         << ',' << i.kinetic_energy_ratio << ',' << i.motion_ratio;
-  if (ld.type == "suction change")
+  if (ld.type == macro::LoadingType::suction_change)
   {
     // the suction at y = 0 and the largest displacement since the suction
     // stage began (0 in the gravity stage)
@@ -727,7 +725,7 @@ void Fe2Run<dim>::run_settlement()
   res.limit_pressure    = res.limit_detected ? f.value : 0.0;
   res.residual_pressure = f.residual;
   res.limit_description = "settlement " + f.description;
-  if ((mc || envelope) && ld.suction_distribution == "uniform")
+  if ((mc || envelope) && ld.suction_distribution == macro::SuctionDistribution::uniform)
     footing_reference();
 }
 
@@ -884,19 +882,19 @@ template <int dim>
 void Fe2Run<dim>::run_load_control()
 {
   if (!mc)
-    throw std::runtime_error("fe2: Loading/Type = " + ld.type +
+    throw std::runtime_error("fe2: Loading/Type = " + macro::to_string(ld.type) +
                              " needs Material/Model = mohr coulomb");
   macro::LoadStage st;
   st.name    = "gravity";
   st.gravity = [](double l) { return l; };
   st.limit   = macro::LimitMode::non_convergence;
   st.control = ctl;
-  if (ld.type == "gravity increase")
+  if (ld.type == macro::LoadingType::gravity_increase)
     run_gravity_increase(st);
   else
     run_strength_reduction(st);
-  if (m.geometry == "slope" && m.slope_angle >= 90.0 &&
-      ld.suction_distribution == "uniform")
+  if (m.geometry == macro::Geometry::slope && m.slope_angle >= 90.0 &&
+      ld.suction_distribution == macro::SuctionDistribution::uniform)
     slope_reference();
 }
 
@@ -1051,8 +1049,9 @@ void Fe2Run<dim>::run_suction_change()
         res.unit_weight_at_failure = gws[j];
       }
   }
-  if (m.slope_angle >= 90.0 && ld.suction_distribution == "uniform" &&
-      ld.suction_change == "uniform")
+  if (m.slope_angle >= 90.0 &&
+      ld.suction_distribution == macro::SuctionDistribution::uniform &&
+      ld.suction_change == macro::SuctionChange::uniform)
   {
     if (p.dem.fidelity == Fidelity::full)
       suction_reference_cells();
@@ -1196,7 +1195,7 @@ void Fe2Run<dim>::slope_reference()
   const auto [c, cells]           = analytic_cohesion(phi);
   res.analytic_cohesion           = c;
   res.analytic_friction_angle_deg = phi_ref;
-  if (ld.type == "gravity increase")
+  if (ld.type == macro::LoadingType::gravity_increase)
   {
     res.analytic = macro::vertical_cut_stability_number(phi) * c / gamma / m.slope_height;
     res.analytic_name =
@@ -1247,9 +1246,9 @@ Fe2Result Fe2Run<dim>::run()
   wall.restart();
   try
   {
-    if (ld.type == "settlement")
+    if (ld.type == macro::LoadingType::settlement)
       run_settlement();
-    else if (ld.type == "suction change")
+    else if (ld.type == macro::LoadingType::suction_change)
       run_suction_change();
     else
       run_load_control();
@@ -1308,14 +1307,15 @@ void Fe2Run<dim>::write_summary()
   if (!root)
     return;
   macro::write_file_atomically(dir + "/curve.csv", curve_file(curve.str(), dim));
-  const double measured = srm                           ? res.factor_of_safety
-                          : ld.type == "settlement"     ? res.limit_pressure
-                          : ld.type == "suction change" ? res.failure_suction
-                                                        : res.limit_gravity_factor;
+  const double measured = srm ? res.factor_of_safety
+                          : ld.type == macro::LoadingType::settlement ? res.limit_pressure
+                          : ld.type == macro::LoadingType::suction_change
+                              ? res.failure_suction
+                              : res.limit_gravity_factor;
   auto num              = [](const double v) { return json_number(v); };
   Json js;
-  js["type"]              = res.type;
-  js["geometry"]          = m.geometry;
+  js["type"]              = macro::to_string(res.type);
+  js["geometry"]          = macro::to_string(m.geometry);
   js["dimension"]         = dim;
   js["cells"]             = problem->triangulation().n_global_active_cells();
   js["dofs"]              = problem->dof_handler().n_dofs();
@@ -1325,7 +1325,7 @@ void Fe2Run<dim>::write_summary()
   js["limit_kind"]        = res.limit_kind;
   js["limit_description"] = res.limit_description;
   js["message"]           = res.message;
-  if (ld.type == "settlement" && res.limit_detected)
+  if (ld.type == macro::LoadingType::settlement && res.limit_detected)
     js["limit_pressure_Pa"] = num(res.limit_pressure);
   js["peak_pressure_Pa"]            = num(res.peak_pressure);
   js["residual_pressure_Pa"]        = num(res.residual_pressure);
@@ -1343,17 +1343,17 @@ void Fe2Run<dim>::write_summary()
   // a relative error only of a limit that was found
   if (res.analytic > 0.0 && res.limit_detected)
     js["relative_error"] = num(measured / res.analytic - 1.0);
-  if (ld.type == "suction change")
+  if (ld.type == macro::LoadingType::suction_change)
   {
     Json &sc                 = js["suction_change"];
-    sc["kind"]               = ld.suction_change;
+    sc["kind"]               = macro::to_string(ld.suction_change);
     sc["limit_load_factor"]  = num(res.limit_load_factor);
     sc["failure_suction_Pa"] = num(res.failure_suction);
-    if (ld.suction_change == "water table")
+    if (ld.suction_change == macro::SuctionChange::water_table)
       sc["failure_water_table_depth_m"] =
           num((1.0 - res.limit_load_factor) * ld.water_table_depth +
               res.limit_load_factor * ld.final_water_table_depth);
-    if (ld.suction_change == "wetting front")
+    if (ld.suction_change == macro::SuctionChange::wetting_front)
       sc["failure_front_depth_m"] = num(res.limit_load_factor * ld.final_front_depth);
     sc["unit_weight_initial_N_m3"] = num(gamma);
     // the points' mean S_r and gamma (a wet DEM cell's own S_r, else

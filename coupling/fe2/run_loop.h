@@ -67,8 +67,8 @@ void check_particle_points(const Fe2Parameters &p, MPI_Comm comm);
 /// What a run found (also written to summary.json).
 struct Fe2Result
 {
-  std::string type;            ///< Loading/Type
-  bool limit_detected = false; ///< a limit state was found (limit_kind)
+  macro::LoadingType type = macro::LoadingType::settlement; ///< Loading/Type
+  bool limit_detected     = false; ///< a limit state was found (limit_kind)
   /// what the curve shows (macro/limit_detection.h): "peak", "plateau",
   /// "collapse", "no equilibrium" (load control: Newton found none at the
   /// minimum step while a band of failed points reached the surface) or "none"

@@ -111,22 +111,22 @@ TEST(SuctionChange, RetentionCurveAndUnitWeight)
 TEST(SuctionChange, StageFields)
 {
   macro::LoadingParameters ld;
-  ld.type          = "suction change";
+  ld.type          = macro::LoadingType::suction_change;
   ld.gravity       = 9.81;
   ld.suction       = 100e3;
   ld.final_suction = 0.0;
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-1.0, 0.25, 1000.0), 75e3);
 
-  ld.suction_distribution    = "hydrostatic";
-  ld.suction_change          = "water table";
+  ld.suction_distribution    = macro::SuctionDistribution::hydrostatic;
+  ld.suction_change          = macro::SuctionChange::water_table;
   ld.water_table_depth       = 20.0;
   ld.final_water_table_depth = 4.0;
   ld.suction_cap             = 100e3;
   EXPECT_NEAR(ld.suction_change_at(-2.0, 0.5, 1000.0), 98.1e3, 1e-6);
   EXPECT_DOUBLE_EQ(ld.suction_change_at(0.0, 0.5, 1000.0), 100e3);
 
-  ld.suction_distribution = "uniform";
-  ld.suction_change       = "wetting front";
+  ld.suction_distribution = macro::SuctionDistribution::uniform;
+  ld.suction_change       = macro::SuctionChange::wetting_front;
   ld.final_front_depth    = 6.0;
   ld.final_suction        = 10e3;
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-2.9, 0.5, 1000.0), 10e3);
@@ -139,10 +139,10 @@ TEST(SuctionChange, StageFields)
 TEST(SuctionChange, GeometricPath)
 {
   macro::LoadingParameters ld;
-  ld.type          = "suction change";
+  ld.type          = macro::LoadingType::suction_change;
   ld.suction       = 100e3;
   ld.final_suction = 2e3;
-  ld.suction_path  = "geometric";
+  ld.suction_path  = macro::SuctionPath::geometric;
   EXPECT_DOUBLE_EQ(ld.suction_change_at(-1.0, 0.0, 1000.0), 100e3);
   EXPECT_NEAR(ld.suction_change_at(-1.0, 0.5, 1000.0), 14142.136, 1e-3);
   EXPECT_NEAR(ld.suction_change_at(0.0, 0.25, 1000.0), 37606.031, 1e-3);
