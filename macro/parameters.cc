@@ -1,5 +1,6 @@
-#include "macro/choice.h"
 #include "macro/parameters.h"
+
+#include "macro/choice.h"
 
 #include <algorithm>
 #include <cmath>
@@ -64,9 +65,12 @@ std::string to_string(const SuctionChange c)
   return choice_name(c, suction_change_choices);
 }
 
-void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
+namespace
 {
-  prm.enter_subsection("Macro");
+/// Subsection `Macro`, the geometry and the coarse mesh: Dimension, Geometry, Mesh file,
+/// the footing and slope dimensions, the cells of the generated meshes.
+void declare_domain_entries(dealii::ParameterHandler &prm)
+{
   prm.declare_entry("Dimension", "2", Integer(2, 3), "2: plane strain, 3: 3D.");
   prm.declare_entry(
       "Geometry",
@@ -112,6 +116,12 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Depth below toe", "5", Double(0.0), "[m] soil below the toe level.");
   prm.declare_entry(
       "Cell size", "1", Double(0.0), "[m] coarse cell size of the slope mesh.");
+}
+
+/// Subsection `Macro`, the finite element: Global refinements, Finite element degree,
+/// Quadrature, B-bar.
+void declare_discretisation_entries(dealii::ParameterHandler &prm)
+{
   prm.declare_entry("Global refinements",
                     "0",
                     Integer(0, 8),
@@ -132,6 +142,12 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "onto polynomials of degree k-1 (Q1: cell mean, Q2: linear); cures "
                     "the volumetric locking of full integration under plastic flow, "
                     "which over-estimates limit loads (docs/fe2.md).");
+}
+
+/// Subsection `Macro`, the linear solves and the assembly: Linear solver, Linear
+/// tolerance, Threads per rank.
+void declare_linear_solver_entries(dealii::ParameterHandler &prm)
+{
   prm.declare_entry(
       "Linear solver",
       "direct",
@@ -148,6 +164,12 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
       "assembly (the DEM cells of a rank's Gauss points run in parallel). Results are "
       "bit for bit those of 1 thread: the cells' contributions "
       "are added in the same order. Ranks x threads should not exceed the cores.");
+}
+
+/// Subsection `Macro`, Newton: its tolerances, noise floor, patience, iterations, line
+/// search.
+void declare_newton_entries(dealii::ParameterHandler &prm)
+{
   prm.declare_entry("Newton tolerance",
                     "1e-8",
                     Double(0.0, 1.0),
@@ -182,6 +204,11 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "Iterations per step before the step is cut.");
   prm.declare_entry(
       "Line search", "true", Bool(), "Backtrack when an iteration raises the residual.");
+}
+
+/// Subsection `Macro`, Solution strategy and the entries of impl-ex and explicit.
+void declare_strategy_entries(dealii::ParameterHandler &prm)
+{
   prm.declare_entry(
       "Solution strategy",
       "newton",
@@ -257,6 +284,18 @@ void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "dofs still at the loading's velocity or faster ends, and a "
                     "load-controlled stage stops there with a collapse at the step "
                     "before (curve.csv motion_ratio; docs/fe2.md).");
+}
+
+} // namespace
+
+void MacroParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Macro");
+  declare_domain_entries(prm);
+  declare_discretisation_entries(prm);
+  declare_linear_solver_entries(prm);
+  declare_newton_entries(prm);
+  declare_strategy_entries(prm);
   prm.leave_subsection();
 }
 
