@@ -593,8 +593,8 @@ double LoadingParameters::suction_change_at(const double y,
   }
   if (suction_change == SuctionChange::wetting_front)
     return -y < lambda * final_front_depth ? final_suction : suction_at(y, water_density);
-  if (suction_path ==
-      SuctionPath::geometric) // uniform field, both > 0 (checked on reading)
+  // geometric: a uniform field, both suctions > 0 (checked on reading)
+  if (suction_path == SuctionPath::geometric)
     return lambda >= 1.0
                ? final_suction
                : std::pow(suction, 1.0 - lambda) * std::pow(final_suction, lambda);

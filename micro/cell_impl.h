@@ -614,8 +614,8 @@ bool Cell<S>::pair_geometry(const ScalarPairInput &in,
   const double nx = lx * inv, ny = ly * inv, nz = lz * inv;
   const double gap = d - a.radius - b.radius;
   const double a1 = a.radius + 0.5 * gap, a2 = b.radius + 0.5 * gap;
-  // contact-point velocity of b relative to a: v_b - a2 w_b x n - v_a - a1 w_a x n + L
-  // l
+  // contact-point velocity of b relative to a:
+  //   v_b - a2 w_b x n - v_a - a1 w_a x n + L l
   const double wbx = b.w[1] * nz - b.w[2] * ny, wby = b.w[2] * nx - b.w[0] * nz,
                wbz = b.w[0] * ny - b.w[1] * nx;
   const double wax = a.w[1] * nz - a.w[2] * ny, way = a.w[2] * nx - a.w[0] * nz,
