@@ -3,8 +3,8 @@
 #include "macro/atomic_file.h"
 #include "macro/volumetric_projection.h"
 
-#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <deal.II/base/utilities.h>
@@ -24,6 +24,7 @@
 #include <deal.II/numerics/vector_tools.h>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -372,42 +373,118 @@ struct AssemblyScratch
 /// CellSimilarity), which changes the round-off, and the cell before would
 /// depend on the threads and on the partition (with blocks of a rank's cells
 /// the explicit footing of mpi/macro_repartition moved by 1.4e-4 after a
-/// repartitioning; with a fresh FEValues per cell by 2e-13). Items are handed
-/// out one by one, so that the threads stay busy when items cost unequally
-/// (DEM cells); the copies of a batch are kept until it is applied.
+/// repartitioning; with a fresh FEValues per cell by 2e-13).
+///
+/// With more than one thread, `n_threads` workers take the items one by one
+/// (so that they stay busy when items cost unequally: DEM cells), and the
+/// calling thread applies each copy as soon as it and all before it are done.
+/// There is no barrier until the last item: a worker waits only when the
+/// item it would take is `window` items ahead of the oldest copy not yet
+/// applied (the copies live in a ring of `window` slots, the memory bound).
+/// Until Dec 25 the threads were joined after every batch of 4 x threads
+/// items, and each batch waited for its slowest cell: a 2-thread explicit DEM
+/// footing kept 1.33-1.51 cores busy.
 template <class Item, class Scratch, class Copy, class Work, class Copier>
 void run_in_order(const std::vector<Item> &items,
                   const unsigned int n_threads,
+                  const std::size_t window,
                   const Scratch &sample_scratch,
                   const Copy &sample_copy,
                   const Work &work,
                   const Copier &copy)
 {
-  const std::size_t batch    = 4 * std::size_t(std::max(1u, n_threads));
-  const unsigned int threads = static_cast<unsigned int>(
-      std::min<std::size_t>(std::max(1u, n_threads), items.size()));
-  std::vector<Copy> copies(std::min(batch, items.size()), sample_copy);
-  for (std::size_t first = 0; first < items.size(); first += batch)
+  const std::size_t n = items.size();
+  const unsigned int threads =
+      static_cast<unsigned int>(std::min<std::size_t>(std::max(1u, n_threads), n));
+  if (threads <= 1)
   {
-    const std::size_t end = std::min(items.size(), first + batch);
-    std::atomic<std::size_t> next{first};
-    auto run = [&]
+    Copy c(sample_copy);
+    for (std::size_t k = 0; k < n; ++k)
     {
-      for (std::size_t k = next++; k < end; k = next++)
+      Scratch scratch(sample_scratch); // fresh for every item (see above)
+      work(items[k], scratch, c);
+      copy(c);
+    }
+    return;
+  }
+  const std::size_t slots = std::min(n, std::max<std::size_t>(window, threads));
+  std::vector<Copy> copies(slots, sample_copy);
+  std::vector<char> done(slots, 0); // copies[k % slots] holds item k's result
+  std::mutex mutex;
+  std::condition_variable ready, room; // for the copier, for the workers
+  std::size_t next = 0, applied = 0;   // under `mutex`
+  bool stop = false;
+  std::exception_ptr failed; // of a worker's work
+  auto run = [&]
+  {
+    for (;;)
+    {
+      std::size_t k;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        room.wait(lock, [&] { return stop || next >= n || next < applied + slots; });
+        if (stop || next >= n)
+          return;
+        k = next++;
+      }
+      try
       {
         Scratch scratch(sample_scratch); // fresh for every item (see above)
-        work(items[k], scratch, copies[k - first]);
+        work(items[k], scratch, copies[k % slots]);
+        std::lock_guard<std::mutex> lock(mutex);
+        done[k % slots] = 1;
       }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned int t = 1; t < threads; ++t)
-      pool.emplace_back(run);
-    run();
+      catch (...)
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failed)
+          failed = std::current_exception();
+        stop = true;
+      }
+      ready.notify_one();
+      room.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  auto finish = [&]
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+    }
+    room.notify_all();
     for (auto &t : pool)
       t.join();
-    for (std::size_t k = first; k < end; ++k)
-      copy(copies[k - first]);
+  };
+  try
+  {
+    for (unsigned int t = 0; t < threads; ++t)
+      pool.emplace_back(run);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        ready.wait(lock, [&] { return stop || done[k % slots] != 0; });
+        if (!done[k % slots])
+          break; // a worker failed
+      }
+      copy(copies[k % slots]);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        done[k % slots] = 0;
+        ++applied;
+      }
+      room.notify_all();
+    }
   }
+  catch (...)
+  {
+    finish();
+    throw;
+  }
+  finish();
+  if (failed)
+    std::rethrow_exception(failed);
 }
 
 /// One cell's contribution, added to the global system in the cells' order.
@@ -658,8 +735,19 @@ Problem<dim>::assemble_system(const bool with_matrix,
     auto &values = cells.back().dof_values;
     it->get_dof_values(solution_, values.begin(), values.end());
   }
+  // The ring of copies: 64 per thread, at most ~32 MiB (a copy holds the
+  // cell's matrix and three vectors of doubles and its dof indices: 3.3 kB
+  // for a 2D Q2 cell of 18 dofs, 55 kB for a 3D Q2 cell of 81 dofs).
+  const std::size_t n_dofs     = fe_->n_dofs_per_cell();
+  const std::size_t copy_bytes = sizeof(AssemblyCopy) +
+                                 sizeof(double) * n_dofs * (n_dofs + 3) +
+                                 sizeof(types::global_dof_index) * n_dofs;
+  const std::size_t threads = std::max(1u, settings_.solver.threads);
+  const std::size_t window =
+      std::max(2 * threads, std::min(64 * threads, (std::size_t(32) << 20) / copy_bytes));
   run_in_order(cells,
                settings_.solver.threads,
+               window,
                sample,
                AssemblyCopy(fe_->n_dofs_per_cell()),
                worker,
