@@ -1,5 +1,7 @@
 # coupling: the application layer (parameters, file I/O, the executables) and
-# the joining of the scales.
+# the joining of the scales. Rooms (docs/architecture.md): app, io, point,
+# calibration (the cell tests and the Mohr-Coulomb calibration), rve, fe2;
+# apps and python on top.
 # (paths relative to this folder, so that the clone's own path cannot match)
 file(GLOB_RECURSE COUPLING_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.cc)
 list(FILTER COUPLING_SOURCES EXCLUDE REGEX "^(apps|python)/")

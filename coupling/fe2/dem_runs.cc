@@ -1,7 +1,7 @@
 #include "coupling/fe2/dem_runs.h"
 
 #include "coupling/app/cli.h"
-#include "coupling/rve/rve_run.h"
+#include "coupling/calibration/dry_calibration.h"
 #include "macro/choice.h"
 #include "macro/materials/mohr_coulomb.h"
 

@@ -9,10 +9,10 @@
 // cells and runs the continuum. docs/fe2.md §DEM runs.
 #pragma once
 
+#include "coupling/calibration/secant_stiffness.h"
 #include "coupling/fe2/driver.h"
 #include "coupling/fe2/run_loop.h"
 #include "coupling/point/dem_material_point.h"
-#include "coupling/rve/rve_run.h"
 
 #include <memory>
 

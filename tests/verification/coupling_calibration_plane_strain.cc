@@ -22,7 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <coupling/rve/rve_run.h>
+#include <coupling/calibration/dry_calibration.h>
 #include <gtest/gtest.h>
 #include <stdexcept>
 #include <vector>
