@@ -5,7 +5,7 @@
 // is documented with its unit and range in `fe2 --help`.
 #pragma once
 
-#include "macro/problem.h"
+#include "macro/solver_choices.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <string>

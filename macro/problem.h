@@ -8,6 +8,7 @@
 #pragma once
 
 #include "macro/material_point.h"
+#include "macro/solver_choices.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
@@ -52,33 +53,6 @@ struct FootingSettings
 {
   double half_width = 0.0;  ///< [m]; 0: no footing
   bool rough        = true; ///< rough: u_x (and u_z) = 0 under it; smooth: free
-};
-
-/// How a load step finds its state (docs/fe2.md, "Solution strategies").
-enum class SolutionStrategy
-{
-  /// Newton-Raphson to the tolerance in every step (the step is cut when it
-  /// does not converge).
-  newton,
-  /// Implicit-explicit: one linear solve per step with the tangent of the
-  /// committed state (its out-of-balance force included), the points run once
-  /// to the new strain, and what is left out of balance is carried into the
-  /// next step's right-hand side. No iteration, so no stall at a peak; the
-  /// error is of first order in the step size.
-  impl_ex,
-  /// Quasi-static explicit dynamics: central differences in a pseudo-time
-  /// with a lumped, stiffness-scaled mass and local non-viscous damping; no
-  /// tangent solve. Each load step is a fixed number of time steps, and the
-  /// points advance once per time step along their strain path.
-  explicit_dynamics
-};
-
-/// The linear solver of every solve (Macro/Linear solver).
-enum class LinearSolver
-{
-  direct, ///< MUMPS
-  cg,     ///< conjugate gradients with BoomerAMG (symmetric operator)
-  gmres   ///< GMRES with BoomerAMG
 };
 
 /// Quasi-static explicit dynamics (SolutionStrategy::explicit_dynamics).
