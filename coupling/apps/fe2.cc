@@ -113,14 +113,15 @@ void print_result(const Result &r, const coupling::Fe2Parameters &params)
                               std::to_string(r.failure_suction) + " Pa)"
                         : std::string());
     else if (r.type == macro::LoadingType::settlement)
-      std::cout << "fe2: capacity (" << r.limit_kind << ") " << r.limit_pressure << " Pa";
+      std::cout << "fe2: capacity (" << coupling::to_string(r.limit_kind) << ") "
+                << r.limit_pressure << " Pa";
     else if (r.type == macro::LoadingType::suction_change)
-      std::cout << "fe2: failure suction (" << r.limit_kind << ") " << r.failure_suction
-                << " Pa at y = 0 (suction stage load factor " << r.limit_load_factor
-                << ")";
+      std::cout << "fe2: failure suction (" << coupling::to_string(r.limit_kind) << ") "
+                << r.failure_suction << " Pa at y = 0 (suction stage load factor "
+                << r.limit_load_factor << ")";
     else if (r.type == macro::LoadingType::gravity_increase)
-      std::cout << "fe2: limit gravity factor (" << r.limit_kind << ") "
-                << r.limit_gravity_factor;
+      std::cout << "fe2: limit gravity factor (" << coupling::to_string(r.limit_kind)
+                << ") " << r.limit_gravity_factor;
     else
       std::cout << "fe2: factor of safety " << r.factor_of_safety;
     if (r.analytic > 0.0)

@@ -28,6 +28,42 @@
 
 namespace coupling
 {
+std::string to_string(const Fe2LimitKind k)
+{
+  switch (k)
+  {
+    case Fe2LimitKind::peak:
+      return "peak";
+    case Fe2LimitKind::plateau:
+      return "plateau";
+    case Fe2LimitKind::collapse:
+      return "collapse";
+    case Fe2LimitKind::no_equilibrium:
+      return "no equilibrium";
+    case Fe2LimitKind::factor_of_safety:
+      return "factor of safety";
+    case Fe2LimitKind::none:
+      break;
+  }
+  return "none";
+}
+
+Fe2LimitKind fe2_limit_kind(const macro::LimitKind k)
+{
+  switch (k)
+  {
+    case macro::LimitKind::peak:
+      return Fe2LimitKind::peak;
+    case macro::LimitKind::plateau:
+      return Fe2LimitKind::plateau;
+    case macro::LimitKind::collapse:
+      return Fe2LimitKind::collapse;
+    case macro::LimitKind::none:
+      break;
+  }
+  return Fe2LimitKind::none;
+}
+
 namespace
 {
 using namespace dealii;
@@ -720,7 +756,7 @@ void Fe2Run<dim>::run_settlement()
                                 curve_values(curve.str(), "footing", "pressure_Pa"),
                                 criteria,
                                 curve_values(curve.str(), "footing", "residual_ratio"));
-  res.limit_kind        = macro::to_string(f.kind);
+  res.limit_kind        = fe2_limit_kind(f.kind);
   res.limit_detected    = f.kind != macro::LimitKind::none;
   res.limit_pressure    = res.limit_detected ? f.value : 0.0;
   res.residual_pressure = f.residual;
@@ -811,7 +847,7 @@ void Fe2Run<dim>::run_gravity_increase(macro::LoadStage st)
                              "ran away before the point's cell broke)";
   if (f.kind == macro::LimitKind::collapse)
   {
-    res.limit_kind           = "collapse";
+    res.limit_kind           = Fe2LimitKind::collapse;
     res.limit_gravity_factor = f.value;
   }
   else if (r.did_not_rest && factors.size() >= 2)
@@ -819,7 +855,7 @@ void Fe2Run<dim>::run_gravity_increase(macro::LoadStage st)
     // the motion hold: the last step's mechanism did not come to rest (its
     // hold stopped once the block kept the loading's velocity, so its
     // displacement may be too short for the rate rule)
-    res.limit_kind           = "collapse";
+    res.limit_kind           = Fe2LimitKind::collapse;
     res.limit_gravity_factor = factors[factors.size() - 2];
     res.limit_description    = "gravity factor collapse: the step to " +
                             std::to_string(factors.back()) + " did not come to rest (" +
@@ -827,14 +863,14 @@ void Fe2Run<dim>::run_gravity_increase(macro::LoadStage st)
   }
   else if (r.limit_detected && last.band_to_surface)
   {
-    res.limit_kind           = "no equilibrium";
+    res.limit_kind           = Fe2LimitKind::no_equilibrium;
     res.limit_gravity_factor = r.limit_load_factor;
     res.limit_description    = "gravity factor: no equilibrium beyond " +
                             std::to_string(r.limit_load_factor) +
                             " at the minimum step, with a band of failed points "
                             "from the base of the slope to its surface";
   }
-  res.limit_detected = res.limit_kind != "none";
+  res.limit_detected = res.limit_kind != Fe2LimitKind::none;
   if (!res.limit_detected)
     res.limit_gravity_factor = r.limit_load_factor; // the last that stood
 }
@@ -871,7 +907,7 @@ void Fe2Run<dim>::run_strength_reduction(macro::LoadStage st)
         }
       });
   res.limit_detected    = true;
-  res.limit_kind        = "factor of safety";
+  res.limit_kind        = Fe2LimitKind::factor_of_safety;
   res.message           = "bisection bracket below FS tolerance";
   res.limit_description = "factor of safety " + std::to_string(res.factor_of_safety) +
                           " (bisection to Loading/FS tolerance)";
@@ -992,14 +1028,14 @@ void Fe2Run<dim>::run_suction_change()
     // step before it (the suction stage's start when it was the first step).
     // The runaway itself marks the collapse, whatever the rate rule reads
     // from a flat p_s(s).
-    res.limit_kind        = "collapse";
+    res.limit_kind        = Fe2LimitKind::collapse;
     res.limit_load_factor = lambdas.size() >= 2 ? lambdas[lambdas.size() - 2] : 0.0;
     os << "suction stage collapse: the step to load factor " << lambdas.back()
        << " did not come to rest (" << r.message << ")";
   }
   else if (k > 0 && !r.reached_end)
   {
-    res.limit_kind        = "collapse";
+    res.limit_kind        = Fe2LimitKind::collapse;
     res.limit_load_factor = at[k - 1];
     os << "suction stage collapse: the rate of the displacement per unit change of the "
           "points' mean suction stress exceeded "
@@ -1014,16 +1050,17 @@ void Fe2Run<dim>::run_suction_change()
          << at[k] << ", but the slope stood to the end of the stage)";
   }
   res.limit_description = os.str();
-  if (res.limit_kind != "collapse" && r.limit_detected && last.band_to_surface)
+  if (res.limit_kind != Fe2LimitKind::collapse && r.limit_detected &&
+      last.band_to_surface)
   {
-    res.limit_kind        = "no equilibrium";
+    res.limit_kind        = Fe2LimitKind::no_equilibrium;
     res.limit_load_factor = r.limit_load_factor;
     res.limit_description = "suction stage: no equilibrium beyond load factor " +
                             std::to_string(r.limit_load_factor) +
                             " at the minimum step, with a band of failed points "
                             "from the base of the slope to its surface";
   }
-  else if (res.limit_kind != "collapse")
+  else if (res.limit_kind != Fe2LimitKind::collapse)
   {
     res.limit_load_factor = r.limit_load_factor; // the last that stood
     if (r.limit_detected)
@@ -1031,7 +1068,7 @@ void Fe2Run<dim>::run_suction_change()
                                " (no band of failed points from the base to the "
                                "surface: not counted as a collapse)";
   }
-  res.limit_detected  = res.limit_kind != "none";
+  res.limit_detected  = res.limit_kind != Fe2LimitKind::none;
   res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
   {
     // the points' mean S_r and gamma at the failure suction (its curve row;
@@ -1322,7 +1359,7 @@ void Fe2Run<dim>::write_summary()
   js["quadrature_points"] = problem->n_quadrature_points();
   js["mpi_ranks"]         = Utilities::MPI::n_mpi_processes(comm);
   js["limit_detected"]    = res.limit_detected;
-  js["limit_kind"]        = res.limit_kind;
+  js["limit_kind"]        = to_string(res.limit_kind);
   js["limit_description"] = res.limit_description;
   js["message"]           = res.message;
   if (ld.type == macro::LoadingType::settlement && res.limit_detected)

@@ -8,6 +8,7 @@
 #include "coupling/fe2/driver.h"
 #include "coupling/io/bridge_table_io.h"
 #include "coupling/point/dem_parameters.h"
+#include "macro/limit_detection.h"
 #include "macro/materials/material_parameters.h"
 #include "macro/parameters.h"
 
@@ -64,15 +65,35 @@ unsigned long long count_points(const Fe2Parameters &p, MPI_Comm comm);
 /// InputError naming the entry and the allowed range (before any work).
 void check_particle_points(const Fe2Parameters &p, MPI_Comm comm);
 
+/// What a run's limit is (Fe2Result::limit_kind): what its curve shows
+/// (macro::LimitKind of macro/limit_detection.h: none, peak, plateau,
+/// collapse), or what no curve reading gives: no equilibrium (load control:
+/// Newton found none at the minimum step while a band of failed points
+/// reached the surface) and the factor of safety of a strength reduction.
+enum class Fe2LimitKind
+{
+  none,
+  peak,
+  plateau,
+  collapse,
+  no_equilibrium,
+  factor_of_safety
+};
+
+/// "none", "peak", "plateau", "collapse", "no equilibrium", "factor of
+/// safety" (summary.json limit_kind, the headline of fe2).
+std::string to_string(Fe2LimitKind k);
+
+/// The limit kind of a curve's finding.
+Fe2LimitKind fe2_limit_kind(macro::LimitKind k);
+
 /// What a run found (also written to summary.json).
 struct Fe2Result
 {
   macro::LoadingType type = macro::LoadingType::settlement; ///< Loading/Type
   bool limit_detected     = false; ///< a limit state was found (limit_kind)
-  /// what the curve shows (macro/limit_detection.h): "peak", "plateau",
-  /// "collapse", "no equilibrium" (load control: Newton found none at the
-  /// minimum step while a band of failed points reached the surface) or "none"
-  std::string limit_kind = "none";
+  /// what the curve shows, or no equilibrium, or the factor of safety
+  Fe2LimitKind limit_kind = Fe2LimitKind::none;
   std::string limit_description; ///< one sentence: what was found, or not
   std::string message;           ///< why the last stage stopped
   /// [Pa] the footing capacity: the peak or plateau pressure; 0 (and not
