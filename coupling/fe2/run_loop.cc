@@ -8,6 +8,7 @@
 #include "coupling/io/csv_units.h"
 #include "coupling/io/histories.h"
 #include "macro/atomic_file.h"
+#include "macro/choice.h"
 #include "macro/limit_analysis.h"
 #include "macro/limit_detection.h"
 #include "macro/mesh.h"
@@ -28,24 +29,20 @@
 
 namespace coupling
 {
+namespace
+{
+const macro::Choices<Fe2LimitKind> limit_kind_names = {
+    {"none", Fe2LimitKind::none},
+    {"peak", Fe2LimitKind::peak},
+    {"plateau", Fe2LimitKind::plateau},
+    {"collapse", Fe2LimitKind::collapse},
+    {"no equilibrium", Fe2LimitKind::no_equilibrium},
+    {"factor of safety", Fe2LimitKind::factor_of_safety}};
+} // namespace
+
 std::string to_string(const Fe2LimitKind k)
 {
-  switch (k)
-  {
-    case Fe2LimitKind::peak:
-      return "peak";
-    case Fe2LimitKind::plateau:
-      return "plateau";
-    case Fe2LimitKind::collapse:
-      return "collapse";
-    case Fe2LimitKind::no_equilibrium:
-      return "no equilibrium";
-    case Fe2LimitKind::factor_of_safety:
-      return "factor of safety";
-    case Fe2LimitKind::none:
-      break;
-  }
-  return "none";
+  return macro::choice_name(k, limit_kind_names);
 }
 
 Fe2LimitKind fe2_limit_kind(const macro::LimitKind k)
