@@ -192,8 +192,8 @@ class Cell
        const CellParameters &parameters);
 
   // ---- running ----
-  /// Set the boundary control (validated; ServoStress::contact needs
-  /// LinearContact in the scene).
+  /// Set the boundary control (validated; ServoStress::contact needs an
+  /// effect of the effective share in the scene, micro/effects.h).
   void set_control(const BoundaryControl &control);
   const BoundaryControl &control() const { return control_; }
   /// Advance n steps; the last one is fully measured (stresses, measures and
@@ -228,6 +228,15 @@ class Cell
   Mat3 effect_stress() const
   {
     return effect_stress_[Pair::template index<E>()];
+  }
+  /// Love-Weber stress of the effects of share `which` at the last measured
+  /// step [Pa] (micro/effects.h, stress_share): StressShare::effective is the
+  /// effective (skeleton, contact) stress sigma_c, the stress of
+  /// LinearContact in the dry, rolling and wet scenes; StressShare::suction
+  /// the capillary forces' (zero in a dry scene).
+  Mat3 share_stress(const StressShare which) const
+  {
+    return Pair::share_stress(effect_stress_, which);
   }
   /// The accumulator of effect E at the last fully measured step (the last
   /// step of step(n), measure_step()).

@@ -210,10 +210,10 @@ template <typename S>
 void Cell<S>::set_control(const BoundaryControl &control)
 {
   control.validate();
-  if constexpr (!Pair::template contains<LinearContact>())
+  if constexpr (Pair::share_count(StressShare::effective) == 0)
     if (control.servo_stress == ServoStress::contact)
-      throw std::invalid_argument(
-          "Control: servo on the contact stress needs LinearContact in the scene");
+      throw std::invalid_argument("Control: servo on the contact stress needs an "
+                                  "effect of the effective share in the scene");
   control_ = control;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
@@ -876,9 +876,23 @@ void Cell<S>::servo()
 {
   const double floor_k = 1e-300;
   const Mat3 *held     = &measure_.stress;
-  if constexpr (Pair::template contains<LinearContact>())
+  // ServoStress::contact: the effective share (micro/effects.h), one effect's
+  // stress as it is, or the sum of several
+  constexpr std::size_t n_effective = Pair::share_count(StressShare::effective);
+  [[maybe_unused]] Mat3 effective;
+  if constexpr (n_effective == 1)
+  {
     if (control_.servo_stress == ServoStress::contact)
-      held = &effect_stress_[Pair::template index<LinearContact>()];
+      held = &effect_stress_[Pair::first_of_share(StressShare::effective)];
+  }
+  else if constexpr (n_effective > 1)
+  {
+    if (control_.servo_stress == ServoStress::contact)
+    {
+      effective = share_stress(StressShare::effective);
+      held      = &effective;
+    }
+  }
   const Mat3 &sigma = *held;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
@@ -1333,9 +1347,10 @@ void Cell<S>::check_state_cell(const CellState &st) const
   try
   {
     st.control.validate();
-    if constexpr (!Pair::template contains<LinearContact>())
+    if constexpr (Pair::share_count(StressShare::effective) == 0)
       if (st.control.servo_stress == ServoStress::contact)
-        bad_state("servo on the contact stress needs LinearContact in the scene");
+        bad_state("servo on the contact stress needs an effect of the effective share "
+                  "in the scene");
   }
   catch (const std::invalid_argument &e)
   {

@@ -23,8 +23,9 @@ namespace micro
 /// controlled, the rest prescribed at 0.
 /// Which stress the servo reads: the total Love-Weber stress of all forces
 /// (what a boundary carries; default) or the contact stress sigma_c, the
-/// Love-Weber stress of the LinearContact effect alone (the "effective"
-/// stress of a wet scene; equal to the total in a dry one).
+/// Love-Weber stress of the effects of the effective share (micro/effects.h,
+/// stress_share: LinearContact in the dry, rolling and wet scenes): the
+/// "effective" stress of a wet scene, equal to the total in a dry one.
 enum class ServoStress
 {
   total,

@@ -87,6 +87,18 @@
 //     // scenes.h). The first entry is the switch: 0 = the effect is off.
 //     static constexpr const char *name = "...";
 //     static constexpr std::array<ParameterEntry<Params>, K> entries = {...};
+//
+//     // ---- optional: the effect's share of the stress ----
+//     // Which part of the stress split (docs/physics.md §3: total = effective
+//     // + capillary) the effect's Love-Weber sum is. Omitted: effective, a
+//     // part of the skeleton stress sigma_c (contacts; a couple adds nothing
+//     // to it). A capillary effect (the liquid bridge, micro/capillary/
+//     // pendular_bridge.h) says
+//     static constexpr StressShare stress_share = StressShare::suction;
+//     // and the effective stress excludes it. From it: PairModel::share_stress
+//     // and Cell::share_stress (the sum of one share's effects; the effective
+//     // one is what ServoStress::contact holds), PairModel::has_suction_share
+//     // (coupling: a scene that carries a suction stress).
 //   };
 //
 // Per-pair state lifetime: the state of a pair (i, j) is kept, keyed by the
@@ -181,6 +193,15 @@ struct ParameterEntry
   bool lo_open;     ///< lo itself excluded
   const char *unit; ///< e.g. "-", "Pa"
   const char *doc;  ///< documentation of the entry
+};
+
+/// Which share of the stress a pair effect's forces are (the optional member
+/// `stress_share`, above): the effective (skeleton, contact) stress, or a
+/// capillary (suction) share that the effective stress excludes.
+enum class StressShare
+{
+  effective,
+  suction
 };
 
 /// Scene of effects: a pair model and a body model.
@@ -381,6 +402,17 @@ constexpr bool carries_torque()
     return carries_torque_plain<E>::value;
 }
 
+// The share of the stress of an effect (default: effective).
+template <typename E, typename = void>
+struct stress_share_of : std::integral_constant<StressShare, StressShare::effective>
+{
+};
+template <typename E>
+struct stress_share_of<E, std::void_t<decltype(E::stress_share)>>
+    : std::integral_constant<StressShare, E::stress_share>
+{
+};
+
 template <typename T, typename... Ts>
 constexpr std::size_t index_of()
 {
@@ -412,6 +444,48 @@ struct PairModel
                 "save_accumulator and load_accumulator (micro/effects.h)");
   /// Whether some effect adds a couple (micro/effects.h, "A couple").
   static constexpr bool has_torque = (false || ... || detail::carries_torque<Effects>());
+
+  /// The share of the stress of effect k (micro/effects.h, stress_share).
+  static constexpr std::array<StressShare, size> shares = {
+      detail::stress_share_of<Effects>::value...};
+  /// Number of effects of share `which`.
+  static constexpr std::size_t share_count(const StressShare which)
+  {
+    std::size_t n = 0;
+    for (const StressShare s : shares)
+      n += s == which ? 1 : 0;
+    return n;
+  }
+  /// Position of the first effect of share `which` (size if none).
+  static constexpr std::size_t first_of_share(const StressShare which)
+  {
+    for (std::size_t k = 0; k < size; ++k)
+      if (shares[k] == which)
+        return k;
+    return size;
+  }
+  /// Whether some effect's forces are a suction (capillary) share.
+  static constexpr bool has_suction_share =
+      (false || ... || (detail::stress_share_of<Effects>::value == StressShare::suction));
+
+  /// Sum of the per-effect stresses `s` of the effects of share `which`, in
+  /// effect order (the first one's as it is: a share of one effect is that
+  /// effect's stress, bit for bit); zero if the share has none.
+  static Mat3 share_stress(const Stresses &s, const StressShare which)
+  {
+    Mat3 sum   = Mat3::Zero();
+    bool first = true;
+    for (std::size_t k = 0; k < size; ++k)
+      if (shares[k] == which)
+      {
+        if (first)
+          sum = s[k];
+        else
+          sum += s[k];
+        first = false;
+      }
+    return sum;
+  }
 
   /// Doubles per pair of all effects' states, in effect order.
   static constexpr std::size_t state_size = (0 + ... + detail::state_size_of<Effects>());

@@ -82,6 +82,10 @@ class TableCurveCache
 
 struct PendularBridge
 {
+  /// The bridges' forces are the capillary share of the stress, -(s chi + B +
+  /// M) (docs/physics.md §3): the effective stress excludes them.
+  static constexpr StressShare stress_share = StressShare::suction;
+
   struct Params
   {
     double suction         = 10e3;   ///< matric suction u_g - u_l [Pa] (> 0 for table)

@@ -6,7 +6,8 @@
 // - the effect's own Love-Weber stress is (1/V) f (x) l of its force, an
 //   attraction giving a negative (tensile) normal stress;
 // - the accumulator is summed over pairs on measured steps;
-// - composing an effect with an empty State costs no pair memory.
+// - composing an effect with an empty State costs no pair memory;
+// - the stress share hook: the effective / suction split of the stress.
 #include "micro/dry.h"
 
 #include <gtest/gtest.h>
@@ -93,6 +94,13 @@ struct Empty
 };
 using WetLike =
     Cell<Scene<PairModel<LinearContact, StickyBridge>, BodyModel<LocalDamping>>>;
+// the same bridge declared a capillary (suction) share of the stress
+struct SuctionBridge : StickyBridge
+{
+  static constexpr StressShare stress_share = StressShare::suction;
+};
+using SuctionLike =
+    Cell<Scene<PairModel<LinearContact, SuctionBridge>, BodyModel<LocalDamping>>>;
 } // namespace
 
 TEST(Effects, StateSurvivesRebuildsWithinRangeAndResetsBeyond)
@@ -187,6 +195,48 @@ TEST(Effects, PerEffectStressAndAccumulator)
              c2.effect_stress<StickyBridge>())
                 .norm(),
             1e-12 * c2.measure().stress.norm());
+}
+
+TEST(Effects, StressShareSplitsTheStress)
+{
+  // the hook (micro/effects.h, stress_share): omitted = effective
+  static_assert(WetLike::Pair::shares[1] == StressShare::effective);
+  static_assert(!WetLike::Pair::has_suction_share);
+  static_assert(SuctionLike::Pair::shares[1] == StressShare::suction);
+  static_assert(SuctionLike::Pair::has_suction_share);
+  static_assert(SuctionLike::Pair::share_count(StressShare::effective) == 1);
+  static_assert(SuctionLike::Pair::first_of_share(StressShare::suction) == 1);
+  const double r = 1e-3;
+  Packing q;
+  q.h        = Mat3::Identity() * 20e-3;
+  q.radius   = {r, r};
+  q.position = {Vec3(10e-3, 10e-3, 10e-3), Vec3(10e-3, 10e-3 + 2 * r - 1e-7, 10e-3)};
+  CellParameters cp;
+  cp.skin = 0.05e-3;
+  SuctionLike c(q,
+                {LinearContact::Params{}, SuctionBridge::Params{}},
+                {LocalDamping::Params{}},
+                cp);
+  c.measure_step();
+  ASSERT_EQ(c.accumulator<SuctionBridge>().bridges, 1);
+  // a share of one effect is that effect's stress, bit for bit
+  EXPECT_TRUE(c.share_stress(StressShare::effective) == c.effect_stress<LinearContact>());
+  EXPECT_TRUE(c.share_stress(StressShare::suction) == c.effect_stress<SuctionBridge>());
+  // the default share: the bridge's forces join the contacts'
+  WetLike w(
+      q, {LinearContact::Params{}, StickyBridge::Params{}}, {LocalDamping::Params{}}, cp);
+  w.measure_step();
+  EXPECT_TRUE(w.share_stress(StressShare::effective) ==
+              Mat3(w.effect_stress<LinearContact>() + w.effect_stress<StickyBridge>()));
+  EXPECT_TRUE(w.share_stress(StressShare::suction) == Mat3::Zero());
+  // the servo on the contact stress holds the effective share
+  BoundaryControl bc = BoundaryControl::isotropic(1e3, 1.0);
+  bc.servo_stress    = ServoStress::contact;
+  EXPECT_NO_THROW(c.set_control(bc));
+  using BridgeOnly = Cell<Scene<PairModel<SuctionBridge>, BodyModel<LocalDamping>>>;
+  cp.time_step = c.time_step(); // no stiffness of its own
+  BridgeOnly b(q, {SuctionBridge::Params{}}, {LocalDamping::Params{}}, cp);
+  EXPECT_THROW(b.set_control(bc), std::invalid_argument);
 }
 
 TEST(Effects, EmptyStateCostsNoPairMemory)
