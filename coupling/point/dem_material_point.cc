@@ -681,7 +681,7 @@ macro::MaterialResponse DemMaterialPoint<S>::trial(const macro::Strain3 &strain)
 template <typename S>
 bool DemMaterialPoint<S>::set_suction(const double suction)
 {
-  if constexpr (!std::is_same_v<S, micro::WetScene>)
+  if constexpr (!has_bridges<S>)
   {
     (void)suction;
     return false;
@@ -724,7 +724,7 @@ bool DemMaterialPoint<S>::set_suction(const double suction)
 template <typename S>
 double DemMaterialPoint<S>::degree_of_saturation() const
 {
-  if constexpr (!std::is_same_v<S, micro::WetScene>)
+  if constexpr (!has_bridges<S>)
     return -1.0;
   else
   {
@@ -788,7 +788,9 @@ template <typename S>
 macro::MaterialState DemMaterialPoint<S>::state() const
 {
   macro::MaterialState s;
-  const Mat3 contact   = committed_.template effect_stress<micro::LinearContact>();
+  // the effective share of the stress (micro/effects.h, stress_share): the
+  // contacts'; the suction stress is what the other shares add
+  const Mat3 contact   = committed_.share_stress(micro::StressShare::effective);
   s.effective_stress   = to_macro_stress(contact);
   s.suction_stress     = (contact - committed_.measure().stress).trace() / 3.0;
   s.suction            = suction_;
@@ -868,7 +870,7 @@ void DemMaterialPoint<S>::load(const std::vector<double> &data)
     bad("record of " + std::to_string(data.size()) + " numbers has " +
         std::to_string(data.size() - k) + " left over after the cell state");
   Cell c = committed_;
-  if constexpr (std::is_same_v<S, micro::WetScene>)
+  if constexpr (has_bridges<S>)
     if (suction > 0.0)
     {
       // a suction changed in the run: the bridges of the record are at it
@@ -940,7 +942,7 @@ void DemMaterialPoint<S>::output_fields(std::vector<double> &v) const
   v[0] = static_cast<double>(m.contacts);
   v[1] = m.coordination;
   v[2] = m.porosity;
-  if constexpr (std::is_same_v<S, micro::WetScene>)
+  if constexpr (has_bridges<S>)
   {
     // the committed cell is relaxed under L = 0 (trial and preparation end so)
     const std::vector<double> w = wet_history_values(committed_, Mat3::Zero());
@@ -962,7 +964,7 @@ void DemMaterialPoint<S>::record(PointRecord &r) const
   r.degree_of_saturation = r.bridges = 0.0;
   r.porosity                         = m.porosity;
   r.contacts                         = static_cast<double>(m.contacts);
-  if constexpr (std::is_same_v<S, micro::WetScene>)
+  if constexpr (has_bridges<S>)
   {
     // the committed cell is relaxed under L = 0 (trial and preparation end so)
     const std::vector<double> w = wet_history_values(committed_, Mat3::Zero());
@@ -1000,8 +1002,8 @@ micro::Mat3 round_stress(const micro::Mat3 &t, const double bin)
 }
 
 // ----------------------------------------------------- instantiations -------
-// The contact scenes follow their list (coupling/point/scenes.h); a wet
-// scene adds its lines here.
+// The periodic scenes of the DEM point follow their list
+// (COUPLING_POINT_SCENES, coupling/point/scenes.h).
 #define COUPLING_INSTANTIATE_POINT(S)                                                    \
   template double bounded_strain_rate(const micro::Cell<S> &, const DemControl &);       \
   template RunReport impose_and_relax(                                                   \
@@ -1013,22 +1015,7 @@ micro::Mat3 round_stress(const micro::Mat3 &t, const double bin)
       micro::Cell<S> &, const micro::Mat3 &, const DemControl &);                        \
   template class PreparedCells<S>;                                                       \
   template class DemMaterialPoint<S>;
-COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_POINT)
+COUPLING_POINT_SCENES(COUPLING_INSTANTIATE_POINT)
 #undef COUPLING_INSTANTIATE_POINT
-
-template double bounded_strain_rate(const micro::Cell<micro::WetScene> &,
-                                    const DemControl &);
-template RunReport impose_and_relax(micro::Cell<micro::WetScene> &,
-                                    const macro::Strain3 &,
-                                    double,
-                                    const DemControl &);
-template macro::Tangent3 micromechanical_tangent(const micro::Cell<micro::WetScene> &,
-                                                 bool);
-template macro::Tangent3
-numerical_tangent(const micro::Cell<micro::WetScene> &, const DemControl &, TrialInfo *);
-template PreparationReport
-prepare_cell(micro::Cell<micro::WetScene> &, const micro::Mat3 &, const DemControl &);
-template class PreparedCells<micro::WetScene>;
-template class DemMaterialPoint<micro::WetScene>;
 
 } // namespace coupling

@@ -237,7 +237,7 @@ class DemMaterialPoint : public DemPoint
   /// porosity and contacts.
   void record(PointRecord &r) const override;
   const PointCost &dem_cost() const override { return cost_; }
-  bool wet() const override { return std::is_same_v<SceneT, micro::WetScene>; }
+  bool wet() const override { return carries_suction_stress<SceneT>; }
   macro::MaterialState cell_state() const override { return state(); }
   ParticleSnapshot particles() const override
   {
@@ -388,9 +388,7 @@ make_dry_point_factory(
 #define COUPLING_EXTERN_POINT(S)                                                         \
   extern template class DemMaterialPoint<S>;                                             \
   extern template class PreparedCells<S>;
-COUPLING_CONTACT_SCENES(COUPLING_EXTERN_POINT)
+COUPLING_POINT_SCENES(COUPLING_EXTERN_POINT)
 #undef COUPLING_EXTERN_POINT
-extern template class DemMaterialPoint<micro::WetScene>;
-extern template class PreparedCells<micro::WetScene>;
 
 } // namespace coupling

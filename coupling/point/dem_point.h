@@ -29,7 +29,9 @@ class DemPoint : public macro::MaterialPoint, public RecordedPoint
  public:
   /// Accumulated cost since construction.
   virtual const PointCost &dem_cost() const = 0;
-  /// Whether the cell carries a suction stress (capillary bridges).
+  /// Whether the cell carries a suction stress (capillary bridges): the
+  /// scene's carries_suction_stress (coupling/point/scenes.h), from the
+  /// stress shares of its effects (micro/effects.h).
   virtual bool wet() const = 0;
   /// The committed state of the cell itself (an adaptive point's state() may
   /// be its linearised update instead).

@@ -1,10 +1,16 @@
-// The contact scenes of rve and fe2, as data: one list, and what follows
-// from it.
+// The scenes of rve and fe2, as data: one list, and what follows from it.
 //
-// A contact scene is a periodic cell of frictional contacts with local
-// damping (micro::DryScene) plus any extra pair effects:
-//   Scene<PairModel<LinearContact, E...>, BodyModel<LocalDamping>>.
-// COUPLING_CONTACT_SCENES lists them, one line each. From the list:
+// Every scene coupling instantiates is on one of the lines below, which
+// together are COUPLING_SCENES (the type list Scenes; rve runs no other,
+// listed_scene):
+//   - COUPLING_CONTACT_SCENES: the contact scenes, periodic cells of
+//     frictional contacts with local damping (micro::DryScene) plus any
+//     extra pair effects,
+//       Scene<PairModel<LinearContact, E...>, BodyModel<LocalDamping>>;
+//   - COUPLING_POINT_SCENES: the scenes of the DEM point, the contact scenes
+//     and the wet one (micro::WetScene);
+//   - COUPLING_WALL_SCENES: the wall-box scenes of rve (micro/walls.h).
+// From the contact scenes:
 //   - the extra effects E (OptionalEffects) and their input entries
 //     (E::entries, micro/effects.h): declared in the DEM-cell subsection of
 //     both programs (rve `Material`, fe2 `Micro`) with the same names,
@@ -13,18 +19,33 @@
 //   - the scene of a run: the one whose extra effects are exactly those
 //     switched on (first entry != 0); none on: micro::DryScene
 //     (with_contact_scene);
-//   - the instantiations of the DEM point and the fe2 driver
-//     (coupling/point/dem_material_point.cc, coupling/fe2/dem_runs.cc).
+//   - the dry calibration (coupling/calibration/dry_calibration.cc).
+// From the point scenes: the instantiations of the DEM point, PreparedCells,
+// the DEM runs and tangents (coupling/point/dem_material_point.cc) and the
+// adaptive point of the fe2 driver (coupling/fe2/dem_runs.cc).
 // Adding an effect to the contact scenes: its header in micro/ (with
 // `name` and `entries`) and its scene on one line below.
-// The wet (capillary) and wall-box scenes are not in this list: they run
-// without the extra effects, and a run that switches one on with bridges or
-// walls is refused (require_no_extra_effects).
+//
+// What coupling asks of a scene follows from its effects, not from its name:
+//   - carries_suction_stress<S>: some pair effect is a suction share of the
+//     stress (micro/effects.h, stress_share): the scene has a suction stress
+//     (DemPoint::wet) and its effective stress
+//     (Cell::share_stress(StressShare::effective)) differs from the total;
+//   - has_bridges<S>: the scene has pendular bridges (PendularBridge), for
+//     what is the bridge's own: its tables, set_suction, the degree of
+//     saturation, the decomposition s chi, B, M (coupling/point/wet_stress.h);
+//   - has_walls<S>: the body carries the walls of a wall box (micro::Walls).
+// (S: a scene or a micro::Cell of one; the traits read S::Pair and S::Body.)
+// The wet (capillary) and wall-box scenes run without the extra effects,
+// and a run that switches one on with bridges or walls is refused
+// (require_no_extra_effects).
 #pragma once
 
 #include "coupling/app/errors.h"
+#include "micro/capillary/wet_walls.h"
 #include "micro/dry.h"
 #include "micro/rolling.h"
+#include "micro/walls.h"
 
 #include <cstdio>
 #include <deal.II/base/parameter_handler.h>
@@ -36,6 +57,15 @@
 #define COUPLING_CONTACT_SCENES(X) \
   X(micro::DryScene)               \
   X(micro::RollingScene)
+#define COUPLING_POINT_SCENES(X)   \
+  COUPLING_CONTACT_SCENES(X)       \
+  X(micro::WetScene)
+#define COUPLING_WALL_SCENES(X)    \
+  X(micro::DryWallScene)           \
+  X(micro::WetWallScene)
+#define COUPLING_SCENES(X)         \
+  COUPLING_POINT_SCENES(X)         \
+  COUPLING_WALL_SCENES(X)
 // clang-format on
 
 namespace coupling
@@ -133,7 +163,66 @@ struct params_of<std::tuple<E...>>
 /// The contact scenes (COUPLING_CONTACT_SCENES) as a type list.
 using ContactScenes = typename scenes_detail::drop_void<
     SceneList<void COUPLING_CONTACT_SCENES(COUPLING_SCENE_ARG)>>::type;
+/// Every scene coupling instantiates (COUPLING_SCENES) as a type list.
+using Scenes = typename scenes_detail::drop_void<
+    SceneList<void COUPLING_SCENES(COUPLING_SCENE_ARG)>>::type;
 #undef COUPLING_SCENE_ARG
+
+namespace scenes_detail
+{
+template <typename S, typename List>
+struct listed;
+template <typename S, typename... L>
+struct listed<S, SceneList<L...>> : std::bool_constant<(std::is_same_v<S, L> || ...)>
+{
+};
+} // namespace scenes_detail
+
+/// Is S one of the scenes of COUPLING_SCENES (a program runs no other)?
+template <typename S>
+inline constexpr bool listed_scene = scenes_detail::listed<S, Scenes>::value;
+
+/// Does scene S carry a suction (capillary) share of the stress: some pair
+/// effect with stress_share = StressShare::suction (micro/effects.h)?
+template <typename S>
+inline constexpr bool carries_suction_stress = S::Pair::has_suction_share;
+
+/// Does scene S have pendular liquid bridges?
+template <typename S>
+inline constexpr bool
+    has_bridges = S::Pair::template contains<micro::capillary::PendularBridge>();
+
+namespace scenes_detail
+{
+template <typename Body>
+struct body_has_walls : std::false_type
+{
+};
+template <typename... B>
+struct body_has_walls<micro::BodyModel<B...>>
+    : std::bool_constant<(std::is_same_v<B, micro::Walls> || ...)>
+{
+};
+} // namespace scenes_detail
+
+/// Is scene S a wall box: does its body carry micro::Walls (micro/walls.h)?
+template <typename S>
+inline constexpr bool has_walls = scenes_detail::body_has_walls<typename S::Body>::value;
+
+// What the lists promise: the DEM point's scenes are periodic, the contact
+// scenes dry, the wall scenes wall boxes.
+#define COUPLING_CHECK_POINT_SCENE(S)                                                    \
+  static_assert(!has_walls<S>, "a DEM point scene is periodic: " #S);
+#define COUPLING_CHECK_CONTACT_SCENE(S)                                                  \
+  static_assert(!carries_suction_stress<S>, "a contact scene is dry: " #S);
+#define COUPLING_CHECK_WALL_SCENE(S)                                                     \
+  static_assert(has_walls<S>, "a wall scene has walls: " #S);
+COUPLING_POINT_SCENES(COUPLING_CHECK_POINT_SCENE)
+COUPLING_CONTACT_SCENES(COUPLING_CHECK_CONTACT_SCENE)
+COUPLING_WALL_SCENES(COUPLING_CHECK_WALL_SCENE)
+#undef COUPLING_CHECK_POINT_SCENE
+#undef COUPLING_CHECK_CONTACT_SCENE
+#undef COUPLING_CHECK_WALL_SCENE
 
 /// Every extra effect of the contact scenes, each once.
 using OptionalEffects = typename scenes_detail::all_extras<ContactScenes>::type;

@@ -7,7 +7,6 @@ namespace coupling
 namespace
 {
 using micro::Mat3;
-using micro::capillary::PendularBridge;
 
 const char *tensor_names[] = {
     "sigc", "sigcap", "schi", "B", "M", "clamp", "sigtot", "sigeff"};
@@ -55,18 +54,16 @@ std::size_t wet_history_column(const std::string &name)
   throw std::out_of_range("rve: no wet history column " + name);
 }
 
-namespace
+namespace wet_stress_detail
 {
-/// The wet columns from the pieces: pair-force stresses sc, scap over V [Pa],
-/// the total stress [Pa], the bridge accumulator summed in volume V.
-template <typename CellT>
-std::vector<double> wet_values(
-    const CellT &cell, double V, const Mat3 &sc, const Mat3 &scap, const Mat3 &total)
+std::vector<double> values(const micro::capillary::CapillaryStress &cs,
+                           const Mat3 &sc,
+                           const Mat3 &scap,
+                           const Mat3 &bridge_stress,
+                           const Mat3 &total,
+                           const double suction,
+                           const std::size_t overlapping_menisci)
 {
-  const auto cs = micro::capillary::capillary_stress(
-      cell.template accumulator<PendularBridge>(), V, V - cell.solid_volume());
-  const auto &p     = cell.pair_params();
-  const double suct = std::get<micro::WetPair::index<PendularBridge>()>(p).suction;
   std::vector<double> v;
   v.reserve(wet_history_columns().size());
   for (const Mat3 &t :
@@ -77,38 +74,11 @@ std::vector<double> wet_values(
   v.push_back(static_cast<double>(cs.bridges));
   v.push_back(static_cast<double>(cs.contact_bridges));
   v.push_back(static_cast<double>(cs.distant_bridges));
-  v.push_back(static_cast<double>(micro::capillary::overlapping_menisci(cell).size()));
-  v.push_back(suct);
-  v.push_back(micro::capillary::identity_residual(scap, cs));
+  v.push_back(static_cast<double>(overlapping_menisci));
+  v.push_back(suction);
+  v.push_back(micro::capillary::identity_residual(bridge_stress, cs));
   return v;
 }
-} // namespace
-
-std::vector<double> wet_history_values(const micro::WetCell &cell, const Mat3 &L_last)
-{
-  // The forces of the measured step were evaluated in the cell before that
-  // step's deformation A = I + dt L (micro/cell_impl.h divides them by that
-  // volume): V is that volume.
-  const Mat3 A   = Mat3::Identity() + cell.time_step() * L_last;
-  const double V = cell.cell().volume() / A.determinant();
-  return wet_values(cell,
-                    V,
-                    cell.effect_stress<micro::LinearContact>(),
-                    cell.effect_stress<PendularBridge>(),
-                    cell.measure().stress);
-}
-
-std::vector<double> wet_history_values(const micro::WetWallCell &cell,
-                                       double box_volume,
-                                       const Mat3 &wall_stress)
-{
-  // the host cell is not deformed: its stresses scale by V_host / V_box
-  const double f = cell.cell().volume() / box_volume;
-  return wet_values(cell,
-                    box_volume,
-                    Mat3(f * cell.effect_stress<micro::LinearContact>()),
-                    Mat3(f * cell.effect_stress<PendularBridge>()),
-                    wall_stress);
-}
+} // namespace wet_stress_detail
 
 } // namespace coupling
