@@ -12,6 +12,7 @@
 #include "coupling/calibration/path_checkpoint.h"
 #include "coupling/io/cell_state_io.h"
 #include "coupling/io/particle_output.h"
+#include "coupling/point/scenes.h"
 #include "coupling/point/wet_stress.h"
 #include "micro/capillary/wet_walls.h"
 #include "micro/dry.h"
@@ -41,9 +42,6 @@ struct CellTestSettings
   std::uint64_t rows              = 0;
   std::uint64_t particle_interval = 0; ///< rows between particle outputs (0: none)
 };
-
-template <typename CellT>
-constexpr bool has_walls = std::is_same_v<typename CellT::Body, micro::DryWallBody>;
 
 template <typename CellT>
 micro::Walls::Params &walls_of(CellT &cell)
@@ -87,41 +85,50 @@ void fill_wall_row(const CellT &cell,
                                  wm.lengths[0],
                                  wm.lengths[1],
                                  wm.lengths[2]};
-  if constexpr (std::is_same_v<CellT, micro::WetWallCell>)
+  if constexpr (has_bridges<CellT>)
     row.wet = wet_history_values(cell, wm.volume, wm.stress);
 }
 
+/// The wet columns of a periodic cell's row (a scene with bridges; none
+/// otherwise).
 template <typename S>
-void fill_wet(const micro::Cell<S> &, const micro::Mat3 &, Row &)
+void fill_wet(const micro::Cell<S> &c, const micro::Mat3 &L_last, Row &r)
 {
-}
-inline void fill_wet(const micro::WetCell &c, const micro::Mat3 &L_last, Row &r)
-{
-  r.wet = wet_history_values(c, L_last);
+  if constexpr (has_bridges<S>)
+    r.wet = wet_history_values(c, L_last);
+  (void)c;
+  (void)L_last;
+  (void)r;
 }
 
 /// Advance n steps; L_last receives the velocity gradient of the last step
-/// (wet scenes only: the capillary identity needs the volume the last
-/// forces were evaluated in; the servo changes L after each step).
+/// (periodic scenes with bridges only: the capillary identity needs the
+/// volume the last forces were evaluated in; the servo changes L after each
+/// step).
 template <typename S>
-void advance(micro::Cell<S> &c, std::uint64_t n, micro::Mat3 &)
+void advance(micro::Cell<S> &c, std::uint64_t n, micro::Mat3 &L_last)
 {
-  c.step(n);
-}
-inline void advance(micro::WetCell &c, std::uint64_t n, micro::Mat3 &L_last)
-{
-  if (n > 1)
-    c.step(n - 1);
-  L_last = c.velocity_gradient();
-  c.step(1);
+  if constexpr (has_bridges<S> && !has_walls<S>)
+  {
+    if (n > 1)
+      c.step(n - 1);
+    L_last = c.velocity_gradient();
+    c.step(1);
+  }
+  else
+  {
+    c.step(n);
+    (void)L_last;
+  }
 }
 
-/// The stress the servo holds (Control/Servo stress) at the last measure.
+/// The stress the servo holds (Control/Servo stress) at the last measure:
+/// the total, or the effective share (micro/effects.h, stress_share).
 template <typename CellT>
 micro::Mat3 held_stress(const CellT &cell, micro::ServoStress which)
 {
   return which == micro::ServoStress::contact
-             ? cell.template effect_stress<micro::LinearContact>()
+             ? cell.share_stress(micro::StressShare::effective)
              : cell.measure().stress;
 }
 

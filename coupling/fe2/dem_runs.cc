@@ -411,9 +411,8 @@ void AdaptivePoint<S>::output_fields(std::vector<double> &values) const
 }
 
 #define COUPLING_INSTANTIATE_ADAPTIVE(S) template class AdaptivePoint<S>;
-COUPLING_CONTACT_SCENES(COUPLING_INSTANTIATE_ADAPTIVE)
+COUPLING_POINT_SCENES(COUPLING_INSTANTIATE_ADAPTIVE)
 #undef COUPLING_INSTANTIATE_ADAPTIVE
-template class AdaptivePoint<micro::WetScene>;
 
 double point_suction_stress(const macro::MaterialPoint &p)
 {

@@ -609,12 +609,15 @@ suction_levels(double start, const std::vector<double> &path, unsigned steps)
 /// is within Control/Consolidation tolerance of it and the unbalanced force
 /// ratio below it; one history row per step (row 0: the state before the
 /// path). Strain and time since the start of the path.
-PathResult run_suction_path(micro::WetCell &cell,
+template <typename S>
+PathResult run_suction_path(micro::Cell<S> &cell,
                             const Settings &s,
                             const double confining,
                             Progress *pr,
                             std::vector<std::uint64_t> *steps_per_level)
 {
+  static_assert(has_bridges<S> && !has_walls<S>,
+                "the suction path is that of a periodic cell with bridges");
   PathResult r;
   const double cap         = s.max_rate > 0 ? s.max_rate : 1e-4 / cell.time_step();
   micro::BoundaryControl c = micro::BoundaryControl::isotropic(confining, cap);
@@ -1010,6 +1013,8 @@ Json RveRun::head_summary(const C &base) const
 template <class C>
 void RveRun::run_cell(C &base)
 {
+  static_assert(listed_scene<typename C::Scene>,
+                "rve runs the scenes of COUPLING_SCENES (coupling/point/scenes.h)");
   std::fprintf(
       stderr,
       "rve: %zu spheres, time step %.4g s (%.3g x min sqrt(m/kn)), skin %.3g m\n",
@@ -1066,7 +1071,7 @@ void RveRun::run_loading_path(const C &base, const std::string &head)
   Progress pl(s.progress, "rve:");
   PathResult r;
   std::vector<std::uint64_t> level_steps;
-  if constexpr (std::is_same_v<C, micro::WetCell>)
+  if constexpr (has_bridges<C> && !has_walls<C>)
   {
     if (s.path == LoadingPath::suction)
       r = run_suction_path(cell, s, s.confining, &pl, &level_steps);
