@@ -9,7 +9,11 @@
 # Measured Dec 22 (docs/notes/2026-12-22-explicit-past-the-peak.md), to 17.5 cm:
 # every step 0.35-0.50 % out of balance, kinetic energy / external work
 # <= 2.1e-4, 69-411 time steps per load step, peak 288.8 kPa at 8.5 cm, 245.6
-# kPa at 10 cm (-15 %).
+# kPa at 10 cm (-15 %). That was damping relaxation; since Dec 25 the prm's
+# cells relax with FIRE at I <= 2e-3 (docs/notes/2026-12-25-main-job-on-fire.md):
+# here peak 302.7 kPa at 8.5 cm, -16.8 % after it, kinetic / work <= 2.3e-4
+# (damping on the same build: 295.1 kPa at 7.5 cm, -33 %; the curves agree
+# within 1-3 % to 7 cm and part past the peak; 0.63 of damping's DEM steps).
 # Asserted:
 #   - the run reaches the end of its ramp, every value of curve.csv finite;
 #   - every step in equilibrium to the hold tolerance, 0.5 % of the load

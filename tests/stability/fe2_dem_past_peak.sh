@@ -7,7 +7,10 @@
 # (docs/notes/2026-12-18-past-the-stall.md); IMPL-EX has no iteration to
 # stall in. Measured Dec 19 (docs/notes/2026-12-19-past-the-peak.md): 447 kPa
 # at 12 cm, still rising at this step size, out-of-balance 4.7-9.6 % of the
-# load scale per step.
+# load scale per step. On the prm's FIRE relaxation (Dec 25,
+# docs/notes/2026-12-25-main-job-on-fire.md): 447.3 kPa at 12 cm, at most 9.8 %
+# (damping on the same build: 448.1 kPa, at most 11.1 %; the curves within
+# 0.99 % mean / 3.2 % max; 0.38 of damping's DEM steps).
 # Asserted:
 #   - the run reaches the end of its ramp, every value of curve.csv finite;
 #   - every step leaves at most 15 % of the load scale out of balance
