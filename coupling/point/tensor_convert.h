@@ -23,8 +23,8 @@
 //   principal stresses compression positive for the Lode-angle envelope.
 // Inside micro/ the velocity gradient L has the physical sign while strain is
 // compression positive (micro/cell_impl.h: strain -= dt sym(L)), so
-// coupling/rve/rve_run.cc imposes its compression-positive rate r as
-// L_yy = -r (isotropic: L = -r I).
+// path_control (coupling/calibration/cell_tests.h) imposes its
+// compression-positive rate r as L_yy = -r (isotropic: L = -r I).
 //
 // Tangents: d sigma_t / d eps_t = d(-sigma_c) / d(-eps_c) = d sigma_c / d eps_c,
 // so a stiffness is the same in both conventions; only its storage differs.
