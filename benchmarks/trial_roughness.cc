@@ -27,10 +27,10 @@
 #include <chrono>
 #include <cmath>
 #include <coupling/app/cli.h>
+#include <coupling/calibration/mohr_coulomb_fit.h>
 #include <coupling/point/dem_material_point.h>
 #include <coupling/point/dem_parameters.h>
 #include <coupling/point/tensor_convert.h>
-#include <coupling/rve/rve_run.h>
 #include <cstdio>
 #include <cstdlib>
 #include <deal.II/base/parameter_handler.h>
