@@ -234,7 +234,7 @@ TEST(Effects, StressShareSplitsTheStress)
   bc.servo_stress    = ServoStress::contact;
   EXPECT_NO_THROW(c.set_control(bc));
   using BridgeOnly = Cell<Scene<PairModel<SuctionBridge>, BodyModel<LocalDamping>>>;
-  cp.time_step = c.time_step(); // no stiffness of its own
+  cp.time_step     = c.time_step(); // no stiffness of its own
   BridgeOnly b(q, {SuctionBridge::Params{}}, {LocalDamping::Params{}}, cp);
   EXPECT_THROW(b.set_control(bc), std::invalid_argument);
 }
