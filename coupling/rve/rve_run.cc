@@ -69,6 +69,17 @@ void declare_rve_packing_entries(dealii::ParameterHandler &prm)
                     FileName(FileName::output),
                     "If not empty: file name (in Output/Directory) of the HDF5 packing "
                     "used, saved after a successful run.");
+  // 'final' lets a packing prepared under one scene (e.g. consolidated with
+  // capillary bridges) be loaded by another (sheared dry): the fabric of the
+  // first without its forces.
+  prm.declare_entry("Save state",
+                    "initial",
+                    dealii::Patterns::Selection("initial|final"),
+                    "Which packing 'Save as' writes: initial (the packing the path "
+                    "started from, as loaded or generated; wall box: after the wall "
+                    "compaction and wetting) or final (the cell at the end of the "
+                    "loading path, after consolidation and loading; not with "
+                    "Loading/Path = calibration).");
   prm.leave_subsection();
 }
 
@@ -368,6 +379,7 @@ struct Settings : CellTestSettings
   micro::PackingParameters packing;
   PackingSource source = PackingSource::generate;
   std::string file, save_as;
+  bool save_final = false; ///< Packing/Save state = final
   micro::LinearContact::Params contact;
   micro::LocalDamping::Params damping;
   micro::CellParameters cell;
@@ -418,9 +430,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   auto &prm = const_cast<dealii::ParameterHandler &>(prm_in);
   Settings s;
   prm.enter_subsection("Packing");
-  s.source  = parse_packing_entries(prm, s.packing);
-  s.file    = prm.get("File");
-  s.save_as = prm.get("Save as");
+  s.source     = parse_packing_entries(prm, s.packing);
+  s.file       = prm.get("File");
+  s.save_as    = prm.get("Save as");
+  s.save_final = prm.get("Save state") == "final";
   prm.leave_subsection();
   prm.enter_subsection("Material");
   s.cell.density            = parse_density_entries(prm, &s.density_nominal);
@@ -495,6 +508,10 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
       throw InputError("rve: Loading/Path = suction needs Loading/Suction path (the "
                        "suctions to reach, Pa)");
   }
+  if (s.save_final && s.path == LoadingPath::calibration)
+    throw InputError(
+        "rve: Packing/Save state = final is not available with Loading/Path = "
+        "calibration (each test starts from the same packing)");
   if (s.source == PackingSource::file && s.file.empty())
     throw InputError("rve: Packing/Packing source = file needs Packing/File");
   if (s.source == PackingSource::file && !fs::exists(s.file))
@@ -1093,7 +1110,7 @@ void RveRun::run_loading_path(const C &base, const std::string &head)
     add_suction_path(summary, r.rows, s, level_steps);
   add_lode_limit_states(summary, lode_series(r.rows));
   if (!s.save_as.empty())
-    packing = base.packing();
+    packing = s.save_final ? cell.packing() : base.packing();
 }
 
 /// Loading/Path = calibration: a test per confining pressure from the same

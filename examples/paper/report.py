@@ -153,8 +153,11 @@ def read_run(run):
     with open(os.path.join(run, "cases.txt")) as f:
         for line in f:
             if line.strip():
-                n, path, bnd, conf, suc = line.split()
-                cases.append(dict(name=n, path=path, boundary=bnd, conf=float(conf), suction=float(suc)))
+                # a sixth field marks a bias case (run.sh: eff:W or fab:W, W its wet case;
+                # its confinement "eff" is read from its summary below)
+                n, path, bnd, conf, suc, *ref = line.split()
+                cases.append(dict(name=n, path=path, boundary=bnd, conf=float("nan") if conf == "eff" else float(conf),
+                                  suction=float(suc), ref=ref[0] if ref else None))
     for c in cases:
         d = os.path.join(run, "cases", c["name"])
         with open(os.path.join(d, "summary.json")) as f:
@@ -167,8 +170,18 @@ def read_run(run):
             c["cpu"] = float(open(os.path.join(d, "cpu_s")).read())
         except (OSError, ValueError):
             c["cpu"] = float("nan")
+        for extra in ("confinement", "distant"):
+            f = os.path.join(d, extra + ".json")
+            if os.path.exists(f):
+                with open(f) as fh:
+                    c[extra] = json.load(fh)
+        if c["ref"]:
+            c["conf"] = c["summary"]["confining_pressure"]
     with open(os.path.join(run, "packing", "summary.json")) as f:
         pack = json.load(f)
+    # the bias cases stay out of every study table and of the dry envelope
+    pack["bias_cases"] = [c for c in cases if c["ref"]]
+    cases = [c for c in cases if not c["ref"]]
     info = {}
     try:
         for line in open(os.path.join(run, "run_info.txt")):
@@ -340,7 +353,69 @@ def analyse(cases, pack):
         # bridges per void volume, V_void = n V = n V_s / (1 - n), V_s the same
         S[f"case/{c['name']}/bridges_per_void_over_periodic"] = (
             (c["rows"][0]["bridges"] * (1 - nb) / nb) / (q["rows"][0]["bridges"] * (1 - npq) / npq))
+    analyse_bias(S, cases, pack["bias_cases"])
     return {k: v for k, v in S.items() if v is not None}
+
+
+BIAS_GROUPS = {"wall triaxial 10 kPa": lambda c: c["path"] == "triaxial" and c["conf"] == 10e3,
+               "wall triaxial 5 kPa": lambda c: c["path"] == "triaxial" and c["conf"] == 5e3,
+               "periodic simple shear 10 kPa": lambda c: c["path"] == "simple_shear"}
+# what a wet effective state is set against: the report's own-path mean; the
+# dry case of the same path at the same total confinement; the dry case at
+# the wet case's effective confinement (eff_W); the same from W's wet fabric (fab_W)
+BIAS_REFS = ("own_path", "same_total", "eff", "fab")
+
+
+def analyse_bias(S, cases, bias):
+    """Where the signed bias comes from (run.sh bias cases): per wet case W and
+    per path group, the offset q_TC/(M p) - 1 of W's effective limit state
+    (triaxial uncorrected, simple shear Lade-Duncan, as the bias table) from
+    each reference of BIAS_REFS, their differences (the parts explained), the
+    effective confinement, the coordination at the start of loading and the
+    distant bridges at the limit state."""
+    crit = "lade_duncan"
+    by_ref = {c["ref"]: c for c in bias}
+    wet = [c for c in cases if c["suction"] > 0]
+    dry = [c for c in cases if c["suction"] == 0]
+    eta = lambda c, m: ls_of(c, m, crit)["stress_ratio_tc"]  # noqa: E731
+    for c in wet:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        ew = eta(c, "effective")
+        if f"case/{n}/effective/{crit}/offset_path" in S:
+            S[f"{b}/offset/own_path"] = S[f"case/{n}/effective/{crit}/offset_path"]
+        same = [d for d in dry if (d["path"], d["boundary"], d["conf"]) == (c["path"], c["boundary"], c["conf"])]
+        refs = {"same_total": same[0] if same else None, "eff": by_ref.get("eff:" + n), "fab": by_ref.get("fab:" + n)}
+        for k, d in refs.items():
+            if d is None:
+                continue
+            S[f"{b}/offset/{k}"] = ew / eta(d, "stress") - 1
+            S[f"{b}/coordination0/{k}"] = d["rows"][0]["coordination"]
+            S[f"{b}/porosity0/{k}"] = d["summary"]["porosity_after_consolidation"]
+        S[f"{b}/coordination0/wet"] = c["rows"][0]["coordination"]
+        S[f"{b}/porosity0/wet"] = c["summary"]["porosity_after_consolidation"]
+        e = refs["eff"]
+        if e is not None and e.get("confinement"):
+            S[f"{b}/conf_eff_ls_Pa"] = e["confinement"]["limit_state_Pa"]
+            S[f"{b}/conf_eff_start_Pa"] = e["confinement"]["start_Pa"]
+        if c.get("distant"):
+            for k in ("bridges", "distant_bridges", "distant_count_share", "distant_force_share",
+                      "distant_stress_p_share", "distant_stress_dev_share", "distant_p_over_peff",
+                      "distant_dev_over_qeff"):
+                S[f"{b}/distant/{k}"] = c["distant"][k]
+            # first-order bound on what their stress can do to q/p: |dp|/p' + |dq|/q'
+            S[f"{b}/distant/eta_bound"] = c["distant"]["distant_p_over_peff"] + abs(c["distant"]["distant_dev_over_qeff"])
+        if f"{b}/offset/same_total" in S and f"{b}/offset/eff" in S:
+            S[f"{b}/part/confinement"] = S[f"{b}/offset/same_total"] - S[f"{b}/offset/eff"]
+        if f"{b}/offset/eff" in S and f"{b}/offset/fab" in S:
+            S[f"{b}/part/fabric"] = S[f"{b}/offset/eff"] - S[f"{b}/offset/fab"]
+    keys = sorted({k.split("/", 2)[2] for k in S if k.startswith("bias_case/")})
+    for g, sel in BIAS_GROUPS.items():
+        cs = [c for c in wet if sel(c)]
+        for k in keys:
+            v = [S[f"bias_case/{c['name']}/{k}"] for c in cs if f"bias_case/{c['name']}/{k}" in S]
+            if v and len(v) == len(cs):
+                S[f"bias_group/{g}/{k}"] = sum(v) / len(v)
 
 
 def main():
@@ -472,6 +547,8 @@ def main():
         "stats": agg,
         "checks": checks,
         "cases": [{k: c[k] for k in ("name", "path", "boundary", "conf", "suction")} for c in cases0],
+        # run.sh's bias cases (seed 1's confinement; each seed's is in stats: bias_case/W/conf_eff_ls_Pa)
+        "bias_cases": [{k: c[k] for k in ("name", "path", "boundary", "conf", "ref")} for c in pack0["bias_cases"]],
         "Sr_study": sr_study,
         "wall_box_width_diameters": box_d, "wall_box_width_diameters_study": box_d_study,
         "wall_layer_weight_ratio_to_study": box_d_study / box_d if box_d else None,
@@ -493,6 +570,26 @@ def main():
     r_ = float(prm.get("Packing/Size ratio", "nan"))
     dmin = 2 * d50 / (1 + r_)
     d50_mass = dmin * ((1 + r_ ** 4) / 2) ** 0.25
+    # the signed bias explained (report "Where the signed bias comes from"): each
+    # part (a difference of two offsets, paired per seed) over the offset from
+    # the dry case at the same total confinement; the interval is the part's
+    # (the denominator's own scatter not propagated)
+    res["bias_origin"] = {}
+    for gname in BIAS_GROUPS:
+        tot = agg.get(f"bias_group/{gname}/offset/same_total")
+        if not tot or tot["mean"] in (None, 0):
+            continue
+        o = {}
+        for part in ("confinement", "fabric"):
+            s = agg.get(f"bias_group/{gname}/part/{part}")
+            if s and s["mean"] is not None:
+                o[part] = {"fraction": s["mean"] / tot["mean"],
+                           "ci95": s["ci95"] / abs(tot["mean"]) if s["ci95"] is not None else None}
+        s = agg.get(f"bias_group/{gname}/distant/eta_bound")
+        if s and s["mean"] is not None:
+            o["distant_bound"] = {"fraction": s["mean"] / tot["mean"],
+                                  "ci95": s["ci95"] / abs(tot["mean"]) if s["ci95"] is not None else None}
+        res["bias_origin"][gname] = o
     res["d50_reading"] = {"by_number_m": d50, "mass_median_of_our_packing_m": d50_mass,
                           "number_median_if_mass_meant_m": d50 * d50 / d50_mass,
                           "scale_if_mass_meant": d50 / d50_mass}
@@ -681,6 +778,88 @@ def figures(docs, runs, per_seed, agg, res):
     save(fig, "wet_limit_states", "Left: total and effective stress paths of the wall triaxials at 100 kPa suction (seed 1). "
          "Right: limit states of every wet case and seed for the three stress measures against the dry triaxial line "
          "(simple shear with the Lade-Duncan correction).")
+
+
+def write_bias_origin(w, R, pm, m):
+    """The section on the origin of the signed bias (run.sh's bias cases)."""
+    S = R["stats"]
+    O = R.get("bias_origin") or {}
+    if not O:
+        return
+    w("## Where the signed bias comes from\n")
+    w("Three candidate causes of the offset of the wet effective states (σ + sχ + B) above the dry states of their own "
+      "path, each tested by runs that could come out either way (`run.sh`'s bias cases, per wet case W and seed):\n")
+    w("- **Dry samples at the same effective pressure** (`eff_W`): the dry test of W's path and boundary at W's "
+      "effective confinement: W's confinement plus the capillary part sχ + B of its held components (triaxial xx, zz; "
+      "simple shear yy, zz) at W's effective limit state. The limit state, not the start of loading, because the two are "
+      "compared there: a dry test holds its confinement, so its limit state has the same held effective stress as W's "
+      "(up to the wall servo's lag, the same in the dry test at the total confinement). Both values below.")
+    w("- **Fabric** (`fab_W`): W's own consolidation, wet (bridges on, isotropic to the total confinement), saved "
+      "(`Packing/Save state = final`) and sheared dry at the same effective confinement: the wet contact fabric without "
+      "the bridges. A wall box is compacted straight to that confinement with the material friction, so the loaded "
+      "fabric is kept.")
+    w("- **Distant bridges**: counted at W's effective limit state from its particle output (`distant.json`), with "
+      "their share of the capillary force and of the capillary-force stress (1/V) Σ f l⊗l/|l|, and that stress over the "
+      "effective stress (mean over p', deviator projected on the effective one over q'). Their sum bounds what they "
+      "can do to q/p (first order).\n")
+    w("Offset q_TC/(M p) − 1 of the wet effective states (triaxial uncorrected, simple shear Lade-Duncan) from the dry "
+      "states of their own path, mean over the path's wet cases, ± 95 % over the seeds:\n")
+    w("| path | own path (mean of its dry states: the table above) | at the total confinement (same-confinement dry "
+      "case) | at the effective confinement | fabric-matched (wet fabric, dry, effective confinement) |")
+    w("|---|---|---|---|---|")
+    for g in O:
+        w(f"| {g} | " + " | ".join(pm(f"bias_group/{g}/offset/{k}", 3, sign=True) for k in BIAS_REFS) + " |")
+    w("")
+    w("Per case: effective confinement, coordination at the start of loading (after consolidation; contacts only) and "
+      "the distant bridges at the limit state:\n")
+    w("| case | eff. confinement at the limit state [kPa] | at the start of loading [kPa] | coordination: wet | dry, "
+      "total conf. | dry, eff. conf. | fabric-matched | distant bridges | of all bridges | of the capillary force | of "
+      "the capillary-force stress, mean | deviator | their stress: mean/p' | deviator/q' |")
+    w("|---" * 14 + "|")
+    for c in R["cases"]:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        if f"{b}/offset/same_total" not in S:
+            continue
+        w(f"| {n} | {pm(b + '/conf_eff_ls_Pa', 2, 1e-3)} | {pm(b + '/conf_eff_start_Pa', 2, 1e-3)} | "
+          + " | ".join(pm(f"{b}/coordination0/{k}", 2) for k in ("wet", "same_total", "eff", "fab")) + " | "
+          + f"{pm(b + '/distant/distant_bridges', 0)} | "
+          + " | ".join(pm(f"{b}/distant/{k}", 3) for k in ("distant_count_share", "distant_force_share",
+                                                            "distant_stress_p_share", "distant_stress_dev_share",
+                                                            "distant_p_over_peff", "distant_dev_over_qeff"))
+          + " |")
+    w("")
+
+    def frac(g, k):
+        f = O[g].get(k)
+        if not f:
+            return None
+        ci = f" ± {100 * f['ci95']:.0f}" if f.get("ci95") is not None else ""
+        zero = f.get("ci95") is not None and abs(f["fraction"]) <= f["ci95"]
+        return f"{100 * f['fraction']:.0f}{ci} %" + (" (not distinguishable from 0 at 95 %)" if zero else "")
+
+    w("What each cause explains, as a share of the offset at the total confinement (the part is the paired per-seed "
+      "difference of two columns; the interval is the part's, the denominator's scatter not included):\n")
+    for g in O:
+        tot = pm(f"bias_group/{g}/offset/same_total", 3, sign=True)
+        s = []
+        if frac(g, "confinement"):
+            s.append(f"the effective confinement (dry at {pm(f'bias_group/{g}/conf_eff_ls_Pa', 2, 1e-3)} kPa instead of "
+                     f"the total) moves it by {pm(f'bias_group/{g}/part/confinement', 3, sign=True)}, "
+                     f"{frac(g, 'confinement')} of it")
+        if frac(g, "fabric"):
+            s.append(f"the wet fabric, sheared dry at the same effective confinement, by a further "
+                     f"{pm(f'bias_group/{g}/part/fabric', 3, sign=True)}, {frac(g, 'fabric')}")
+        if frac(g, "distant_bound"):
+            s.append(f"the distant bridges ({pm(f'bias_group/{g}/distant/distant_bridges', 0)} of "
+                     f"{pm(f'bias_group/{g}/distant/bridges', 0)} bridges at the limit state, "
+                     f"{pm(f'bias_group/{g}/distant/distant_force_share', 3)} of the capillary force) carry a stress "
+                     f"of {pm(f'bias_group/{g}/distant/distant_p_over_peff', 4)} p' and "
+                     f"{pm(f'bias_group/{g}/distant/distant_dev_over_qeff', 4, sign=True)} q', so they can move q/p by "
+                     f"at most {pm(f'bias_group/{g}/distant/eta_bound', 4)}: {frac(g, 'distant_bound')} of the offset")
+        w(f"- **{g}** (offset {tot} at the total confinement): " + "; ".join(s) + "; what the fabric-matched dry "
+          f"state leaves is {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}.")
+    w("")
 
 
 def write_report(a, R, cases0, cmp_res):
@@ -878,6 +1057,8 @@ def write_report(a, R, cases0, cmp_res):
           f"{pm(f'rms/effective_M/{k}/offset')} | {pm(f'rms/effective/{k}/offset_path')} | {pm(f'env/{k}/dry_rms')} |")
     w("")
 
+    write_bias_origin(w, R, pm, m)
+
     w("## The interface term M along the paths\n")
     w("Mean part of M (the interface term the study leaves out of σ + sχ + B) over the mean of s·χ and over the "
       f"effective mean stress p' (of σ + sχ + B), in the first {100 * R['tolerances']['start_window']:.0f} % of the "
@@ -928,8 +1109,11 @@ def write_report(a, R, cases0, cmp_res):
                   for gname in ("wall triaxial 10 kPa", "wall triaxial 5 kPa", "periodic simple shear 10 kPa")
                   if f"bias/{gname}/effective/lade_duncan/offset_path" in S)
       + ". The wet effective states are stronger than the dry ones of the same path by a few per cent: a signed bias, "
-      "not scatter. Where it comes from (fabric, distant bridges, dry samples at the same effective pressure) is not "
-      "tested here.")
+      "not scatter. "
+      + ("Where it comes from: see 'Where the signed bias comes from' above (dry samples at the effective confinement, "
+         "the wet fabric sheared dry, the distant bridges)." if R.get("bias_origin") else
+         "Where it comes from (fabric, distant bridges, dry samples at the same effective pressure) is not tested in "
+         "this run (run.sh's bias cases were not run)."))
     w("- Trend misses by the tolerance: a step of a trend smaller than the tolerance counts as a miss; the values are in "
       "the table.\n")
     w("Removed from the former list, because they pass for nearly any bridge model: 'initial S_r falls with suction' "

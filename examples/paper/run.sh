@@ -37,6 +37,21 @@
 #         periodic simple shear at 5, 10, 20 kPa
 #   wet:  wall triaxial at 10 kPa x s = 10, 50, 100, 300 kPa and at 5 kPa x
 #         s = 100, 300 kPa; periodic simple shear at 10 kPa x the four suctions
+#   bias (default mode; --smoke: the two at 100 kPa suction; --full: none), the origin
+#         of the wet effective states' offset from the dry states of their path
+#         (report.md "Where the signed bias comes from"), for each wet case W:
+#     eff_W  dry, W's path and boundary, at W's effective confinement: W's
+#            confinement plus s chi + B of the held components at W's effective
+#            limit state (examples/paper/case_tools.py confinement; in
+#            eff_W/confinement.json)
+#     fab_W  the same, from W's wet fabric: W's consolidation (prep_W: wet,
+#            isotropic, 1e-6 strain, Packing/Save state = final) saved and
+#            loaded dry (a wall box compacted to the effective confinement with
+#            the material friction, so the loaded fabric is not rebuilt)
+#            (OUT/seedS/prep/W: its summary and prepared.h5)
+#   Wet cases (not --full) also write their particles at every history row,
+#   reduced to distant.json (the distant bridges at the limit state:
+#   case_tools.py distant) and removed.
 # A packing is generated per seed (periodic, 1 kPa, porosity 0.36) and loaded by
 # every case. Run directory of a seed, OUT/seedS: packing/ and cases/NAME/ (each
 # rve's summary.json, history.csv, docs/rve.md; plus cpu_s, the CPU seconds of
@@ -71,7 +86,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift ;;
     --docs) docs=$2; shift ;;
     --compare) compare=$2; shift ;;
-    -h|--help) sed -n '2,47p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,62p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -115,6 +130,7 @@ tx_w_10 triaxial walls 10e3 0
 ss_p_10 simple_shear periodic 10e3 0
 wtx_w_10_100 triaxial walls 10e3 100e3
 wss_p_10_100 simple_shear periodic 10e3 100e3"
+  bias_of="wtx_w_10_100 wss_p_10_100"
 else
   cases="tx_p_2 triaxial periodic 2e3 0
 tx_p_5 triaxial periodic 5e3 0
@@ -136,7 +152,18 @@ wss_p_10_10 simple_shear periodic 10e3 10e3
 wss_p_10_50 simple_shear periodic 10e3 50e3
 wss_p_10_100 simple_shear periodic 10e3 100e3
 wss_p_10_300 simple_shear periodic 10e3 300e3"
+  bias_of=""
+  [ "$mode" = default ] && bias_of=$(echo "$cases" | awk '$5 != 0 { print $1 }')
 fi
+# the bias cases of each wet case W (header): confinement "eff" (read from W
+# when the case runs), the sixth field names W
+for w in $bias_of; do
+  line=$(echo "$cases" | awk -v n="$w" '$1 == n')
+  set -- $line
+  cases="$cases
+eff_$w $2 $3 eff 0 eff:$w
+fab_$w $2 $3 eff 0 fab:$w"
+done
 if [ -n "$only" ]; then
   sel=""
   for c in $only; do
@@ -199,7 +226,7 @@ cpu $(grep -m1 "model name" /proc/cpuinfo 2> /dev/null | sed 's/.*: *//')"
   # 2. the cases
   k=0
   total=$(echo "$cases" | wc -l)
-  while read -r name path boundary conf suction; do
+  while read -r name path boundary conf suction ref; do
     k=$((k + 1))
     dir="$out/cases/$name"
     if [ -f "$dir/summary.json" ] && [ -f "$dir/n" ] && [ "$(cat "$dir/n")" = "$n" ] \
@@ -213,16 +240,56 @@ cpu $(grep -m1 "model name" /proc/cpuinfo 2> /dev/null | sed 's/.*: *//')"
     target=$strain
     [ "$path" = simple_shear ] && target=$shear
     [ "$path" = simple_shear ] && [ $wet = true ] && target=$wet_shear
+    # bias cases: the effective confinement of their wet case, and (fab_) its
+    # wet-consolidated packing, saved by a consolidation-only run
+    local bias=() src="$out/packing/packing.h5"
+    if [ -n "${ref:-}" ]; then
+      local wdir="$out/cases/${ref#*:}"
+      [ -f "$wdir/summary.json" ] || { echo "run.sh: $name needs ${ref#*:} (not run)" >&2; exit 1; }
+      conf=$("$py" "$here/case_tools.py" confinement "$wdir" "$out/$name.confinement.json") \
+        || { echo "run.sh: $name: no effective confinement from $wdir" >&2; exit 1; }
+      if [ "${ref%%:*}" = fab ]; then
+        local prep="$out/prep/${ref#*:}" wline
+        wline=$(echo "$cases" | awk -v n="${ref#*:}" '$1 == n')
+        if [ ! -f "$prep/prepared.h5" ] || [ "$(cat "$prep/n" 2> /dev/null)" != "$n" ]; then
+          echo "run.sh: seed $seed $name: wet consolidation of ${ref#*:}, saved" >&2
+          mark_cpu; c0=$(read_cpu)
+          set -- $wline
+          "$rve" "$prm" "${common[@]}" --set "Packing/Packing source=file" \
+            --set "Packing/File=$out/packing/packing.h5" --set "Loading/Path=isotropic" \
+            --set "Cell/Boundary=$3" --set "Loading/Confining pressure=$4" \
+            --set "Loading/Target strain=1e-6" --set "Capillary bridges/Enabled=true" \
+            --set "Capillary bridges/Suction=$5" --set "Packing/Save as=prepared.h5" \
+            --set "Packing/Save state=final" --output "$prep" > "$out/prep_${ref#*:}.log" 2>&1 \
+            || { echo "run.sh: prep of $name failed (log: $out/prep_${ref#*:}.log)" >&2; exit 1; }
+          cpu_since "$c0" > "$prep/cpu_s"
+          echo "$n" > "$prep/n"
+        fi
+        src="$prep/prepared.h5"
+        # the wall box of the loaded fabric: compacted straight to the
+        # confinement with the material friction (not rebuilt frictionless at 1 kPa)
+        bias=(--set "Packing/Packing pressure=$conf" --set "Cell/Wall compaction friction=-1")
+      fi
+    fi
+    # wet cases: particles at every row, for the distant bridges at the limit state
+    local parts=()
+    [ "$suction" != 0 ] && [ "$mode" != full ] && parts=(--set "Output/Particle interval=1")
     elapsed=$(( $(date +%s) - t_start ))
     echo "run.sh: seed $seed [$k/$total] $name ($p, $boundary, $conf Pa, suction $suction Pa) elapsed ${elapsed} s" >&2
     mark_cpu; c0=$(read_cpu)
     "$rve" "$prm" "${common[@]}" --set "Packing/Packing source=file" \
-      --set "Packing/File=$out/packing/packing.h5" \
+      --set "Packing/File=$src" \
       --set "Loading/Path=$p" --set "Cell/Boundary=$boundary" \
       --set "Loading/Confining pressure=$conf" --set "Loading/Target strain=$target" \
       --set "Capillary bridges/Enabled=$wet" --set "Capillary bridges/Suction=$suction" \
+      ${bias[@]+"${bias[@]}"} ${parts[@]+"${parts[@]}"} \
       --output "$dir" > "$out/$name.log" 2>&1 \
       || { echo "run.sh: case $name failed (log: $out/$name.log)" >&2; tail -5 "$out/$name.log" >&2; exit 1; }
+    [ -n "${ref:-}" ] && mv "$out/$name.confinement.json" "$dir/confinement.json"
+    if [ ${#parts[@]} -gt 0 ]; then
+      "$py" "$here/case_tools.py" distant "$dir" \
+        || { echo "run.sh: case $name: distant bridges not read" >&2; exit 1; }
+    fi
     cpu_since "$c0" > "$dir/cpu_s"
     echo "$n" > "$dir/n"
     ran=1
