@@ -177,6 +177,12 @@ def read_run(run):
                     c[extra] = json.load(fh)
         if c["ref"]:
             c["conf"] = c["summary"]["confining_pressure"]
+            if c["ref"].startswith("fab:"):
+                # the CPU time of its wet consolidation (run.sh: RUN/prep/W)
+                try:
+                    c["cpu"] += float(open(os.path.join(run, "prep", c["ref"][4:], "cpu_s")).read())
+                except (OSError, ValueError):
+                    c["cpu"] = float("nan")
     with open(os.path.join(run, "packing", "summary.json")) as f:
         pack = json.load(f)
     # the bias cases stay out of every study table and of the dry envelope
@@ -337,6 +343,8 @@ def analyse(cases, pack):
     S["time/cpu_packing_s"] = pack.get("cpu", float("nan"))
     S["time/cpu_dry_s"] = sum(c["cpu"] for c in dry)
     S["time/cpu_wet_s"] = sum(c["cpu"] for c in wet)
+    if pack["bias_cases"]:
+        S["time/cpu_bias_s"] = sum(c["cpu"] for c in pack["bias_cases"])
     S["time/cpu_total_s"] = S["time/cpu_cases_s"] + S["time/cpu_packing_s"]
     # the wall box's S_r against the periodic cell's at the same suction and
     # confinement, and what the bridges per void volume predict for it
@@ -392,6 +400,7 @@ def analyse_bias(S, cases, bias):
             S[f"{b}/offset/{k}"] = ew / eta(d, "stress") - 1
             S[f"{b}/coordination0/{k}"] = d["rows"][0]["coordination"]
             S[f"{b}/porosity0/{k}"] = d["summary"]["porosity_after_consolidation"]
+        S[f"{b}/conf_Pa"] = c["conf"]
         S[f"{b}/coordination0/wet"] = c["rows"][0]["coordination"]
         S[f"{b}/porosity0/wet"] = c["summary"]["porosity_after_consolidation"]
         e = refs["eff"]
@@ -810,6 +819,18 @@ def write_bias_origin(w, R, pm, m):
     for g in O:
         w(f"| {g} | " + " | ".join(pm(f"bias_group/{g}/offset/{k}", 3, sign=True) for k in BIAS_REFS) + " |")
     w("")
+    w("Per case, the same offsets and the distant bridges' bound on q/p (their stress |p|/p' + |deviator|/q' at the "
+      "limit state):\n")
+    w("| case | own path | at the total confinement | at the effective confinement | fabric-matched | distant-bridge "
+      "bound |")
+    w("|---|---|---|---|---|---|")
+    for c in R["cases"]:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        if f"{b}/offset/same_total" in S:
+            w(f"| {n} | " + " | ".join(pm(f"{b}/offset/{k}", 3, sign=True) for k in BIAS_REFS)
+              + f" | {pm(b + '/distant/eta_bound', 4)} |")
+    w("")
     w("Per case: effective confinement, coordination at the start of loading (after consolidation; contacts only) and "
       "the distant bridges at the limit state:\n")
     w("| case | eff. confinement at the limit state [kPa] | at the start of loading [kPa] | coordination: wet | dry, "
@@ -838,18 +859,23 @@ def write_bias_origin(w, R, pm, m):
         zero = f.get("ci95") is not None and abs(f["fraction"]) <= f["ci95"]
         return f"{100 * f['fraction']:.0f}{ci} %" + (" (not distinguishable from 0 at 95 %)" if zero else "")
 
-    w("What each cause explains, as a share of the offset at the total confinement (the part is the paired per-seed "
-      "difference of two columns; the interval is the part's, the denominator's scatter not included):\n")
+    w("What each cause explains, as a share of the offset at the total confinement (a part is the drop of the offset "
+      "from one column to the next, paired per seed, negative where the offset grows; its interval is the part's, the "
+      "denominator's scatter not included):\n")
     for g in O:
         tot = pm(f"bias_group/{g}/offset/same_total", 3, sign=True)
         s = []
         if frac(g, "confinement"):
-            s.append(f"the effective confinement (dry at {pm(f'bias_group/{g}/conf_eff_ls_Pa', 2, 1e-3)} kPa instead of "
-                     f"the total) moves it by {pm(f'bias_group/{g}/part/confinement', 3, sign=True)}, "
-                     f"{frac(g, 'confinement')} of it")
+            s.append(f"the dry sample at the effective confinement ({pm(f'bias_group/{g}/conf_eff_ls_Pa', 2, 1e-3)} kPa "
+                     f"instead of {m(f'bias_group/{g}/conf_Pa') * 1e-3:g}) explains "
+                     f"{pm(f'bias_group/{g}/part/confinement', 3, sign=True)} of it, {frac(g, 'confinement')}")
         if frac(g, "fabric"):
-            s.append(f"the wet fabric, sheared dry at the same effective confinement, by a further "
-                     f"{pm(f'bias_group/{g}/part/fabric', 3, sign=True)}, {frac(g, 'fabric')}")
+            s.append(f"the wet fabric sheared dry at that confinement a further "
+                     f"{pm(f'bias_group/{g}/part/fabric', 3, sign=True)}, {frac(g, 'fabric')} (coordination at the start "
+                     f"of loading: wet {pm(f'bias_group/{g}/coordination0/wet', 2)}, the wet fabric dried "
+                     f"{pm(f'bias_group/{g}/coordination0/fab', 2)}, dry at the effective confinement "
+                     f"{pm(f'bias_group/{g}/coordination0/eff', 2)}, at the total "
+                     f"{pm(f'bias_group/{g}/coordination0/same_total', 2)})")
         if frac(g, "distant_bound"):
             s.append(f"the distant bridges ({pm(f'bias_group/{g}/distant/distant_bridges', 0)} of "
                      f"{pm(f'bias_group/{g}/distant/bridges', 0)} bridges at the limit state, "
@@ -857,6 +883,14 @@ def write_bias_origin(w, R, pm, m):
                      f"of {pm(f'bias_group/{g}/distant/distant_p_over_peff', 4)} p' and "
                      f"{pm(f'bias_group/{g}/distant/distant_dev_over_qeff', 4, sign=True)} q', so they can move q/p by "
                      f"at most {pm(f'bias_group/{g}/distant/eta_bound', 4)}: {frac(g, 'distant_bound')} of the offset")
+            # the bias is there at every suction: the case with the fewest distant bridges says more than the mean
+            cs = [c for c in R["cases"] if c["suction"] > 0 and BIAS_GROUPS[g](c)
+                  and f"bias_case/{c['name']}/distant/eta_bound" in S]
+            if cs:
+                hi = max(cs, key=lambda c: c["suction"])
+                hn = f"bias_case/{hi['name']}"
+                s.append(f"at its highest suction ({hi['name']}) their bound is {pm(hn + '/distant/eta_bound', 4)} "
+                         f"against an offset of {pm(hn + '/offset/same_total', 3, sign=True)}")
         w(f"- **{g}** (offset {tot} at the total confinement): " + "; ".join(s) + "; what the fabric-matched dry "
           f"state leaves is {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}.")
     w("")
@@ -1135,7 +1169,9 @@ def write_report(a, R, cases0, cmp_res):
               f"average (1 min) {i.get('loadavg_start', '?')} before and {i.get('loadavg_end', '?')} after (1 = one core "
               "busy; CPU/wall is the share of a core the run got).")
     w(f"- CPU time of the cases of one seed: {pm('time/cpu_cases_s', 0, unit=' s')} (dry {pm('time/cpu_dry_s', 0, unit=' s')}, "
-      f"wet {pm('time/cpu_wet_s', 0, unit=' s')}); packing {pm('time/cpu_packing_s', 0, unit=' s')}.")
+      f"wet {pm('time/cpu_wet_s', 0, unit=' s')}); packing {pm('time/cpu_packing_s', 0, unit=' s')}"
+      + (f"; the bias cases (eff_, fab_ with their wet consolidations; not in the seed totals above) "
+         f"{pm('time/cpu_bias_s', 0, unit=' s')}" if "time/cpu_bias_s" in S else "") + ".")
     cmp_cpu = cmp_res.get("cpu_time_cases_s") if cmp_res else None
     if cmp_res and cmp_cpu and cmp_res.get("processor") != R.get("processor"):
         w(f"- {R['study']['spheres']} spheres (`--full`): not estimated here. The CPU times of the two sizes are not "
