@@ -63,8 +63,8 @@ def confinement(d, out):
     val = lambda r: sum(r["sigeff_" + c] for c in comp) / len(comp)
     cap = lambda r: sum(r["sigeff_" + c] - r["sigtot_" + c] for c in comp) / len(comp)  # noqa: E731
     # the nominal confinement plus the capillary part (s chi + B) of the held
-    # components: a wall servo lags its target by a few per cent at the limit
-    # state, and the dry test at the effective confinement lags the same way
+    # components: a wall servo holds 5-9 % above its target at the limit state
+    # (wet or dry), and the dry test at the effective confinement does the same
     conf = s["confining_pressure"]
     res = {"source": d, "path": s["path"], "components": list(comp), "criterion": crit, "row": k,
            "confining_Pa": conf, "limit_state_Pa": conf + cap(rows[k]), "start_Pa": conf + cap(rows[0]),

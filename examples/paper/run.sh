@@ -7,7 +7,7 @@
 #                         [--out DIR] [--docs DIR] [--compare FILE]
 #                         [--cases "NAME ..."] [--no-report] [--set "S/E=V"]...
 #
-#   (default)  500 spheres, every case, seeds 1..5; ~3 min of one core per
+#   (default)  500 spheres, every case, seeds 1..5; ~5 min of one core per
 #              seed (docs/paper/report.md gives the measured times); writes
 #              the figures and report.md to docs/paper/
 #   --full     the study's 20,000 spheres (hours: the report states the
