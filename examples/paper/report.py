@@ -894,6 +894,27 @@ def write_bias_origin(w, R, pm, m):
         w(f"- **{g}** (offset {tot} at the total confinement): " + "; ".join(s) + "; what the fabric-matched dry "
           f"state leaves is {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}.")
     w("")
+    sig = [(g, k) for g in O for k in ("confinement", "fabric")
+           if O[g].get(k) and O[g][k].get("ci95") is not None and abs(O[g][k]["fraction"]) > O[g][k]["ci95"]]
+    left = "; ".join(f"{g} {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}" for g in O)
+    # the distant bridges at each group's highest suction: their bound over the offset there
+    ratios = []
+    for g in O:
+        cs = [c for c in R["cases"] if c["suction"] > 0 and BIAS_GROUPS[g](c)
+              and f"bias_case/{c['name']}/distant/eta_bound" in S]
+        if cs:
+            hi = max(cs, key=lambda c: c["suction"])["name"]
+            ratios.append(m(f"bias_case/{hi}/distant/eta_bound") / m(f"bias_case/{hi}/offset/same_total"))
+    dist = (f"the distant bridges' bound at each path's highest suction is at most {100 * max(ratios):.0f} % of the "
+            "offset there" if ratios else "the distant bridges were not measured")
+    if sig:
+        w("Parts that differ from 0 at 95 %: " + ", ".join(f"{k} in {g} ({100 * O[g][k]['fraction']:.0f} %)"
+                                                        for g, k in sig)
+          + f". The fabric-matched dry states still leave: {left}.\n")
+    else:
+        w(f"No part of the effective confinement or of the fabric differs from 0 at 95 % in any path, and {dist}"
+          + (": the three causes tested do not explain the bias" if ratios and max(ratios) < 0.5 else "")
+          + f". The fabric-matched dry states still leave: {left}.\n")
 
 
 def write_report(a, R, cases0, cmp_res):
