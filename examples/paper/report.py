@@ -19,6 +19,10 @@ friction angle and its triaxial-compression stress ratio eta = 6 sin phi /
 (theta = 0 by construction; its measured theta of a few degrees is noise of
 sigma_xx against sigma_zz) and only simple-shear states are corrected.
 Means over seeds come with 95 % intervals: mean +- t(0.975, n-1) s / sqrt(n).
+run.sh's bias cases (cases.txt lines with a sixth field eff:W or fab:W; their
+confinement.json, and the wet cases' distant.json, from case_tools.py) are kept
+out of every study table and of the dry envelope and read only by
+analyse_bias ("Where the signed bias comes from").
 """
 import argparse
 import csv
@@ -1236,10 +1240,13 @@ def write_report(a, R, cases0, cmp_res):
 
     w("## Files\n")
     w("`results.json`: `stats` (every quantity, keyed `case/NAME/...` per case, `env/CRITERION/...` for the dry "
-      "envelope, `dry_path/...`, `bias/PATH/MEASURE/CRITERION/offset[_path]`, `rms/...`, `wall_box/...`, `packing/...`, "
+      "envelope, `dry_path/...`, `bias/PATH/MEASURE/CRITERION/offset[_path]`, "
+      "`bias_case/W/...` and `bias_group/PATH/...` (the bias cases: `offset/{own_path,same_total,eff,fab}`, "
+      "`part/{confinement,fabric}`, `conf_eff_{ls,start}_Pa`, `coordination0/...`, `distant/...`), `rms/...`, `wall_box/...`, `packing/...`, "
       "`time/...` [s]; each {`mean`, `ci95` (half-width of the 95 % interval of the mean), `n`, `values` (one per seed)}; "
       "stresses [Pa], angles [°], S_r [%], offsets q_TC/(M p) − 1 [-]), `checks` ({name, pass, detail, tolerance}), "
-      "`parameters` (from the cases' used.prm), `study` (the paper's numbers), `tolerances`, `run_info` (run.sh's "
+      "`bias_origin` (per path: each part's fraction of the offset at the total confinement and its interval), "
+      "`bias_cases` (run.sh's bias cases, seed 1's confinement), `parameters` (from the cases' used.prm), `study` (the paper's numbers), `tolerances`, `run_info` (run.sh's "
       "run_info.txt per seed), `figures`, and the former single-seed keys (`friction_angle_deg`, `rms_*`, "
       "`initial_Sr_percent`, ...: seed means) for `--compare`.\n")
     w("## Figures\n")
