@@ -19,6 +19,10 @@ friction angle and its triaxial-compression stress ratio eta = 6 sin phi /
 (theta = 0 by construction; its measured theta of a few degrees is noise of
 sigma_xx against sigma_zz) and only simple-shear states are corrected.
 Means over seeds come with 95 % intervals: mean +- t(0.975, n-1) s / sqrt(n).
+run.sh's bias cases (cases.txt lines with a sixth field eff:W or fab:W; their
+confinement.json, and the wet cases' distant.json, from case_tools.py) are kept
+out of every study table and of the dry envelope and read only by
+analyse_bias ("Where the signed bias comes from").
 """
 import argparse
 import csv
@@ -153,8 +157,11 @@ def read_run(run):
     with open(os.path.join(run, "cases.txt")) as f:
         for line in f:
             if line.strip():
-                n, path, bnd, conf, suc = line.split()
-                cases.append(dict(name=n, path=path, boundary=bnd, conf=float(conf), suction=float(suc)))
+                # a sixth field marks a bias case (run.sh: eff:W or fab:W, W its wet case;
+                # its confinement "eff" is read from its summary below)
+                n, path, bnd, conf, suc, *ref = line.split()
+                cases.append(dict(name=n, path=path, boundary=bnd, conf=float("nan") if conf == "eff" else float(conf),
+                                  suction=float(suc), ref=ref[0] if ref else None))
     for c in cases:
         d = os.path.join(run, "cases", c["name"])
         with open(os.path.join(d, "summary.json")) as f:
@@ -167,8 +174,24 @@ def read_run(run):
             c["cpu"] = float(open(os.path.join(d, "cpu_s")).read())
         except (OSError, ValueError):
             c["cpu"] = float("nan")
+        for extra in ("confinement", "distant"):
+            f = os.path.join(d, extra + ".json")
+            if os.path.exists(f):
+                with open(f) as fh:
+                    c[extra] = json.load(fh)
+        if c["ref"]:
+            c["conf"] = c["summary"]["confining_pressure"]
+            if c["ref"].startswith("fab:"):
+                # the CPU time of its wet consolidation (run.sh: RUN/prep/W)
+                try:
+                    c["cpu"] += float(open(os.path.join(run, "prep", c["ref"][4:], "cpu_s")).read())
+                except (OSError, ValueError):
+                    c["cpu"] = float("nan")
     with open(os.path.join(run, "packing", "summary.json")) as f:
         pack = json.load(f)
+    # the bias cases stay out of every study table and of the dry envelope
+    pack["bias_cases"] = [c for c in cases if c["ref"]]
+    cases = [c for c in cases if not c["ref"]]
     info = {}
     try:
         for line in open(os.path.join(run, "run_info.txt")):
@@ -324,6 +347,8 @@ def analyse(cases, pack):
     S["time/cpu_packing_s"] = pack.get("cpu", float("nan"))
     S["time/cpu_dry_s"] = sum(c["cpu"] for c in dry)
     S["time/cpu_wet_s"] = sum(c["cpu"] for c in wet)
+    if pack["bias_cases"]:
+        S["time/cpu_bias_s"] = sum(c["cpu"] for c in pack["bias_cases"])
     S["time/cpu_total_s"] = S["time/cpu_cases_s"] + S["time/cpu_packing_s"]
     # the wall box's S_r against the periodic cell's at the same suction and
     # confinement, and what the bridges per void volume predict for it
@@ -340,7 +365,70 @@ def analyse(cases, pack):
         # bridges per void volume, V_void = n V = n V_s / (1 - n), V_s the same
         S[f"case/{c['name']}/bridges_per_void_over_periodic"] = (
             (c["rows"][0]["bridges"] * (1 - nb) / nb) / (q["rows"][0]["bridges"] * (1 - npq) / npq))
+    analyse_bias(S, cases, pack["bias_cases"])
     return {k: v for k, v in S.items() if v is not None}
+
+
+BIAS_GROUPS = {"wall triaxial 10 kPa": lambda c: c["path"] == "triaxial" and c["conf"] == 10e3,
+               "wall triaxial 5 kPa": lambda c: c["path"] == "triaxial" and c["conf"] == 5e3,
+               "periodic simple shear 10 kPa": lambda c: c["path"] == "simple_shear"}
+# what a wet effective state is set against: the report's own-path mean; the
+# dry case of the same path at the same total confinement; the dry case at
+# the wet case's effective confinement (eff_W); the same from W's wet fabric (fab_W)
+BIAS_REFS = ("own_path", "same_total", "eff", "fab")
+
+
+def analyse_bias(S, cases, bias):
+    """Where the signed bias comes from (run.sh bias cases): per wet case W and
+    per path group, the offset q_TC/(M p) - 1 of W's effective limit state
+    (triaxial uncorrected, simple shear Lade-Duncan, as the bias table) from
+    each reference of BIAS_REFS, their differences (the parts explained), the
+    effective confinement, the coordination at the start of loading and the
+    distant bridges at the limit state."""
+    crit = "lade_duncan"
+    by_ref = {c["ref"]: c for c in bias}
+    wet = [c for c in cases if c["suction"] > 0]
+    dry = [c for c in cases if c["suction"] == 0]
+    eta = lambda c, m: ls_of(c, m, crit)["stress_ratio_tc"]  # noqa: E731
+    for c in wet:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        ew = eta(c, "effective")
+        if f"case/{n}/effective/{crit}/offset_path" in S:
+            S[f"{b}/offset/own_path"] = S[f"case/{n}/effective/{crit}/offset_path"]
+        same = [d for d in dry if (d["path"], d["boundary"], d["conf"]) == (c["path"], c["boundary"], c["conf"])]
+        refs = {"same_total": same[0] if same else None, "eff": by_ref.get("eff:" + n), "fab": by_ref.get("fab:" + n)}
+        for k, d in refs.items():
+            if d is None:
+                continue
+            S[f"{b}/offset/{k}"] = ew / eta(d, "stress") - 1
+            S[f"{b}/coordination0/{k}"] = d["rows"][0]["coordination"]
+            S[f"{b}/porosity0/{k}"] = d["summary"]["porosity_after_consolidation"]
+        S[f"{b}/conf_Pa"] = c["conf"]
+        S[f"{b}/coordination0/wet"] = c["rows"][0]["coordination"]
+        S[f"{b}/porosity0/wet"] = c["summary"]["porosity_after_consolidation"]
+        e = refs["eff"]
+        if e is not None and e.get("confinement"):
+            S[f"{b}/conf_eff_ls_Pa"] = e["confinement"]["limit_state_Pa"]
+            S[f"{b}/conf_eff_start_Pa"] = e["confinement"]["start_Pa"]
+        if c.get("distant"):
+            for k in ("bridges", "distant_bridges", "distant_count_share", "distant_force_share",
+                      "distant_stress_p_share", "distant_stress_dev_share", "distant_p_over_peff",
+                      "distant_dev_over_qeff"):
+                S[f"{b}/distant/{k}"] = c["distant"][k]
+            # first-order bound on what their stress can do to q/p: |dp|/p' + |dq|/q'
+            S[f"{b}/distant/eta_bound"] = c["distant"]["distant_p_over_peff"] + abs(c["distant"]["distant_dev_over_qeff"])
+        if f"{b}/offset/same_total" in S and f"{b}/offset/eff" in S:
+            S[f"{b}/part/confinement"] = S[f"{b}/offset/same_total"] - S[f"{b}/offset/eff"]
+        if f"{b}/offset/eff" in S and f"{b}/offset/fab" in S:
+            S[f"{b}/part/fabric"] = S[f"{b}/offset/eff"] - S[f"{b}/offset/fab"]
+    keys = sorted({k.split("/", 2)[2] for k in S if k.startswith("bias_case/")})
+    for g, sel in BIAS_GROUPS.items():
+        cs = [c for c in wet if sel(c)]
+        for k in keys:
+            v = [S[f"bias_case/{c['name']}/{k}"] for c in cs if f"bias_case/{c['name']}/{k}" in S]
+            if v and len(v) == len(cs):
+                S[f"bias_group/{g}/{k}"] = sum(v) / len(v)
 
 
 def main():
@@ -472,6 +560,8 @@ def main():
         "stats": agg,
         "checks": checks,
         "cases": [{k: c[k] for k in ("name", "path", "boundary", "conf", "suction")} for c in cases0],
+        # run.sh's bias cases (seed 1's confinement; each seed's is in stats: bias_case/W/conf_eff_ls_Pa)
+        "bias_cases": [{k: c[k] for k in ("name", "path", "boundary", "conf", "ref")} for c in pack0["bias_cases"]],
         "Sr_study": sr_study,
         "wall_box_width_diameters": box_d, "wall_box_width_diameters_study": box_d_study,
         "wall_layer_weight_ratio_to_study": box_d_study / box_d if box_d else None,
@@ -493,6 +583,26 @@ def main():
     r_ = float(prm.get("Packing/Size ratio", "nan"))
     dmin = 2 * d50 / (1 + r_)
     d50_mass = dmin * ((1 + r_ ** 4) / 2) ** 0.25
+    # the signed bias explained (report "Where the signed bias comes from"): each
+    # part (a difference of two offsets, paired per seed) over the offset from
+    # the dry case at the same total confinement; the interval is the part's
+    # (the denominator's own scatter not propagated)
+    res["bias_origin"] = {}
+    for gname in BIAS_GROUPS:
+        tot = agg.get(f"bias_group/{gname}/offset/same_total")
+        if not tot or tot["mean"] in (None, 0):
+            continue
+        o = {}
+        for part in ("confinement", "fabric"):
+            s = agg.get(f"bias_group/{gname}/part/{part}")
+            if s and s["mean"] is not None:
+                o[part] = {"fraction": s["mean"] / tot["mean"],
+                           "ci95": s["ci95"] / abs(tot["mean"]) if s["ci95"] is not None else None}
+        s = agg.get(f"bias_group/{gname}/distant/eta_bound")
+        if s and s["mean"] is not None:
+            o["distant_bound"] = {"fraction": s["mean"] / tot["mean"],
+                                  "ci95": s["ci95"] / abs(tot["mean"]) if s["ci95"] is not None else None}
+        res["bias_origin"][gname] = o
     res["d50_reading"] = {"by_number_m": d50, "mass_median_of_our_packing_m": d50_mass,
                           "number_median_if_mass_meant_m": d50 * d50 / d50_mass,
                           "scale_if_mass_meant": d50 / d50_mass}
@@ -681,6 +791,134 @@ def figures(docs, runs, per_seed, agg, res):
     save(fig, "wet_limit_states", "Left: total and effective stress paths of the wall triaxials at 100 kPa suction (seed 1). "
          "Right: limit states of every wet case and seed for the three stress measures against the dry triaxial line "
          "(simple shear with the Lade-Duncan correction).")
+
+
+def write_bias_origin(w, R, pm, m):
+    """The section on the origin of the signed bias (run.sh's bias cases)."""
+    S = R["stats"]
+    O = R.get("bias_origin") or {}
+    if not O:
+        return
+    w("## Where the signed bias comes from\n")
+    w("Three candidate causes of the offset of the wet effective states (σ + sχ + B) above the dry states of their own "
+      "path, each tested by runs that could come out either way (`run.sh`'s bias cases, per wet case W and seed):\n")
+    w("- **Dry samples at the same effective pressure** (`eff_W`): the dry test of W's path and boundary at W's "
+      "effective confinement: W's confinement plus the capillary part sχ + B of its held components (triaxial xx, zz; "
+      "simple shear yy, zz) at W's effective limit state. The limit state, not the start of loading, because the two are "
+      "compared there: a dry test holds its confinement, so its limit state has the same held effective stress as W's "
+      "(up to the wall servo's lag, the same in the dry test at the total confinement). Both values below.")
+    w("- **Fabric** (`fab_W`): W's own consolidation, wet (bridges on, isotropic to the total confinement), saved "
+      "(`Packing/Save state = final`) and sheared dry at the same effective confinement: the wet contact fabric without "
+      "the bridges. A wall box is compacted straight to that confinement with the material friction, so the loaded "
+      "fabric is kept.")
+    w("- **Distant bridges**: counted at W's effective limit state from its particle output (`distant.json`), with "
+      "their share of the capillary force and of the capillary-force stress (1/V) Σ f l⊗l/|l|, and that stress over the "
+      "effective stress (mean over p', deviator projected on the effective one over q'). Their sum bounds what they "
+      "can do to q/p (first order).\n")
+    w("Offset q_TC/(M p) − 1 of the wet effective states (triaxial uncorrected, simple shear Lade-Duncan) from the dry "
+      "states of their own path, mean over the path's wet cases, ± 95 % over the seeds:\n")
+    w("| path | own path (mean of its dry states: the table above) | at the total confinement (same-confinement dry "
+      "case) | at the effective confinement | fabric-matched (wet fabric, dry, effective confinement) |")
+    w("|---|---|---|---|---|")
+    for g in O:
+        w(f"| {g} | " + " | ".join(pm(f"bias_group/{g}/offset/{k}", 3, sign=True) for k in BIAS_REFS) + " |")
+    w("")
+    w("Per case, the same offsets and the distant bridges' bound on q/p (their stress |p|/p' + |deviator|/q' at the "
+      "limit state):\n")
+    w("| case | own path | at the total confinement | at the effective confinement | fabric-matched | distant-bridge "
+      "bound |")
+    w("|---|---|---|---|---|---|")
+    for c in R["cases"]:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        if f"{b}/offset/same_total" in S:
+            w(f"| {n} | " + " | ".join(pm(f"{b}/offset/{k}", 3, sign=True) for k in BIAS_REFS)
+              + f" | {pm(b + '/distant/eta_bound', 4)} |")
+    w("")
+    w("Per case: effective confinement, coordination at the start of loading (after consolidation; contacts only) and "
+      "the distant bridges at the limit state:\n")
+    w("| case | eff. confinement at the limit state [kPa] | at the start of loading [kPa] | coordination: wet | dry, "
+      "total conf. | dry, eff. conf. | fabric-matched | distant bridges | of all bridges | of the capillary force | of "
+      "the capillary-force stress, mean | deviator | their stress: mean/p' | deviator/q' |")
+    w("|---" * 14 + "|")
+    for c in R["cases"]:
+        n = c["name"]
+        b = f"bias_case/{n}"
+        if f"{b}/offset/same_total" not in S:
+            continue
+        w(f"| {n} | {pm(b + '/conf_eff_ls_Pa', 2, 1e-3)} | {pm(b + '/conf_eff_start_Pa', 2, 1e-3)} | "
+          + " | ".join(pm(f"{b}/coordination0/{k}", 2) for k in ("wet", "same_total", "eff", "fab")) + " | "
+          + f"{pm(b + '/distant/distant_bridges', 0)} | "
+          + " | ".join(pm(f"{b}/distant/{k}", 3) for k in ("distant_count_share", "distant_force_share",
+                                                            "distant_stress_p_share", "distant_stress_dev_share",
+                                                            "distant_p_over_peff", "distant_dev_over_qeff"))
+          + " |")
+    w("")
+
+    def frac(g, k):
+        f = O[g].get(k)
+        if not f:
+            return None
+        ci = f" ± {100 * f['ci95']:.0f}" if f.get("ci95") is not None else ""
+        zero = f.get("ci95") is not None and abs(f["fraction"]) <= f["ci95"]
+        return f"{100 * f['fraction']:.0f}{ci} %" + (" (not distinguishable from 0 at 95 %)" if zero else "")
+
+    w("What each cause explains, as a share of the offset at the total confinement (a part is the drop of the offset "
+      "from one column to the next, paired per seed, negative where the offset grows; its interval is the part's, the "
+      "denominator's scatter not included):\n")
+    for g in O:
+        tot = pm(f"bias_group/{g}/offset/same_total", 3, sign=True)
+        s = []
+        if frac(g, "confinement"):
+            s.append(f"the dry sample at the effective confinement ({pm(f'bias_group/{g}/conf_eff_ls_Pa', 2, 1e-3)} kPa "
+                     f"instead of {m(f'bias_group/{g}/conf_Pa') * 1e-3:g}) explains "
+                     f"{pm(f'bias_group/{g}/part/confinement', 3, sign=True)} of it, {frac(g, 'confinement')}")
+        if frac(g, "fabric"):
+            s.append(f"the wet fabric sheared dry at that confinement a further "
+                     f"{pm(f'bias_group/{g}/part/fabric', 3, sign=True)}, {frac(g, 'fabric')} (coordination at the start "
+                     f"of loading: wet {pm(f'bias_group/{g}/coordination0/wet', 2)}, the wet fabric dried "
+                     f"{pm(f'bias_group/{g}/coordination0/fab', 2)}, dry at the effective confinement "
+                     f"{pm(f'bias_group/{g}/coordination0/eff', 2)}, at the total "
+                     f"{pm(f'bias_group/{g}/coordination0/same_total', 2)})")
+        if frac(g, "distant_bound"):
+            s.append(f"the distant bridges ({pm(f'bias_group/{g}/distant/distant_bridges', 0)} of "
+                     f"{pm(f'bias_group/{g}/distant/bridges', 0)} bridges at the limit state, "
+                     f"{pm(f'bias_group/{g}/distant/distant_force_share', 3)} of the capillary force) carry a stress "
+                     f"of {pm(f'bias_group/{g}/distant/distant_p_over_peff', 4)} p' and "
+                     f"{pm(f'bias_group/{g}/distant/distant_dev_over_qeff', 4, sign=True)} q', so they can move q/p by "
+                     f"at most {pm(f'bias_group/{g}/distant/eta_bound', 4)}: {frac(g, 'distant_bound')} of the offset")
+            # the bias is there at every suction: the case with the fewest distant bridges says more than the mean
+            cs = [c for c in R["cases"] if c["suction"] > 0 and BIAS_GROUPS[g](c)
+                  and f"bias_case/{c['name']}/distant/eta_bound" in S]
+            if cs:
+                hi = max(cs, key=lambda c: c["suction"])
+                hn = f"bias_case/{hi['name']}"
+                s.append(f"at its highest suction ({hi['name']}) their bound is {pm(hn + '/distant/eta_bound', 4)} "
+                         f"against an offset of {pm(hn + '/offset/same_total', 3, sign=True)}")
+        w(f"- **{g}** (offset {tot} at the total confinement): " + "; ".join(s) + "; what the fabric-matched dry "
+          f"state leaves is {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}.")
+    w("")
+    sig = [(g, k) for g in O for k in ("confinement", "fabric")
+           if O[g].get(k) and O[g][k].get("ci95") is not None and abs(O[g][k]["fraction"]) > O[g][k]["ci95"]]
+    left = "; ".join(f"{g} {pm(f'bias_group/{g}/offset/fab', 3, sign=True)}" for g in O)
+    # the distant bridges at each group's highest suction: their bound over the offset there
+    ratios = []
+    for g in O:
+        cs = [c for c in R["cases"] if c["suction"] > 0 and BIAS_GROUPS[g](c)
+              and f"bias_case/{c['name']}/distant/eta_bound" in S]
+        if cs:
+            hi = max(cs, key=lambda c: c["suction"])["name"]
+            ratios.append(m(f"bias_case/{hi}/distant/eta_bound") / m(f"bias_case/{hi}/offset/same_total"))
+    dist = (f"the distant bridges' bound at each path's highest suction is at most {100 * max(ratios):.0f} % of the "
+            "offset there" if ratios else "the distant bridges were not measured")
+    if sig:
+        w("Parts that differ from 0 at 95 %: " + ", ".join(f"{k} in {g} ({100 * O[g][k]['fraction']:.0f} %)"
+                                                        for g, k in sig)
+          + f". The fabric-matched dry states still leave: {left}.\n")
+    else:
+        w(f"No part of the effective confinement or of the fabric differs from 0 at 95 % in any path, and {dist}"
+          + (": the three causes tested do not explain the bias" if ratios and max(ratios) < 0.5 else "")
+          + f". The fabric-matched dry states still leave: {left}.\n")
 
 
 def write_report(a, R, cases0, cmp_res):
@@ -878,6 +1116,8 @@ def write_report(a, R, cases0, cmp_res):
           f"{pm(f'rms/effective_M/{k}/offset')} | {pm(f'rms/effective/{k}/offset_path')} | {pm(f'env/{k}/dry_rms')} |")
     w("")
 
+    write_bias_origin(w, R, pm, m)
+
     w("## The interface term M along the paths\n")
     w("Mean part of M (the interface term the study leaves out of σ + sχ + B) over the mean of s·χ and over the "
       f"effective mean stress p' (of σ + sχ + B), in the first {100 * R['tolerances']['start_window']:.0f} % of the "
@@ -928,8 +1168,11 @@ def write_report(a, R, cases0, cmp_res):
                   for gname in ("wall triaxial 10 kPa", "wall triaxial 5 kPa", "periodic simple shear 10 kPa")
                   if f"bias/{gname}/effective/lade_duncan/offset_path" in S)
       + ". The wet effective states are stronger than the dry ones of the same path by a few per cent: a signed bias, "
-      "not scatter. Where it comes from (fabric, distant bridges, dry samples at the same effective pressure) is not "
-      "tested here.")
+      "not scatter. "
+      + ("Where it comes from: see 'Where the signed bias comes from' above (dry samples at the effective confinement, "
+         "the wet fabric sheared dry, the distant bridges)." if R.get("bias_origin") else
+         "Where it comes from (fabric, distant bridges, dry samples at the same effective pressure) is not tested in "
+         "this run (run.sh's bias cases were not run)."))
     w("- Trend misses by the tolerance: a step of a trend smaller than the tolerance counts as a miss; the values are in "
       "the table.\n")
     w("Removed from the former list, because they pass for nearly any bridge model: 'initial S_r falls with suction' "
@@ -951,7 +1194,9 @@ def write_report(a, R, cases0, cmp_res):
               f"average (1 min) {i.get('loadavg_start', '?')} before and {i.get('loadavg_end', '?')} after (1 = one core "
               "busy; CPU/wall is the share of a core the run got).")
     w(f"- CPU time of the cases of one seed: {pm('time/cpu_cases_s', 0, unit=' s')} (dry {pm('time/cpu_dry_s', 0, unit=' s')}, "
-      f"wet {pm('time/cpu_wet_s', 0, unit=' s')}); packing {pm('time/cpu_packing_s', 0, unit=' s')}.")
+      f"wet {pm('time/cpu_wet_s', 0, unit=' s')}); packing {pm('time/cpu_packing_s', 0, unit=' s')}"
+      + (f"; the bias cases (eff_, fab_ with their wet consolidations; not in the seed totals above) "
+         f"{pm('time/cpu_bias_s', 0, unit=' s')}" if "time/cpu_bias_s" in S else "") + ".")
     cmp_cpu = cmp_res.get("cpu_time_cases_s") if cmp_res else None
     if cmp_res and cmp_cpu and cmp_res.get("processor") != R.get("processor"):
         w(f"- {R['study']['spheres']} spheres (`--full`): not estimated here. The CPU times of the two sizes are not "
@@ -995,10 +1240,13 @@ def write_report(a, R, cases0, cmp_res):
 
     w("## Files\n")
     w("`results.json`: `stats` (every quantity, keyed `case/NAME/...` per case, `env/CRITERION/...` for the dry "
-      "envelope, `dry_path/...`, `bias/PATH/MEASURE/CRITERION/offset[_path]`, `rms/...`, `wall_box/...`, `packing/...`, "
+      "envelope, `dry_path/...`, `bias/PATH/MEASURE/CRITERION/offset[_path]`, "
+      "`bias_case/W/...` and `bias_group/PATH/...` (the bias cases: `offset/{own_path,same_total,eff,fab}`, "
+      "`part/{confinement,fabric}`, `conf_eff_{ls,start}_Pa`, `coordination0/...`, `distant/...`), `rms/...`, `wall_box/...`, `packing/...`, "
       "`time/...` [s]; each {`mean`, `ci95` (half-width of the 95 % interval of the mean), `n`, `values` (one per seed)}; "
       "stresses [Pa], angles [°], S_r [%], offsets q_TC/(M p) − 1 [-]), `checks` ({name, pass, detail, tolerance}), "
-      "`parameters` (from the cases' used.prm), `study` (the paper's numbers), `tolerances`, `run_info` (run.sh's "
+      "`bias_origin` (per path: each part's fraction of the offset at the total confinement and its interval), "
+      "`bias_cases` (run.sh's bias cases, seed 1's confinement), `parameters` (from the cases' used.prm), `study` (the paper's numbers), `tolerances`, `run_info` (run.sh's "
       "run_info.txt per seed), `figures`, and the former single-seed keys (`friction_angle_deg`, `rms_*`, "
       "`initial_Sr_percent`, ...: seed means) for `--compare`.\n")
     w("## Figures\n")
