@@ -200,13 +200,32 @@ class Cell
   /// the effects' accumulators); the servo steps under stress control (every
   /// servo_interval-th) are measured at the stress level only (per-effect
   /// Love-Weber stresses, counts, unbalanced force: what the servo needs).
-  /// Throws DivergenceError on a non-finite state.
+  /// In a scene without accumulators (Pair::has_accumulators false: dry,
+  /// rolling) the two measures are the same numbers, so the last step is
+  /// measured at the stress level (the vectorised kernels, bit for bit the
+  /// scalar loop's sums). Throws DivergenceError on a non-finite state.
   void step(std::uint64_t n = 1);
   /// Advance until `stop(measure)` returns true, measuring every `every`
-  /// steps, at most max_steps; returns the steps done.
+  /// steps, at most max_steps; returns the steps done. The steps and every
+  /// result are those of step(every) repeated with the stop test after each,
+  /// bit for bit; only the cost differs: a check step is measured at the
+  /// stress level (all that `stop` may read: the measure and the per-effect
+  /// stresses, not the accumulators) and, when `stop` holds or the budget is
+  /// spent, taken again fully measured from a copy of the state before it
+  /// (the effects' accumulators then are those of the last step, as after
+  /// step(n)). Scenes with positional body effects (walls) measure every
+  /// check step fully (their parameters move with the step, not copied).
   std::uint64_t run_until(const std::function<bool(const CellMeasure &)> &stop,
                           std::uint64_t every,
                           std::uint64_t max_steps);
+  /// step(n) followed by stop(measure()), returned; the last step is a check
+  /// step as in run_until: fully measured (the accumulators) when `stop` holds
+  /// or `full` is true, otherwise at the stress level (the accumulators stay
+  /// those of an earlier fully measured step until the next one: for a
+  /// caller that goes on stepping, e.g. a relaxation after an imposition).
+  bool step_and_check(std::uint64_t n,
+                      const std::function<bool(const CellMeasure &)> &stop,
+                      bool full);
   /// Force a measured step now (a normal step whose forces are measured).
   const CellMeasure &measure_step();
   /// run_until with FIRE (micro/relaxation.h) after every step: the same
@@ -468,6 +487,32 @@ class Cell
   void store_measure(const PairTotals &tot, const IntegrationTotals &it);
   /// One step of step(n): `last` fully measured, servo steps measured.
   void advance(bool last, bool servoed);
+  /// A fully measured step: step_impl<true, true>, or <true, false> where
+  /// the scene has no accumulators (the same numbers, see step).
+  void full_step();
+  /// What a check step changes, copied before it (check_step).
+  struct CheckCopy
+  {
+    std::vector<Sphere> spheres;
+    std::vector<PairEntry> pairs;
+    PeriodicCell cell;
+    Mat3 L      = Mat3::Zero();
+    Mat3 strain = Mat3::Zero();
+    double dt = 0, time = 0;
+    std::uint64_t step = 0;
+  };
+  /// The last step before a stop test (run_until, relax_fire,
+  /// step_and_check), then `after()` (relax_fire: the FIRE update; it must
+  /// be repeatable: called again after a retake), then the test; returns its
+  /// result. Measured at the stress level; when the test holds, the state
+  /// is put back from `copy` and the step (and after()) taken again fully
+  /// measured. `full`: fully measured at once (the last step of a budget).
+  template <typename After>
+  bool check_step(const std::function<bool(const CellMeasure &)> &stop,
+                  bool servoed,
+                  bool full,
+                  CheckCopy &copy,
+                  After &&after);
   void servo();
   /// FIRE after a step (micro/relaxation.h): power, mixing or freeze.
   struct FireState

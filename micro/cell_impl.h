@@ -909,13 +909,25 @@ void Cell<S>::servo()
 }
 
 template <typename S>
+void Cell<S>::full_step()
+{
+  // without accumulators the full measure adds nothing to the stress-level
+  // one, whose sums the kernels make bit for bit as the scalar loop
+  // (tests/unit/micro_dem_simd_kernels.cc)
+  if constexpr (Pair::has_accumulators)
+    step_impl<true, true>();
+  else
+    step_impl<true, false>();
+}
+
+template <typename S>
 void Cell<S>::advance(const bool last, const bool servoed)
 {
   if (need_rebuild_)
     rebuild();
   if (last)
   {
-    step_impl<true, true>();
+    full_step();
     if (servoed)
       servo();
   }
@@ -934,6 +946,77 @@ void Cell<S>::step(std::uint64_t n)
   const bool servoed = control_.any_stress_controlled();
   for (std::uint64_t k = 0; k < n; ++k)
     advance(k + 1 == n, servoed);
+}
+
+template <typename S>
+template <typename After>
+bool Cell<S>::check_step(const std::function<bool(const CellMeasure &)> &stop,
+                         const bool servoed,
+                         const bool full,
+                         CheckCopy &copy,
+                         After &&after)
+{
+  if (need_rebuild_)
+    rebuild(); // before the copy: the retake starts from the rebuilt lists
+  // Fully measured at once: nothing to save (no accumulators: full_step is
+  // the stress-level step), the budget's last step, or walls (Body
+  // parameters that move with the step, not in the copy).
+  if (!Pair::has_accumulators || Body::positional || full)
+  {
+    full_step();
+    if (servoed)
+      servo();
+    after();
+    return stop(measure_);
+  }
+  // What the step changes (wrench_, the measures, K_ and the accumulators it
+  // rewrites from scratch; x_build_ and the lists only rebuild changes).
+  copy.spheres.assign(spheres_.begin(), spheres_.end());
+  copy.pairs.assign(pairs_.begin(), pairs_.end());
+  copy.cell   = cell_;
+  copy.L      = L_;
+  copy.strain = strain_;
+  copy.dt     = dt_;
+  copy.time   = time_;
+  copy.step   = step_;
+  step_impl<true, false>();
+  if (servoed)
+    servo();
+  after();
+  if (!stop(measure_))
+    return false;
+  // The test holds: the step again from the copy, fully measured. The same
+  // trajectory (the full and the stress-level steps are bit for bit the
+  // same motion and stresses), so the same measure and the same decision;
+  // stop is not called twice (a caller's test may count its calls).
+  spheres_.assign(copy.spheres.begin(), copy.spheres.end());
+  pairs_.assign(copy.pairs.begin(), copy.pairs.end());
+  cell_         = copy.cell;
+  L_            = copy.L;
+  strain_       = copy.strain;
+  dt_           = copy.dt;
+  time_         = copy.time;
+  step_         = copy.step;
+  need_rebuild_ = false; // as after the rebuild above
+  step_impl<true, true>();
+  if (servoed)
+    servo();
+  after();
+  return true;
+}
+
+template <typename S>
+bool Cell<S>::step_and_check(const std::uint64_t n,
+                             const std::function<bool(const CellMeasure &)> &stop,
+                             const bool full)
+{
+  const bool servoed = control_.any_stress_controlled();
+  if (n == 0)
+    return stop(measure_);
+  for (std::uint64_t k = 0; k + 1 < n; ++k)
+    advance(false, servoed);
+  CheckCopy copy;
+  return check_step(stop, servoed, full, copy, [] {});
 }
 
 template <typename S>
@@ -1005,18 +1088,30 @@ std::uint64_t Cell<S>::relax_fire(const std::function<bool(const CellMeasure &)>
   FireState st;
   st.alpha           = fire.alpha_start;
   std::uint64_t done = 0;
+  CheckCopy copy;
   try
   {
     while (done < max_steps)
     {
       const std::uint64_t n = std::min(every, max_steps - done);
-      for (std::uint64_t k = 0; k < n; ++k)
+      for (std::uint64_t k = 0; k + 1 < n; ++k)
       {
-        advance(k + 1 == n, false);
+        advance(false, false);
         fire_update(fire, dt0, st);
       }
       done += n;
-      if (stop(measure_))
+      // the FIRE state before the check step: a retake updates from it again
+      // (dt_ is in the copy)
+      const FireState before = st;
+      if (check_step(stop,
+                     false,
+                     done >= max_steps,
+                     copy,
+                     [&]
+                     {
+                       st = before;
+                       fire_update(fire, dt0, st);
+                     }))
         break;
     }
   }
@@ -1034,7 +1129,7 @@ const CellMeasure &Cell<S>::measure_step()
 {
   if (need_rebuild_)
     rebuild();
-  step_impl<true, true>();
+  full_step();
   if (control_.any_stress_controlled())
     servo();
   return measure_;
@@ -1046,13 +1141,16 @@ std::uint64_t Cell<S>::run_until(const std::function<bool(const CellMeasure &)> 
                                  std::uint64_t max_steps)
 {
   every              = std::max<std::uint64_t>(every, 1);
+  const bool servoed = control_.any_stress_controlled();
   std::uint64_t done = 0;
+  CheckCopy copy;
   while (done < max_steps)
   {
     const std::uint64_t n = std::min(every, max_steps - done);
-    step(n);
+    for (std::uint64_t k = 0; k + 1 < n; ++k)
+      advance(false, servoed);
     done += n;
-    if (stop(measure_))
+    if (check_step(stop, servoed, done >= max_steps, copy, [] {}))
       break;
   }
   return done;

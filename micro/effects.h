@@ -444,6 +444,11 @@ struct PairModel
                 "save_accumulator and load_accumulator (micro/effects.h)");
   /// Whether some effect adds a couple (micro/effects.h, "A couple").
   static constexpr bool has_torque = (false || ... || detail::carries_torque<Effects>());
+  /// Whether some effect has an Accumulator: only then does a fully measured
+  /// step give more than a step measured at the stress level (Cell's check
+  /// steps, micro/cell_impl.h).
+  static constexpr bool has_accumulators =
+      (false || ... || detail::has_accumulate<Effects>::value);
 
   /// The share of the stress of effect k (micro/effects.h, stress_share).
   static constexpr std::array<StressShare, size> shares = {

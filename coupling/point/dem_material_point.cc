@@ -98,12 +98,7 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
     }
     const std::uint64_t n =
         std::max<std::uint64_t>(1, static_cast<std::uint64_t>(n_real));
-    const Mat3 L = velocity_gradient(d_eps, static_cast<double>(n) * dt);
-    cell.set_control(micro::BoundaryControl::strain_rate(L));
-    cell.step(n);
-    cell.set_control(micro::BoundaryControl::strain_rate(Mat3::Zero()));
-    r.strain_steps   = n;
-    r.strain_rate    = micro::sym(L).norm();
+    const Mat3 L     = velocity_gradient(d_eps, static_cast<double>(n) * dt);
     const double tol = c.unbalanced_tolerance;
     // a cell without any pair force (no contact, no bridge) has nothing to
     // relax (stress 0, free flight): stop at once instead of spending the
@@ -111,7 +106,15 @@ RunReport impose_and_relax(micro::Cell<Scene> &cell,
     // overlaps only), so a wet cell relaxes until they are gone or balanced
     auto stop = [tol](const micro::CellMeasure &m)
     { return m.unbalanced < tol || m.interactions == 0; };
-    if (!stop(cell.measure()))
+    cell.set_control(micro::BoundaryControl::strain_rate(L));
+    // step(n) and the stop test; the last step is fully measured (the
+    // bridges' accumulators) only if no relaxation follows it, otherwise
+    // the relaxation's last step is (micro::Cell::step_and_check)
+    const bool stopped = cell.step_and_check(n, stop, c.max_relaxation_steps == 0);
+    cell.set_control(micro::BoundaryControl::strain_rate(Mat3::Zero()));
+    r.strain_steps = n;
+    r.strain_rate  = micro::sym(L).norm();
+    if (!stopped)
       r.relaxation_steps =
           c.relaxation == RelaxationMethod::fire
               ? cell.relax_fire(stop, c.check_interval, c.max_relaxation_steps, c.fire)

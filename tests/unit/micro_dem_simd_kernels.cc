@@ -6,7 +6,9 @@
 // (kn from E and radii, constant kn), and the wet scene (table bridges at
 // 10 kPa suction: bridges form, stretch to a distance and break).
 // The same under the stress servo on all 9 components (servo steps measured
-// at the stress level: stresses per effect, servo stiffness, counts).
+// at the stress level: stresses per effect, servo stiffness, counts), and
+// the measures of run_until's check steps (measured at the stress level:
+// unbalanced force ratio, kinetic energy, counts, stress).
 // Reference: the scalar loops (the code every physics test verified before
 // the kernels existed). Tolerance: none, bit for bit (==) on every position,
 // velocity, spin, tangential spring and stress component, since the kernels
@@ -26,7 +28,7 @@ namespace
 {
 struct Trace
 {
-  std::vector<double> x, v, w, spring, stress, bridge;
+  std::vector<double> x, v, w, spring, stress, bridge, checks;
   std::size_t pairs = 0, touching = 0, sliding = 0, bridges = 0, distant = 0;
   std::uint64_t rebuilds = 0;
 };
@@ -108,6 +110,29 @@ Trace run(const Packing &p, const LinearContact::Params &c, bool kernel, Drive d
       t.distant += a.distant_bridges;
     }
   }
+  // The check steps of run_until (measured at the stress level: with the
+  // kernels when on; the last one, the budget's end, fully measured): every
+  // number of the measure a stop test may read, so that a test decides the
+  // same as on a fully measured scalar step (micro/cell_impl.h, check_step)
+  cell.run_until(
+      [&t](const CellMeasure &m)
+      {
+        for (const double q : {m.unbalanced,
+                               m.kinetic_energy,
+                               static_cast<double>(m.contacts),
+                               static_cast<double>(m.interactions),
+                               m.coordination,
+                               m.porosity,
+                               m.inertial_number,
+                               m.time,
+                               static_cast<double>(m.step)})
+          t.checks.push_back(q);
+        for (int i = 0; i < 9; ++i)
+          t.checks.push_back(m.stress(i));
+        return false;
+      },
+      10,
+      100);
   simd::set_enabled(true);
   for (const Sphere &s : cell.spheres())
     for (int k = 0; k < 3; ++k)
@@ -179,6 +204,8 @@ void compare(const LinearContact::Params &c, Drive drive = {})
   expect_same(vec.spring, scal.spring, "spring");
   expect_same(vec.stress, scal.stress, "stress");
   expect_same(vec.bridge, scal.bridge, "bridge state");
+  expect_same(vec.checks, scal.checks, "check-step measure");
+  EXPECT_EQ(scal.checks.size(), 10u * 18u);
   EXPECT_EQ(vec.bridges, scal.bridges);
   EXPECT_EQ(vec.distant, scal.distant);
   if constexpr (std::is_same_v<CellT, WetCell>)
