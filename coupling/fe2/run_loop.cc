@@ -338,6 +338,10 @@ class Fe2Run
   void run_strength_reduction(macro::LoadStage st);
   void run_load_control();
   void run_suction_change();
+  macro::StageResult run_suction_gravity();
+  macro::StageResult run_suction_stage();
+  void read_suction_limit(const macro::StageResult &r);
+  void record_failure_state();
   void suction_reference();
   void suction_reference_cells();
   // analytic references and the summary
@@ -931,13 +935,41 @@ void Fe2Run<dim>::run_load_control()
     slope_reference();
 }
 
-/// Loading/Type = suction change (a slope): gravity to 1 at the initial
-/// suction field, then the suction stage (LoadingParameters::suction_change_at)
-/// in lambda from 0 to 1; its collapse is read from the largest displacement
-/// since the stage began (macro::find_collapse), the suction at failure is
-/// the field's at y = 0 at the last lambda that stood.
+/// Loading/Type = suction change (a slope), in its steps: gravity to 1 at the
+/// initial suction field (run_suction_gravity), then the suction stage
+/// (LoadingParameters::suction_change_at) in lambda from 0 to 1
+/// (run_suction_stage); its collapse is read from the displacement since the
+/// stage began (read_suction_limit), the suction at failure is the field's at
+/// y = 0 at the last lambda that stood, with the points' S_r and unit weight
+/// there (record_failure_state); then the analytic reference.
 template <int dim>
 void Fe2Run<dim>::run_suction_change()
+{
+  const auto gravity    = run_suction_gravity();
+  res.steps             = gravity.steps;
+  res.newton_iterations = gravity.newton_iterations;
+  const auto r          = run_suction_stage();
+  res.steps += r.steps;
+  res.newton_iterations += r.newton_iterations;
+  res.message         = r.message;
+  res.band_to_surface = last.band_to_surface;
+  read_suction_limit(r);
+  record_failure_state();
+  if (m.slope_angle >= 90.0 &&
+      ld.suction_distribution == macro::SuctionDistribution::uniform &&
+      ld.suction_change == macro::SuctionChange::uniform)
+  {
+    if (p.dem.fidelity == Fidelity::full)
+      suction_reference_cells();
+    else
+      suction_reference();
+  }
+}
+
+/// The gravity stage of a suction change (the slope must stand under its own
+/// weight), then the state the suction stage is measured from.
+template <int dim>
+macro::StageResult Fe2Run<dim>::run_suction_gravity()
 {
   if (!mc || footing)
     throw std::runtime_error("fe2: Loading/Type = suction change needs Macro/Geometry = "
@@ -955,9 +987,7 @@ void Fe2Run<dim>::run_suction_change()
   g.control              = ctl;
   g.control.initial_step = g.control.max_step = 0.25;
   stage_end                                   = 1.0;
-  auto r                                      = run_stage(0, g);
-  res.steps                                   = r.steps;
-  res.newton_iterations                       = r.newton_iterations;
+  const auto r                                = run_stage(0, g);
   // a last gravity step that did not come to rest (explicit dynamics with a
   // motion hold) reaches the stage's end but does not stand either
   if (!r.reached_end || r.did_not_rest)
@@ -971,7 +1001,13 @@ void Fe2Run<dim>::run_suction_change()
   std::tie(stage_start_saturation, stage_start_weight) =
       mean_point_saturation_and_weight();
   suction_stage = true;
+  return r;
+}
 
+/// The suction stage: lambda from 0 to 1 at full gravity.
+template <int dim>
+macro::StageResult Fe2Run<dim>::run_suction_stage()
+{
   macro::LoadStage st;
   st.name                                = "suction";
   st.gravity                             = [](double) { return 1.0; };
@@ -987,11 +1023,15 @@ void Fe2Run<dim>::run_suction_change()
   // first step from 100 kPa "ran away" at 1.5 times it, 0.76 mm in 600 time
   // steps)
   st.motion_reference = problem->largest_loading_speed();
-  r                   = run_stage(1, st);
-  res.steps += r.steps;
-  res.newton_iterations += r.newton_iterations;
-  res.message         = r.message;
-  res.band_to_surface = last.band_to_surface;
+  return run_stage(1, st);
+}
+
+/// The limit of the suction stage from its curve rows: a motion that did not
+/// come to rest, a collapse by the rate rule, or no equilibrium with a band
+/// of failed points to the surface; else the last load factor that stood.
+template <int dim>
+void Fe2Run<dim>::read_suction_limit(const macro::StageResult &r)
+{
   // The collapse rule on the displacement against the change of the mean
   // suction stress of the points, |p_s,mean - p_s,mean(start)| (the load the
   // stage puts on the skeleton), not against lambda: a water table or a
@@ -1065,33 +1105,30 @@ void Fe2Run<dim>::run_suction_change()
                                " (no band of failed points from the base to the "
                                "surface: not counted as a collapse)";
   }
-  res.limit_detected  = res.limit_kind != Fe2LimitKind::none;
-  res.failure_suction = ld.suction_change_at(0.0, res.limit_load_factor, rho_w);
-  {
-    // the points' mean S_r and gamma at the failure suction (its curve row;
-    // the stage's start when it failed in its first step)
-    const std::vector<double> srs =
-        curve_values(curve.str(), "suction", "mean_degree_of_saturation");
-    const std::vector<double> gws =
-        curve_values(curve.str(), "suction", "mean_unit_weight_N_m3");
-    saturation_at_failure      = stage_start_saturation;
-    res.unit_weight_at_failure = stage_start_weight;
-    for (std::size_t j = 0; j < lambdas.size(); ++j)
-      if (std::abs(lambdas[j] - res.limit_load_factor) < 1e-12)
-      {
-        saturation_at_failure      = srs[j];
-        res.unit_weight_at_failure = gws[j];
-      }
-  }
-  if (m.slope_angle >= 90.0 &&
-      ld.suction_distribution == macro::SuctionDistribution::uniform &&
-      ld.suction_change == macro::SuctionChange::uniform)
-  {
-    if (p.dem.fidelity == Fidelity::full)
-      suction_reference_cells();
-    else
-      suction_reference();
-  }
+  res.limit_detected = res.limit_kind != Fe2LimitKind::none;
+}
+
+/// The suction at failure (the field's at y = 0), and the points' mean S_r
+/// and gamma there (its curve row; the stage's start when it failed in its
+/// first step).
+template <int dim>
+void Fe2Run<dim>::record_failure_state()
+{
+  res.failure_suction =
+      ld.suction_change_at(0.0, res.limit_load_factor, mat.water_density);
+  const std::vector<double> lambdas = curve_values(curve.str(), "suction", "load_factor");
+  const std::vector<double> srs =
+      curve_values(curve.str(), "suction", "mean_degree_of_saturation");
+  const std::vector<double> gws =
+      curve_values(curve.str(), "suction", "mean_unit_weight_N_m3");
+  saturation_at_failure      = stage_start_saturation;
+  res.unit_weight_at_failure = stage_start_weight;
+  for (std::size_t j = 0; j < lambdas.size(); ++j)
+    if (std::abs(lambdas[j] - res.limit_load_factor) < 1e-12)
+    {
+      saturation_at_failure      = srs[j];
+      res.unit_weight_at_failure = gws[j];
+    }
 }
 
 /// The mean S_r and unit weight of the Gauss points (collective).

@@ -243,18 +243,14 @@ void write_checkpoint(const std::string &file,
   f.commit();
 }
 
-template <int dim>
-RunState read_checkpoint(const std::string &file,
-                         macro::Problem<dim> &problem,
-                         const std::string &fingerprint)
+namespace
 {
-  const MPI_Comm comm            = problem.communicator();
-  const auto &dh                 = problem.dof_handler();
-  const unsigned int n_dofs_cell = dh.get_fe().n_dofs_per_cell();
-  const unsigned int n_q         = problem.quadrature().size();
-  const auto f                   = h5::File::open(file, kind, comm);
-  check_identity(f, fingerprint);
-  auto expect = [&](const char *name, double want)
+/// The mesh and discretisation of the file are those of this run (else fails).
+template <int dim>
+void check_layout(const h5::File &f, macro::Problem<dim> &problem)
+{
+  const auto &dh = problem.dof_handler();
+  auto expect    = [&](const char *name, double want)
   {
     const double got = f.number_attribute(name);
     if (got != want)
@@ -268,9 +264,24 @@ RunState read_checkpoint(const std::string &file,
   expect("fe_degree", dh.get_fe().degree);
   expect("n_active_cells", double(problem.triangulation().n_global_active_cells()));
   expect("n_dofs", double(dh.n_dofs()));
-  expect("quadrature_points_per_cell", n_q);
+  expect("quadrature_points_per_cell", problem.quadrature().size());
+}
 
-  // File row of every cell id; this rank's rows span [lo, hi].
+/// This rank's cells with their file rows, and the span [lo, lo + n_rows) of
+/// rows they lie in (one contiguous block to read).
+template <int dim>
+struct OwnedRows
+{
+  std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, hsize_t>> cells;
+  hsize_t lo     = 0;
+  hsize_t n_rows = 0;
+};
+
+/// Finds the file row of every locally owned cell by its id (fails on all
+/// ranks if a cell is not in the file).
+template <int dim>
+OwnedRows<dim> locate_rows(const h5::File &f, macro::Problem<dim> &problem)
+{
   const auto mesh = f.group("mesh");
   std::vector<hsize_t> id_dims;
   const auto ids    = mesh.template read<unsigned int>("cell_id", &id_dims);
@@ -285,10 +296,10 @@ RunState read_checkpoint(const std::string &file,
     std::copy(ids.begin() + r * w, ids.begin() + (r + 1) * w, b.begin());
     row_of[b] = r;
   }
-  std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, hsize_t>> mine;
+  OwnedRows<dim> rows;
   hsize_t lo = n_c, hi = 0;
   std::string error;
-  for (const auto &cell : dh.active_cell_iterators())
+  for (const auto &cell : problem.dof_handler().active_cell_iterators())
     if (cell->is_locally_owned() && error.empty())
     {
       const auto it = row_of.find(cell->id().template to_binary<dim>());
@@ -300,34 +311,58 @@ RunState read_checkpoint(const std::string &file,
         error = os.str();
         break;
       }
-      mine.emplace_back(cell, it->second);
+      rows.cells.emplace_back(cell, it->second);
       lo = std::min(lo, it->second);
       hi = std::max(hi, it->second);
     }
-  collective_fail(f, error, comm);
-  const hsize_t n_rows = mine.empty() ? 0 : hi - lo + 1;
-  if (mine.empty())
-    lo = 0;
+  collective_fail(f, error, problem.communicator());
+  rows.n_rows = rows.cells.empty() ? 0 : hi - lo + 1;
+  rows.lo     = rows.cells.empty() ? 0 : lo;
+  return rows;
+}
 
+/// The file's rows [lo, lo + n_rows) of the cell and point datasets.
+struct CellBlocks
+{
+  std::vector<double> dofs;
+  /// explicit dynamics: absent in checkpoints written before Dec 25, 2026,
+  /// whose explicit stages continue from rest
+  bool has_dynamics = false;
+  std::vector<double> velocity, mass;
+  /// start of each point's record in /points/state (all points of the file)
+  std::vector<unsigned long long> offset;
+  /// the first entry of /points/state read, and the entries from there
+  hsize_t s0 = 0;
+  std::vector<double> state;
+  std::vector<unsigned char> failed;
+};
+
+/// Reads this rank's block of rows, checking each dataset's shape.
+CellBlocks read_blocks(const h5::File &f,
+                       const std::string &file,
+                       MPI_Comm comm,
+                       const hsize_t lo,
+                       const hsize_t n_rows,
+                       const hsize_t n_c,
+                       const unsigned int n_dofs_cell,
+                       const unsigned int n_q)
+{
+  CellBlocks b;
   const auto sol = f.group("solution");
   if (sol.dims("cell_dofs") != std::vector<hsize_t>{n_c, n_dofs_cell})
     f.fail("dataset /solution/cell_dofs is not cells x dofs per cell");
-  const auto dofs =
-      sol.template read_block<double>("cell_dofs", {lo, 0}, {n_rows, n_dofs_cell});
-  // explicit dynamics: absent in checkpoints written before Dec 25, 2026,
-  // whose explicit stages continue from rest
-  const bool has_dynamics = f.exists("dynamics");
-  std::vector<double> velocity, mass;
-  if (has_dynamics)
+  b.dofs = sol.template read_block<double>("cell_dofs", {lo, 0}, {n_rows, n_dofs_cell});
+  b.has_dynamics = f.exists("dynamics");
+  if (b.has_dynamics)
   {
     const auto dyn = f.group("dynamics");
     for (const char *name : {"cell_velocity", "cell_mass"})
       if (dyn.dims(name) != std::vector<hsize_t>{n_c, n_dofs_cell})
         f.fail(std::string("dataset /dynamics/") + name +
                " is not cells x dofs per cell");
-    velocity =
+    b.velocity =
         dyn.template read_block<double>("cell_velocity", {lo, 0}, {n_rows, n_dofs_cell});
-    mass = dyn.template read_block<double>("cell_mass", {lo, 0}, {n_rows, n_dofs_cell});
+    b.mass = dyn.template read_block<double>("cell_mass", {lo, 0}, {n_rows, n_dofs_cell});
   }
   else if (Utilities::MPI::this_mpi_process(comm) == 0)
     std::cerr << "fe2: warning: checkpoint " << file
@@ -338,39 +373,68 @@ RunState read_checkpoint(const std::string &file,
   const auto lengths = pts.template read<unsigned long long>("length", &ld);
   if (ld != std::vector<hsize_t>{n_c, n_q})
     f.fail("dataset /points/length is not cells x quadrature points");
-  std::vector<unsigned long long> offset(n_c * n_q + 1, 0);
+  b.offset.assign(n_c * n_q + 1, 0);
   for (std::size_t k = 0; k < lengths.size(); ++k)
-    offset[k + 1] = offset[k] + lengths[k];
-  if (pts.dims("state") != std::vector<hsize_t>{offset.back()})
+    b.offset[k + 1] = b.offset[k] + lengths[k];
+  if (pts.dims("state") != std::vector<hsize_t>{b.offset.back()})
     f.fail("dataset /points/state does not hold the lengths of /points/length");
-  const hsize_t s0 = offset[lo * n_q], s1 = offset[(lo + n_rows) * n_q];
-  const auto state = pts.template read_block<double>("state", {s0}, {s1 - s0});
-  const auto failed =
-      pts.template read_block<unsigned char>("was_failed", {lo, 0}, {n_rows, n_q});
+  b.s0             = b.offset[lo * n_q];
+  const hsize_t s1 = b.offset[(lo + n_rows) * n_q];
+  b.state          = pts.template read_block<double>("state", {b.s0}, {s1 - b.s0});
+  b.failed = pts.template read_block<unsigned char>("was_failed", {lo, 0}, {n_rows, n_q});
+  return b;
+}
 
-  macro::LA::MPI::Vector u(dh.locally_owned_dofs(), comm), v(u), m(u);
+/// The displacement and the explicit dynamics' velocity and mass, rebuilt.
+struct RestoredFields
+{
+  RestoredFields(const IndexSet &owned, MPI_Comm comm)
+      : u(owned, comm)
+      , v(u)
+      , m(u)
+  {
+  }
+  macro::LA::MPI::Vector u, v, m;
+};
+
+/// Puts the blocks into this rank's degrees of freedom and points: their
+/// state records and failure flags (fails on all ranks if a point refuses
+/// its record).
+template <int dim>
+RestoredFields scatter_blocks(const h5::File &f,
+                              macro::Problem<dim> &problem,
+                              const OwnedRows<dim> &rows,
+                              const CellBlocks &b)
+{
+  const MPI_Comm comm            = problem.communicator();
+  const auto &dh                 = problem.dof_handler();
+  const unsigned int n_dofs_cell = dh.get_fe().n_dofs_per_cell();
+  const unsigned int n_q         = problem.quadrature().size();
+  const hsize_t lo               = rows.lo;
+  RestoredFields x(dh.locally_owned_dofs(), comm);
   std::vector<types::global_dof_index> idx(n_dofs_cell);
   std::vector<double> saved;
-  for (const auto &[cell, row] : mine)
+  std::string error;
+  for (const auto &[cell, row] : rows.cells)
   {
     cell->get_dof_indices(idx);
     for (unsigned int i = 0; i < n_dofs_cell; ++i)
-      if (u.in_local_range(idx[i]))
+      if (x.u.in_local_range(idx[i]))
       {
         const std::size_t at = (row - lo) * n_dofs_cell + i;
-        u[idx[i]]            = dofs[at];
-        if (has_dynamics)
+        x.u[idx[i]]          = b.dofs[at];
+        if (b.has_dynamics)
         {
-          v[idx[i]] = velocity[at];
-          m[idx[i]] = mass[at];
+          x.v[idx[i]] = b.velocity[at];
+          x.m[idx[i]] = b.mass[at];
         }
       }
     const auto data = problem.point_data(cell);
     for (unsigned int q = 0; q < n_q; ++q)
     {
       const std::size_t k = row * n_q + q;
-      saved.assign(state.begin() + (offset[k] - s0),
-                   state.begin() + (offset[k + 1] - s0));
+      saved.assign(b.state.begin() + (b.offset[k] - b.s0),
+                   b.state.begin() + (b.offset[k + 1] - b.s0));
       try
       {
         data[q]->point->load(saved);
@@ -382,14 +446,24 @@ RunState read_checkpoint(const std::string &file,
         if (error.empty())
           error = os.str();
       }
-      data[q]->was_failed = failed[(row - lo) * n_q + q] != 0;
+      data[q]->was_failed = b.failed[(row - lo) * n_q + q] != 0;
     }
   }
-  u.compress(VectorOperation::insert);
-  v.compress(VectorOperation::insert);
-  m.compress(VectorOperation::insert);
+  x.u.compress(VectorOperation::insert);
+  x.v.compress(VectorOperation::insert);
+  x.m.compress(VectorOperation::insert);
   collective_fail(f, error, comm);
+  return x;
+}
 
+/// Reads the run state, restores the problem's fields, step, reaction and
+/// explicit dynamics, and its list of fields outputs.
+template <int dim>
+RunState restore_run(const h5::File &f,
+                     macro::Problem<dim> &problem,
+                     const RestoredFields &x,
+                     const bool has_dynamics)
+{
   RunState s;
   const auto load = f.group("load");
   visit_scalars(s,
@@ -400,14 +474,14 @@ RunState read_checkpoint(const std::string &file,
   s.curve                      = load.read_string("curve");
   if (load.exists("driver_counters"))
     s.driver_counters = load.template read<double>("driver_counters");
-  problem.restore(u,
+  problem.restore(x.u,
                   static_cast<unsigned int>(load.number_attribute("global_step")),
                   load.number_attribute("reaction"));
   if (has_dynamics)
   {
     const auto dyn = f.group("dynamics");
-    problem.restore_dynamics(v,
-                             m,
+    problem.restore_dynamics(x.v,
+                             x.m,
                              dyn.number_attribute("kinetic_energy"),
                              dyn.number_attribute("external_work"),
                              dyn.has_attribute("largest_loading_speed")
@@ -426,6 +500,28 @@ RunState read_checkpoint(const std::string &file,
     records.emplace_back(t, n);
   }
   return s;
+}
+} // namespace
+
+template <int dim>
+RunState read_checkpoint(const std::string &file,
+                         macro::Problem<dim> &problem,
+                         const std::string &fingerprint)
+{
+  const auto f = h5::File::open(file, kind, problem.communicator());
+  check_identity(f, fingerprint);
+  check_layout(f, problem);
+  const auto rows     = locate_rows(f, problem);
+  const auto blocks   = read_blocks(f,
+                                  file,
+                                  problem.communicator(),
+                                  rows.lo,
+                                  rows.n_rows,
+                                  problem.triangulation().n_global_active_cells(),
+                                  problem.dof_handler().get_fe().n_dofs_per_cell(),
+                                  problem.quadrature().size());
+  const auto restored = scatter_blocks(f, problem, rows, blocks);
+  return restore_run(f, problem, restored, blocks.has_dynamics);
 }
 
 template void write_checkpoint<2>(const std::string &,
