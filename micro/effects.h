@@ -465,8 +465,7 @@ struct PairModel
     return size;
   }
   /// Whether some effect's forces are a suction (capillary) share.
-  static constexpr bool has_suction_share =
-      (false || ... || (detail::stress_share_of<Effects>::value == StressShare::suction));
+  static constexpr bool has_suction_share = share_count(StressShare::suction) > 0;
 
   /// Sum of the per-effect stresses `s` of the effects of share `which`, in
   /// effect order (the first one's as it is: a share of one effect is that

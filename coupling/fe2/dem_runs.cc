@@ -444,18 +444,36 @@ std::pair<double, double> radius_range(const micro::Packing &p)
   return {lo, hi};
 }
 
-/// The wet template of `dry` at suction s [Pa].
+/// The wet scene of the points of contact scene S: the listed point scene
+/// with S's extra effects and bridges (void: none, a run with bridges is
+/// refused, require_point_scenes).
 template <typename S>
-micro::WetCell wet_template(micro::Cell<S> dry,
+using WetSceneOf = scene_like_t<PointScenes, S, true, false>;
+
+/// The wet template of `dry` at suction s [Pa]: a cell of scene W with the
+/// packing, body and effects of `dry`, and the bridges.
+template <typename W, typename S>
+micro::Cell<W> wet_template(const micro::Cell<S> &dry,
                             const micro::capillary::PendularBridge::Params &bridge,
                             const double suction)
 {
   auto b    = bridge;
   b.suction = suction;
-  return micro::WetCell(dry.packing(),
-                        {std::get<0>(dry.pair_params()), b},
+  return micro::Cell<W>(dry.packing(),
+                        pair_params_from<W>(dry.pair_params(), b),
                         dry.body_params(),
                         dry.parameters());
+}
+
+/// Refuses, before any work, a run whose points have no listed scene: the
+/// contact scene of the extra effects switched on, and with bridges its wet
+/// partner.
+void require_point_scenes(const Fe2Parameters &p)
+{
+  for (const bool bridges : {false, p.bridges.enabled})
+    require_scene<PointScenes>(
+        {&p.micro.effects, bridges, false},
+        {"Micro", "Capillary bridges/Enabled = true", "walls", "COUPLING_POINT_SCENES"});
 }
 
 /// Largest suction of the macro field [Pa].
@@ -466,10 +484,14 @@ double max_suction(const macro::LoadingParameters &ld)
 }
 
 /// The DEM fidelities; DryS: the contact scene of the points without
-/// bridges (coupling/point/scenes.h).
+/// bridges, WetS its wet partner (coupling/point/scenes.h; DryS if the list
+/// has none, then no point is wet: such a run is refused before).
 template <int dim, typename DryS>
 class DemDriver : public Fe2Driver<dim>
 {
+  static constexpr bool has_wet = !std::is_void_v<WetSceneOf<DryS>>;
+  using WetS                    = std::conditional_t<has_wet, WetSceneOf<DryS>, DryS>;
+
  public:
   DemDriver(const Fe2Parameters &p, MPI_Comm comm)
       : p_(p)
@@ -963,14 +985,19 @@ class DemDriver : public Fe2Driver<dim>
     const double s    = round_to(ctx_.suction(x), p_.dem.suction_bin);
     if (!p_.bridges.enabled || s < p_.dem.minimum_suction)
       return finish(prepared(*dry_cells_, target, x), reduction, 0.0);
-    auto it = wet_cells_.find(s);
-    if (it == wet_cells_.end())
-      it = wet_cells_
-               .emplace(s,
-                        std::make_shared<PreparedCells<micro::WetScene>>(
-                            wet_template(*dry_, bridge_, s), control_))
-               .first;
-    return finish(prepared(*it->second, target, x), reduction, s);
+    if constexpr (has_wet)
+    {
+      auto it = wet_cells_.find(s);
+      if (it == wet_cells_.end())
+        it = wet_cells_
+                 .emplace(s,
+                          std::make_shared<PreparedCells<WetS>>(
+                              wet_template<WetS>(*dry_, bridge_, s), control_))
+                 .first;
+      return finish(prepared(*it->second, target, x), reduction, s);
+    }
+    else
+      throw std::logic_error("fe2: a wet point without a wet scene (refused before)");
   }
 
   const Fe2Parameters &p_;
@@ -983,7 +1010,7 @@ class DemDriver : public Fe2Driver<dim>
   std::unique_ptr<micro::Cell<DryS>> dry_;
   std::shared_ptr<PreparedCells<DryS>> dry_cells_;
   micro::capillary::PendularBridge::Params bridge_;
-  std::map<double, std::shared_ptr<PreparedCells<micro::WetScene>>> wet_cells_;
+  std::map<double, std::shared_ptr<PreparedCells<WetS>>> wet_cells_;
   double template_seconds_ = 0.0, preparation_seconds_ = 0.0, initial_imbalance_ = 0.0;
   double cells_ps_ = std::numeric_limits<double>::quiet_NaN(); ///< mean initial p_s [Pa]
   std::array<double, 3> prep_summary_ = {0, 0, 0};
@@ -1055,8 +1082,7 @@ class CalibratedDriver : public Fe2Driver<dim>
 template <int dim>
 std::unique_ptr<Fe2Driver<dim>> make_fe2_dem_driver(const Fe2Parameters &p, MPI_Comm comm)
 {
-  if (p.bridges.enabled)
-    require_no_extra_effects(p.micro.effects, "capillary bridges");
+  require_point_scenes(p);
   std::unique_ptr<Fe2Driver<dim>> d;
   // the DEM points say once when their scene leaves the vectorised kernels
   with_contact_scene(p.micro.effects,
@@ -1101,8 +1127,7 @@ std::vector<double> calibration_suctions(const macro::LoadingParameters &ld)
 macro::MaterialParameters
 calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
 {
-  if (p.bridges.enabled)
-    require_no_extra_effects(p.micro.effects, "capillary bridges");
+  require_point_scenes(p);
   const auto t0 = Clock::now();
   std::vector<double> v(5, 0.0); // phi, c, rms of the peak fit; phi, c of the residual
   std::vector<double> suctions;
@@ -1147,26 +1172,28 @@ calibrate_continuum(const Fe2Parameters &p, MPI_Comm comm, CalibrationReport &r)
             v.push_back(e.youngs_modulus);
             v.push_back(e.poisson_ratio);
           }
-          if (!suctions.empty())
-          {
-            const auto [r_min, r_max] = radius_range(dry.packing());
-            BridgeParameters b        = p.bridges;
-            b.suction         = *std::max_element(suctions.begin(), suctions.end());
-            const auto bridge = make_pendular_params(b, r_min, r_max);
-            PreparedCells<S> lib(dry, p.control);
-            for (std::size_t k = 0; k < suctions.size(); ++k)
+          using W = WetSceneOf<S>;
+          if constexpr (!std::is_void_v<W>)
+            if (!suctions.empty())
             {
-              micro::WetCell c = wet_template(dry, bridge, suctions[k]);
-              prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
-              const WetMaterialPoint pt(c, p.control, suctions[k]);
-              ps[k] = pt.state().suction_stress;
-              std::fprintf(
-                  stderr,
-                  "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
-                  suctions[k] / 1e3,
-                  ps[k] / 1e3);
+              const auto [r_min, r_max] = radius_range(dry.packing());
+              BridgeParameters b        = p.bridges;
+              b.suction         = *std::max_element(suctions.begin(), suctions.end());
+              const auto bridge = make_pendular_params(b, r_min, r_max);
+              PreparedCells<S> lib(dry, p.control);
+              for (std::size_t k = 0; k < suctions.size(); ++k)
+              {
+                micro::Cell<W> c = wet_template<W>(dry, bridge, suctions[k]);
+                prepare_cell(c, isotropic_stress(p.micro.packing.pressure), p.control);
+                const DemMaterialPoint<W> pt(c, p.control, suctions[k]);
+                ps[k] = pt.state().suction_stress;
+                std::fprintf(
+                    stderr,
+                    "[fe2] continuum: suction %.4g kPa -> suction stress %.4g kPa\n",
+                    suctions[k] / 1e3,
+                    ps[k] / 1e3);
+              }
             }
-          }
         });
   }
   v                             = dealii::Utilities::MPI::broadcast(comm, v, 0);

@@ -413,6 +413,12 @@ void check_suction_path(const Settings &s, double r_min, double r_max)
   }
 }
 
+/// What the run asks of its scene (coupling/point/scenes.h).
+SceneRequest scene_request(const Settings &s)
+{
+  return {&s.effects, s.bridges.enabled, s.walls};
+}
+
 Settings read_settings(const dealii::ParameterHandler &prm_in)
 {
   auto &prm = const_cast<dealii::ParameterHandler &>(prm_in);
@@ -477,10 +483,12 @@ Settings read_settings(const dealii::ParameterHandler &prm_in)
   s.progress            = prm.get_bool("Progress");
   prm.leave_subsection();
 
-  if (s.bridges.enabled)
-    require_no_extra_effects(s.effects, "capillary bridges");
-  if (s.walls)
-    require_no_extra_effects(s.effects, "Cell/Boundary = walls");
+  // the scene of the run is a listed one (run_scene), refused before any work
+  require_scene<Scenes>(scene_request(s),
+                        {"Material",
+                         "Capillary bridges/Enabled = true",
+                         "Cell/Boundary = walls",
+                         "COUPLING_SCENES"});
   if (s.walls && s.path == LoadingPath::simple_shear)
     throw InputError("rve: Loading/Path = simple shear needs Cell/Boundary = periodic "
                      "(the wall box has no shear walls)");
@@ -1188,7 +1196,14 @@ micro::WallBox RveRun::compacted_wall_box()
   const double fc = s.wall_friction >= 0 ? s.wall_friction
                     : generated          ? std::min(f0, rep.friction_used)
                                          : f0;
-  micro::DryWallCell dry(b.packing, {s.contact}, {b.walls, s.damping}, cp);
+  // the compaction's scene: the listed wall box of contacts alone, whatever
+  // the run's (its bridges and extra effects come after the compaction)
+  using C = scene_like_t<Scenes, micro::DryScene, false, true>;
+  EffectInputs in;
+  in.contact = &s.contact;
+  in.damping = &s.damping;
+  in.walls   = &b.walls;
+  micro::Cell<C> dry(b.packing, pair_params<C>(in), body_params<C>(in), cp);
   Progress pw(s.progress, "rve: wall compaction");
   auto &fr = dry.params<micro::LinearContact>().friction;
   if (fc != f0)
@@ -1220,44 +1235,37 @@ micro::WallBox RveRun::compacted_wall_box()
   return b;
 }
 
-/// The cell of the run's scene: wet or dry, periodic or in the wall box,
-/// with the contact scene of the extra effects switched on.
+/// The cell of the run's scene: the listed scene of what the run switches on
+/// (the extra effects, the bridges, the walls; coupling/point/scenes.h), with
+/// the parameters of its effects.
 void RveRun::run_scene()
 {
+  std::optional<micro::capillary::PendularBridge::Params> bridge;
   if (s.bridges.enabled)
   {
     check_suction_path(s, r_min, r_max); // a loaded packing's radii
-    const auto bp = make_pendular_params(s.bridges, r_min, r_max);
-    if (s.walls)
-    {
-      const micro::WallBox b = compacted_wall_box();
-      micro::WetWallCell base(b.packing, {s.contact, bp}, {b.walls, s.damping}, cp);
-      run_cell(base);
-    }
-    else
-    {
-      micro::WetCell base(packing, {s.contact, bp}, {s.damping}, cp);
-      run_cell(base);
-    }
+    bridge = make_pendular_params(s.bridges, r_min, r_max);
   }
-  else if (s.walls)
-  {
-    const micro::WallBox b = compacted_wall_box();
-    micro::DryWallCell base(b.packing, {s.contact}, {b.walls, s.damping}, cp);
-    run_cell(base);
-  }
-  else
-    with_contact_scene(s.effects,
-                       true,
-                       [&](auto scene)
-                       {
-                         using S = typename decltype(scene)::type;
-                         micro::Cell<S> base(packing,
-                                             pair_params<S>(s.contact, s.effects),
-                                             {s.damping},
-                                             cp);
-                         run_cell(base);
-                       });
+  std::optional<micro::WallBox> box;
+  if (s.walls)
+    box = compacted_wall_box();
+  EffectInputs in;
+  in.contact = &s.contact;
+  in.effects = &s.effects;
+  in.bridge  = bridge ? &*bridge : nullptr;
+  in.damping = &s.damping;
+  in.walls   = box ? &box->walls : nullptr;
+  with_scene<Scenes>(scene_request(s),
+                     true,
+                     [&](auto scene)
+                     {
+                       using S = typename decltype(scene)::type;
+                       micro::Cell<S> base(box ? box->packing : packing,
+                                           pair_params<S>(in),
+                                           body_params<S>(in),
+                                           cp);
+                       run_cell(base);
+                     });
 }
 
 /// summary.json, used.prm and the particle series, committed together; the
